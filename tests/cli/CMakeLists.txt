@@ -1,0 +1,1 @@
+shearlab_add_test(NAME test_cli LABELS integration SOURCES test_cli.cpp LIBS shearlab::core)
