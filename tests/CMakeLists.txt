@@ -25,3 +25,8 @@ shearlab_target_defaults(shearlab_test_support)
 add_dependencies(shearlab_test_support shearlab)
 
 add_subdirectory(cli)
+add_subdirectory(engine)
+add_subdirectory(db)
+add_subdirectory(runner)
+add_subdirectory(analysis)
+add_subdirectory(grains)

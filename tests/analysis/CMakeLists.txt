@@ -1,0 +1,1 @@
+# Tests of analysis/ (see tests/CMakeLists.txt for shearlab_add_test).
