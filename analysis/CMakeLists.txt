@@ -1,9 +1,15 @@
 # analysis: fits, liquefaction, micromechanics, report. The OpenCV image analysis is
 # its own target (grains/) so that nothing else links OpenCV.
-add_library(shearlab_analysis INTERFACE)
+add_library(shearlab_analysis STATIC
+  least_squares.cpp
+  critical_state.cpp
+  failure_line.cpp
+  paper_values.cpp
+  liquefaction.cpp
+  csr_n.cpp)
 add_library(shearlab::analysis ALIAS shearlab_analysis)
-target_include_directories(shearlab_analysis INTERFACE ${CMAKE_SOURCE_DIR})
-target_link_libraries(shearlab_analysis INTERFACE shearlab::core)
+target_include_directories(shearlab_analysis PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(shearlab_analysis PUBLIC shearlab::core Eigen3::Eigen)
 shearlab_target_defaults(shearlab_analysis)
 
 add_subdirectory(grains)
