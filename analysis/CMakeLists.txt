@@ -9,7 +9,13 @@ add_library(shearlab_analysis STATIC
   csr_n.cpp
   series_reader.cpp
   test_record.cpp
-  micromechanics.cpp)
+  micromechanics.cpp
+  measurement.h
+  campaign_analysis.cpp
+  fit_rows.cpp
+  figure.cpp
+  report_figures.cpp
+  report.cpp)
 add_library(shearlab::analysis ALIAS shearlab_analysis)
 target_include_directories(shearlab_analysis PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(shearlab_analysis SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

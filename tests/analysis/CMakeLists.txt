@@ -15,3 +15,12 @@ shearlab_add_test(NAME analysis_fits_test LABELS unit
 shearlab_add_test(NAME analysis_series_reader_test LABELS integration
   SOURCES test_series_reader.cpp
   LIBS shearlab::analysis analysis_job_fixture)
+
+shearlab_add_test(NAME analysis_report_test LABELS integration
+  SOURCES test_report.cpp
+  LIBS analysis_job_fixture nlohmann_json::nlohmann_json)
+
+# Not a test: writes the synthetic campaign to a folder, for looking at a report by hand.
+add_executable(analysis_write_synthetic_campaign write_synthetic_campaign.cpp)
+target_link_libraries(analysis_write_synthetic_campaign PRIVATE analysis_job_fixture)
+shearlab_target_defaults(analysis_write_synthetic_campaign)

@@ -59,7 +59,7 @@ Columns monotonic(const SyntheticTest& t, const SyntheticCsl& csl) {
     c["cycle"].push_back(0);
     c["e"].push_back(e);
     c["sigma_z_specimen_kPa"].push_back(sigma);
-    c["sigma_z_top_kPa"].push_back(sigma * (1 + 0.02 * g));
+    c["sigma_z_top_kPa"].push_back(sigma);  // the analysis reads the top wall: exactly on the CSL
     c["sigma_z_bottom_kPa"].push_back(sigma * (1 - 0.02 * g));
     c["tau_specimen_kPa"].push_back(tau);
     c["tau_top_kPa"].push_back(tau * (1 + 0.3 * g));

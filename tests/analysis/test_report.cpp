@@ -1,0 +1,214 @@
+// `shearlab report --from-dirs` on a synthetic campaign written to the job contract, then
+// the HTML opened in headless Chromium: no console messages (the report's own check
+// writes one for any missing or empty figure) and every expected figure drawn.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "tests/analysis/job_fixture.h"
+#include "tests/support/run_command.h"
+#include "tests/support/temp_dir.h"
+
+namespace fs = std::filesystem;
+using shearlab::test::run_command;
+using shearlab::test::run_shearlab;
+using shearlab::test::TempDir;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// shell-quoted path (built with append: GCC 12 misreports "'" + s + "'" under -Wrestrict)
+std::string q(const fs::path& p) {
+  std::string s(1, '\'');
+  s.append(p.string()).push_back('\'');
+  return s;
+}
+
+// The figure set this synthetic campaign must give: all of the DEM set, none of the lab set.
+const std::set<std::string> kExpected{
+    "csl_dem", "stress_paths_dem", "csr_n", "fig10_shear_stresses", "fig11_top_wall", "fig12_fabric",
+    "fabric_monotonic", "fabric_cyclic", "cyclic_dem_css_u_100_01", "cyclic_dem_css_u_100_012",
+    "cyclic_dem_css_u_100_014", "cyclic_dem_css_u_200_01", "cyclic_dem_css_u_200_012", "cyclic_dem_css_u_200_014"};
+
+class ReportOfSyntheticCampaign : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    const auto dirs = shearlab::test::write_paper_like_campaign(dir_->path() / "jobs");
+    std::string args = std::string("report --out ") + q(dir_->path() / "report") + " --from-dirs";
+    for (const auto& d : dirs) args.append(" ").append(q(d));
+    result_ = new shearlab::test::CommandResult(run_shearlab(args));
+  }
+  static void TearDownTestSuite() {
+    delete result_;
+    delete dir_;
+  }
+  static fs::path out() { return dir_->path() / "report"; }
+  static TempDir* dir_;
+  static shearlab::test::CommandResult* result_;
+};
+TempDir* ReportOfSyntheticCampaign::dir_ = nullptr;
+shearlab::test::CommandResult* ReportOfSyntheticCampaign::result_ = nullptr;
+
+}  // namespace
+
+TEST_F(ReportOfSyntheticCampaign, command_succeeds_with_progress_lines) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  EXPECT_NE(result_->output.find("report: figure [1/"), std::string::npos) << result_->output;
+  EXPECT_NE(result_->output.find("report: reading [10/10]"), std::string::npos) << result_->output;
+}
+
+TEST_F(ReportOfSyntheticCampaign, every_expected_figure_has_svg_png_and_csv) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  const auto index = nlohmann::json::parse(slurp(out() / "report.json"));
+  std::set<std::string> drawn;
+  for (const auto& f : index["figures"]) drawn.insert(f["id"].get<std::string>());
+  EXPECT_EQ(drawn, kExpected);
+  const std::string html = slurp(out() / "report.html");
+  for (const auto& id : kExpected) {
+    const auto png = out() / "figures" / (id + ".png");
+    ASSERT_TRUE(fs::exists(png)) << id;
+    EXPECT_GT(fs::file_size(png), 3000u) << id;
+    EXPECT_EQ(slurp(png).substr(1, 3), "PNG") << id;
+    const std::string csv = slurp(out() / "figures" / (id + ".csv"));
+    EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 2) << id;
+    const auto at = html.find(std::string("id=\"fig-") + id + "\"");
+    ASSERT_NE(at, std::string::npos) << id;
+    EXPECT_EQ(html.find("<svg", at), html.find('\n', at) + 1) << id << ": SVG not inline right after the figure tag";
+  }
+}
+
+TEST_F(ReportOfSyntheticCampaign, laboratory_figures_are_listed_as_absent_not_faked) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  const auto index = nlohmann::json::parse(slurp(out() / "report.json"));
+  std::set<std::string> absent;
+  for (const auto& f : index["absent"]) absent.insert(f["id"].get<std::string>());
+  EXPECT_EQ(absent, (std::set<std::string>{"csl_lab", "stress_paths_lab", "cyclic_lab"}));
+  EXPECT_FALSE(fs::exists(out() / "figures" / "csl_lab.png"));
+  EXPECT_NE(slurp(out() / "report.html").find("no measured (laboratory) data loaded"), std::string::npos);
+}
+
+TEST_F(ReportOfSyntheticCampaign, fits_recover_the_synthetic_campaign) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  // The fixture's end states lie on the paper's DEM CSL and its cyclic tests follow
+  // CSR = 0.25 N^-0.34 at 200 kPa; the fits must find them (CSL exactly, CSR-N within
+  // the interpolation of N_liq from 400-row series: 5 % on a, 0.03 on b).
+  const auto index = nlohmann::json::parse(slurp(out() / "report.json"));
+  bool csl = false, csr200 = false;
+  for (const auto& f : index["fits"]) {
+    if (f["kind"] == "csl" && f["source"] == "DEM") {
+      csl = true;
+      // the steady window averages exp(-gamma/0.025) tails of ~5e-5 in e: tolerance 1e-4
+      EXPECT_NEAR(f["params"]["Gamma"].get<double>(), 0.805, 1e-4);
+      EXPECT_NEAR(f["params"]["gamma"].get<double>(), -0.0108, 1e-4);
+      EXPECT_EQ(f["params"]["n"].get<int>(), 4);
+    }
+    if (f["kind"] == "csr_n" && f["sigma_z0_kPa"].get<double>() == 200) {
+      csr200 = true;
+      EXPECT_NEAR(f["params"]["a"].get<double>(), 0.25, 0.05 * 0.25);
+      EXPECT_NEAR(f["params"]["b"].get<double>(), 0.34, 0.03);
+    }
+  }
+  EXPECT_TRUE(csl);
+  EXPECT_TRUE(csr200);
+}
+
+namespace {
+const fs::path kChromium = "/usr/bin/chromium";
+
+std::string chromium_flags(const TempDir& profile) {
+  return std::string(" --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking "
+                     "--disable-component-update --disable-sync --user-data-dir=") +
+         q(profile.path()) + " --enable-logging=stderr --v=0 ";
+}
+
+struct Opened {
+  int exit_code = -1;
+  std::string dom, log;
+};
+
+// Loads a page in headless Chromium (no network) and returns the DOM after load and
+// Chromium's log (console messages appear in it as ":CONSOLE" lines).
+Opened open_in_chromium(const fs::path& html, const fs::path& scratch) {
+  TempDir profile;
+  const auto dom_file = scratch / (html.stem().string() + ".dom.html");
+  const auto log_file = scratch / (html.stem().string() + ".chromium.log");
+  // in a subshell: run_command appends its own 2>&1, which must not steal the log
+  const auto r = run_command(std::string("(timeout 120 ") + kChromium.string() + chromium_flags(profile) + "--dump-dom " +
+                             q("file://" + html.string()) + " > " + q(dom_file) + " 2> " + q(log_file) + ")");
+  return {r.exit_code, slurp(dom_file), slurp(log_file)};
+}
+}  // namespace
+
+TEST_F(ReportOfSyntheticCampaign, opens_in_headless_chromium_without_console_errors) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  if (!fs::exists(kChromium)) GTEST_SKIP() << "chromium is not installed";
+  const auto page = open_in_chromium(out() / "report.html", dir_->path());
+  ASSERT_EQ(page.exit_code, 0) << page.log;
+  ASSERT_NE(page.dom.find("</html>"), std::string::npos) << "no DOM dumped";
+  // any console line is a failure: the report logs nothing unless a figure is missing or empty
+  EXPECT_EQ(page.log.find(":CONSOLE"), std::string::npos) << page.log;
+  const std::string n = std::to_string(kExpected.size());
+  EXPECT_NE(page.dom.find(std::string("data-figures-rendered=\"") + n + "/" + n + "\""), std::string::npos)
+      << "the in-page check did not see every figure drawn";
+  for (const auto& id : kExpected)
+    EXPECT_NE(page.dom.find(std::string("id=\"fig-") + id + "\" data-rendered=\"yes\""), std::string::npos) << id;
+
+  TempDir profile;
+  const auto shot = dir_->path() / "report.png";
+  const auto s = run_command(std::string("timeout 120 ") + kChromium.string() + chromium_flags(profile) +
+                             "--hide-scrollbars --window-size=1280,2400 --screenshot=" + q(shot) + " " +
+                             q("file://" + (out() / "report.html").string()) + " > /dev/null");
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  ASSERT_TRUE(fs::exists(shot));
+  EXPECT_GT(fs::file_size(shot), 50000u);  // a page of tables and plots, not a blank one
+}
+
+TEST_F(ReportOfSyntheticCampaign, chromium_check_catches_a_figure_without_its_svg) {
+  // The check above must be able to fail: the same report with one figure's SVG cut out.
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  if (!fs::exists(kChromium)) GTEST_SKIP() << "chromium is not installed";
+  std::string html = slurp(out() / "report.html");
+  const auto fig = html.find("id=\"fig-csr_n\"");
+  ASSERT_NE(fig, std::string::npos);
+  const auto a = html.find("<svg", fig), b = html.find("</svg>", fig);
+  html.erase(a, b + 6 - a);
+  const auto broken = out() / "broken.html";
+  std::ofstream(broken) << html;
+  const auto page = open_in_chromium(broken, dir_->path());
+  ASSERT_EQ(page.exit_code, 0) << page.log;
+  EXPECT_NE(page.log.find("figure fig-csr_n has no SVG"), std::string::npos) << page.log;
+  EXPECT_NE(page.dom.find("id=\"fig-csr_n\" data-rendered=\"no\""), std::string::npos);
+}
+
+TEST(ReportCommand, campaign_without_the_database_says_not_available_and_exits_2) {
+  TempDir dir;
+  const auto r = run_shearlab(std::string("report --campaign demo --out ") + q(dir.path()));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--from-dirs"), std::string::npos) << r.output;
+}
+
+TEST(ReportCommand, unknown_criterion_is_a_usage_error_listing_the_allowed) {
+  TempDir dir;
+  shearlab::test::write_job_dir(dir / "t", {"DEM-SS-D-100", "drained_monotonic", 0.75, 100, 0, 0, 0.6, 30, false, 24});
+  const auto r = run_shearlab(std::string("report --criterion gamma_da_5 --out ") + q(dir / "r") + " --from-dirs " + q(dir / "t"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("gamma_sa_3.75"), std::string::npos) << r.output;
+}
+
+TEST(ReportCommand, folder_that_is_not_a_job_is_an_input_error_naming_summary_json) {
+  TempDir dir;
+  const auto r = run_shearlab(std::string("report --quiet --out ") + q(dir / "r") + " --from-dirs " + q(dir.path()));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("summary.json"), std::string::npos) << r.output;
+}
