@@ -183,6 +183,24 @@ std::string liquefaction_section(const CampaignAnalysis& an) {
 }
 
 std::string provenance_section(const std::vector<TestRecord>& records) {
+  double wall = 0, max_i = 0;
+  int exceeded_n = 0;
+  std::set<std::string> engines;
+  for (const auto& r : records) {
+    if (r.number("wall_time_s") > 0) wall += r.number("wall_time_s");
+    if (r.number("max_inertial_number") > max_i) max_i = r.number("max_inertial_number");
+    exceeded_n += r.summary.value("inertial_limit_exceeded", false) ? 1 : 0;
+    if (r.summary.contains("engine_version") && r.summary["engine_version"].is_string())
+      engines.insert(r.summary["engine_version"].get<std::string>());
+  }
+  std::string ev;
+  for (const auto& e : engines) ev += (ev.empty() ? "" : ", ") + esc(e);
+  std::ostringstream s;
+  s << "<p>Engine version(s): <code>" << (ev.empty() ? "unknown" : ev) << "</code>; total wall time " << num(wall, "%.1f")
+    << " s; largest inertial number of any test " << num(max_i, "%.3g") << "; "
+    << (exceeded_n ? "<b class=\"warn\">" + std::to_string(exceeded_n) + " test(s) exceeded their inertial-number limit</b>"
+                   : std::string("no test exceeded its inertial-number limit"))
+    << ".</p>\n";
   Table t({"test", "protocol", "engine version", "spec hash", "particles", "steps", "threads", "wall time [s]", "time step [s]",
            "density scaling", "max inertial number", "limit exceeded", "test.h5"});
   for (const auto& r : records) {
@@ -193,7 +211,7 @@ std::string provenance_section(const std::vector<TestRecord>& records) {
            json_str(r.summary, "max_inertial_number"), exceeded ? "<b class=\"warn\">yes</b>" : "no",
            r.series ? std::to_string(r.series->rows) + " rows, " + std::to_string(r.snapshots.size()) + " snapshots" : "<span class=\"absent\">none</span>"});
   }
-  return t.str();
+  return s.str() + t.str();
 }
 
 constexpr const char* kStyle = R"(body{font-family:Arial,Helvetica,sans-serif;margin:2em auto;max-width:1150px;color:#222;line-height:1.4}
