@@ -33,7 +33,8 @@ EndState end_state_of(const TestRecord& r, const SteadyStateCriteria& c) {
   return e;
 }
 
-void fit_critical_states(SourceAnalysis& a, const AnalysisOptions& o, const std::vector<const TestRecord*>& mono) {
+void fit_critical_states(SourceAnalysis& a, const AnalysisOptions& o,
+                         const std::vector<const TestRecord*>& mono) {
   std::vector<CslPoint> pts;
   for (const TestRecord* r : mono) {
     EndStateRow row{r, end_state_of(*r, o.steady), kNaN};
@@ -73,10 +74,12 @@ void fit_critical_states(SourceAnalysis& a, const AnalysisOptions& o, const std:
   std::vector<StressPoint> all = a.peaks;
   all.insert(all.end(), a.criticals.begin(), a.criticals.end());
   a.phi_all = fit(all);
-  if (!a.phi_all) a.phi_error = "no peak or critical stress point (no monotonic test with a series)";
+  if (!a.phi_all)
+    a.phi_error = "no peak or critical stress point (no monotonic test with a series)";
 }
 
-void liquefaction(SourceAnalysis& a, const AnalysisOptions& o, const std::vector<const TestRecord*>& cyc) {
+void liquefaction(SourceAnalysis& a, const AnalysisOptions& o,
+                  const std::vector<const TestRecord*>& cyc) {
   LiquefactionOptions lo;
   lo.tan_phi = a.phi_all ? a.phi_all->tan_phi : 0.0;
   lo.failure_line_fraction = o.failure_line_fraction;
@@ -101,15 +104,19 @@ void liquefaction(SourceAnalysis& a, const AnalysisOptions& o, const std::vector
       const auto& n = r->summary.value("n_liq", nlohmann::json::object());
       for (size_t k = 0; k < kLiquefactionCriteria.size(); ++k) {
         const std::string key(kLiquefactionCriteria[k].name);
-        if (n.contains(key) && n[key].is_number()) row.n_liq[k] = n[key].get<double>();
-        else row.note[k] = "no series";
+        if (n.contains(key) && n[key].is_number())
+          row.n_liq[k] = n[key].get<double>();
+        else
+          row.note[k] = "no series";
       }
     }
     auto& g = groups[std::llround(r->sigma_z0_kPa())];
     g.sigma_z0_kPa = r->sigma_z0_kPa();
     const size_t k = static_cast<size_t>(o.criterion);
-    if (row.n_liq[k] && *row.n_liq[k] > 0) g.points.push_back({r->test_id, *row.n_liq[k], r->csr()});
-    else g.not_liquefied.push_back(r->test_id);
+    if (row.n_liq[k] && *row.n_liq[k] > 0)
+      g.points.push_back({r->test_id, *row.n_liq[k], r->csr()});
+    else
+      g.not_liquefied.push_back(r->test_id);
     a.liquefaction.push_back(row);
   }
   for (auto& [key, g] : groups) {
@@ -145,7 +152,8 @@ const SourceAnalysis* CampaignAnalysis::find(const std::string& source) const {
   return nullptr;
 }
 
-CampaignAnalysis analyse_campaign(const std::vector<TestRecord>& records, const AnalysisOptions& options) {
+CampaignAnalysis analyse_campaign(const std::vector<TestRecord>& records,
+                                  const AnalysisOptions& options) {
   CampaignAnalysis out;
   out.options = options;
   std::vector<std::string> order;

@@ -28,13 +28,13 @@ struct EndStateRow {
 struct LiquefactionRow {
   const TestRecord* test = nullptr;
   std::array<std::optional<double>, kLiquefactionCriteria.size()> n_liq;  // in registry order
-  std::array<std::string, kLiquefactionCriteria.size()> note;            // why there is no number
+  std::array<std::string, kLiquefactionCriteria.size()> note;             // why there is no number
   double n_cycles_run = 0;  // last cycle of the series
 };
 
 struct CsrGroup {
   double sigma_z0_kPa = 0;
-  std::vector<CsrPoint> points;        // liquefied tests under the campaign's criterion
+  std::vector<CsrPoint> points;  // liquefied tests under the campaign's criterion
   std::vector<std::string> not_liquefied;
   std::optional<CsrNFit> fit;
   std::string error;
@@ -44,8 +44,8 @@ struct CsrGroup {
 struct StateRow {
   const TestRecord* test = nullptr;
   double e0 = 0, sigma_z0_kPa = 0, csr = 0;
-  double psi0 = 0;             // with the CSL fitted to these runs (NaN without one)
-  double psi0_paper_csl = 0;   // with the paper's CSL of the same source
+  double psi0 = 0;            // with the CSL fitted to these runs (NaN without one)
+  double psi0_paper_csl = 0;  // with the paper's CSL of the same source
   const PaperTestRow* paper = nullptr;
 };
 
@@ -72,6 +72,7 @@ struct CampaignAnalysis {
 
 // All the fits of a campaign; never throws for data that do not allow a fit (the reason
 // is kept in the *_error / note fields instead).
-CampaignAnalysis analyse_campaign(const std::vector<TestRecord>& records, const AnalysisOptions& options);
+CampaignAnalysis analyse_campaign(const std::vector<TestRecord>& records,
+                                  const AnalysisOptions& options);
 
 }  // namespace shearlab::analysis

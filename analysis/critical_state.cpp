@@ -21,7 +21,8 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
   for (size_t i = 0; i < x.size(); ++i) mx += x[i], my += y[i];
   mx /= n, my /= n;
   double sxy = 0, sxx = 0;
-  for (size_t i = 0; i < x.size(); ++i) sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
+  for (size_t i = 0; i < x.size(); ++i)
+    sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
   return sxx > 0 ? sxy / sxx : 0.0;
 }
 
@@ -48,7 +49,8 @@ void check_points(std::span<const CslPoint> points, int min_distinct, const char
   }
   if (distinct_stresses(points) < min_distinct) {
     throw RuntimeError(std::string(what) + ": needs end states at " + std::to_string(min_distinct) +
-                       " or more distinct sigma'_z, got " + std::to_string(distinct_stresses(points)));
+                       " or more distinct sigma'_z, got " +
+                       std::to_string(distinct_stresses(points)));
   }
 }
 }  // namespace
@@ -98,11 +100,13 @@ EndState detect_end_state(std::span<const double> gamma, std::span<const double>
   const double width = s.gamma_to - s.gamma_from;
   s.stress_ratio_change = std::abs(slope(g, ratio)) * width;
   s.e_change = std::abs(slope(g, ez)) * width;
-  s.sigma_z_relative_change = s.sigma_z_kPa > 0 ? std::abs(slope(g, sz)) * width / s.sigma_z_kPa : kNaN;
+  s.sigma_z_relative_change =
+      s.sigma_z_kPa > 0 ? std::abs(slope(g, sz)) * width / s.sigma_z_kPa : kNaN;
   std::ostringstream why;
   if (!std::isfinite(s.stress_ratio) || !(s.sigma_z_kPa > 0)) why << "sigma'_z reached zero; ";
   if (!(s.stress_ratio_change <= c.max_stress_ratio_change))
-    why << "stress ratio still changing by " << s.stress_ratio_change << " (> " << c.max_stress_ratio_change << "); ";
+    why << "stress ratio still changing by " << s.stress_ratio_change << " (> "
+        << c.max_stress_ratio_change << "); ";
   if (!(s.e_change <= c.max_e_change))
     why << "void ratio still changing by " << s.e_change << " (> " << c.max_e_change << "); ";
   if (!(s.sigma_z_relative_change <= c.max_sigma_z_relative_change))
@@ -137,13 +141,15 @@ CslFit fit_critical_state_line(std::span<const CslPoint> points, double exponent
   return fit;
 }
 
-CslFit fit_critical_state_line_free_exponent(std::span<const CslPoint> points, double start_exponent) {
+CslFit fit_critical_state_line_free_exponent(std::span<const CslPoint> points,
+                                             double start_exponent) {
   const char* what = "critical state line fit with a free exponent";
   check_points(points, 3, what);
   const CslFit start = fit_critical_state_line(points, start_exponent);
   const auto n = static_cast<Eigen::Index>(points.size());
   Eigen::VectorXd x(n), e(n);
-  for (Eigen::Index i = 0; i < n; ++i) x(i) = normalised_stress(points[i].sigma_z_kPa), e(i) = points[i].e;
+  for (Eigen::Index i = 0; i < n; ++i)
+    x(i) = normalised_stress(points[i].sigma_z_kPa), e(i) = points[i].e;
   auto residual = [&](const Eigen::VectorXd& p) -> Eigen::VectorXd {
     return (p(0) + p(1) * x.array().pow(p(2))).matrix() - e;
   };

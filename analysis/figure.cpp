@@ -73,7 +73,8 @@ std::string figure_csv(const Figure& f) {
     const auto& p = f.panels[pi];
     for (const auto& l : p.layers) {
       for (size_t r = 0; r < l.rows(); ++r) {
-        out << csv_field(p.title.empty() ? std::to_string(pi + 1) : p.title) << ',' << csv_field(l.title);
+        out << csv_field(p.title.empty() ? std::to_string(pi + 1) : p.title) << ','
+            << csv_field(l.title);
         for (const auto& n : names) {
           out << ',';
           for (size_t c = 0; c < l.column_names.size(); ++c)
@@ -91,7 +92,8 @@ std::string figure_csv(const Figure& f) {
 
 std::string gnuplot_body(const Figure& f) {
   std::ostringstream g;
-  g << "reset\nset encoding utf8\nset grid lc rgb '#dddddd'\nset key top right font ',9' samplen 2\n";
+  g << "reset\nset encoding utf8\nset grid lc rgb '#dddddd'\nset key top right font ',9' samplen "
+       "2\n";
   for (const auto& line : f.preamble) g << line << '\n';
   // datablocks first: multiplot cannot define them between panels
   for (size_t pi = 0; pi < f.panels.size(); ++pi)
@@ -100,7 +102,8 @@ std::string gnuplot_body(const Figure& f) {
       if (l.rows() == 0) continue;
       g << "$d" << pi << '_' << li << " << EOD\n";
       for (size_t r = 0; r < l.rows(); ++r) {
-        for (size_t c = 0; c < l.columns.size(); ++c) g << (c ? " " : "") << number(l.columns[c][r]);
+        for (size_t c = 0; c < l.columns.size(); ++c)
+          g << (c ? " " : "") << number(l.columns[c][r]);
         g << '\n';
       }
       g << "EOD\n";
@@ -109,8 +112,8 @@ std::string gnuplot_body(const Figure& f) {
   if (multi) g << "set multiplot layout " << f.rows << ',' << f.cols << "\n";
   for (size_t pi = 0; pi < f.panels.size(); ++pi) {
     const auto& p = f.panels[pi];
-    g << "set title " << gp_quote(p.title) << "\nset xlabel " << gp_quote(p.xlabel) << "\nset ylabel "
-      << gp_quote(p.ylabel) << '\n';
+    g << "set title " << gp_quote(p.title) << "\nset xlabel " << gp_quote(p.xlabel)
+      << "\nset ylabel " << gp_quote(p.ylabel) << '\n';
     for (const auto& s : p.settings) g << s << '\n';
     std::string plots;
     for (size_t li = 0; li < p.layers.size(); ++li) {
@@ -121,12 +124,14 @@ std::string gnuplot_body(const Figure& f) {
       plots += l.title.empty() ? " notitle" : " title " + gp_quote(l.title) + " noenhanced";
     }
     if (plots.empty()) {
-      g << "set label 1 'no data' at graph 0.5, graph 0.5 center\nplot [0:1][0:1] NaN notitle\nunset label 1\n";
+      g << "set label 1 'no data' at graph 0.5, graph 0.5 center\nplot [0:1][0:1] NaN "
+           "notitle\nunset label 1\n";
     } else {
       g << "plot " << plots << '\n';
     }
     // panel settings must not leak into the next panel
-    g << "unset logscale\nset autoscale\nunset colorbox\nset size noratio\nunset xrange\nunset yrange\n";
+    g << "unset logscale\nset autoscale\nunset colorbox\nset size noratio\nunset xrange\nunset "
+         "yrange\n";
   }
   if (multi) g << "unset multiplot\n";
   return g.str();
@@ -138,7 +143,8 @@ std::string inline_svg(const std::string& svg, const std::string& prefix) {
   if (start != std::string::npos) s.erase(0, start);
   for (const char* marker : {" id='", " id=\"", "href='#", "href=\"#", "url(#"}) {
     const std::string m = marker;
-    for (size_t pos = s.find(m); pos != std::string::npos; pos = s.find(m, pos + m.size() + prefix.size()))
+    for (size_t pos = s.find(m); pos != std::string::npos;
+         pos = s.find(m, pos + m.size() + prefix.size()))
       s.insert(pos + m.size(), prefix);
   }
   return s;
@@ -157,7 +163,8 @@ std::string find_gnuplot() {
   return {};
 }
 
-RenderedFigure render_figure(const Figure& f, const std::filesystem::path& dir, const std::string& gnuplot) {
+RenderedFigure render_figure(const Figure& f, const std::filesystem::path& dir,
+                             const std::string& gnuplot) {
   RenderedFigure r;
   std::filesystem::create_directories(dir);
   r.csv = dir / (f.id + ".csv");
@@ -171,11 +178,12 @@ RenderedFigure render_figure(const Figure& f, const std::filesystem::path& dir, 
     std::ofstream gp(r.script);
     gp << "# " << f.title << "\n";
     gp << "set terminal svg size " << f.width << ',' << f.height
-       << " dynamic enhanced font 'Arial,12' background rgb 'white'\nset output '" << svg_path.filename().string()
-       << "'\n"
+       << " dynamic enhanced font 'Arial,12' background rgb 'white'\nset output '"
+       << svg_path.filename().string() << "'\n"
        << body << "unset output\n";
     gp << "set terminal pngcairo size " << f.width << ',' << f.height
-       << " enhanced font 'Arial,10' background rgb 'white'\nset output '" << r.png.filename().string() << "'\n"
+       << " enhanced font 'Arial,10' background rgb 'white'\nset output '"
+       << r.png.filename().string() << "'\n"
        << body << "unset output\n";
   }
   if (gnuplot.empty()) {

@@ -11,7 +11,7 @@ struct Layer {
   std::string title;  // legend entry, empty for none
   std::vector<std::string> column_names;
   std::vector<std::vector<double>> columns;  // equal lengths
-  std::string style;  // gnuplot's "using ... with ..." for this layer
+  std::string style;                         // gnuplot's "using ... with ..." for this layer
   size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
 };
 
@@ -40,14 +40,15 @@ std::string gnuplot_body(const Figure& f);
 
 struct RenderedFigure {
   bool ok = false;
-  std::string error;     // gnuplot's complaint when !ok
-  std::string svg;       // the SVG text, ready to inline in HTML (ids made unique)
+  std::string error;  // gnuplot's complaint when !ok
+  std::string svg;    // the SVG text, ready to inline in HTML (ids made unique)
   std::filesystem::path png, csv, script;
 };
 
 // Writes DIR/<id>.csv, DIR/<id>.gp, and with gnuplot DIR/<id>.svg and DIR/<id>.png.
 // `gnuplot` is the program to run. Never throws for a gnuplot failure: says so in error.
-RenderedFigure render_figure(const Figure& f, const std::filesystem::path& dir, const std::string& gnuplot);
+RenderedFigure render_figure(const Figure& f, const std::filesystem::path& dir,
+                             const std::string& gnuplot);
 
 // Prefixes every id (and reference to it) in an SVG so that several can share one page;
 // drops the XML prolog.

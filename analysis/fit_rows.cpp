@@ -5,17 +5,28 @@
 namespace shearlab::analysis {
 
 namespace {
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json num(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 nlohmann::json csl_params(const CslFit& f) {
-  return {{"Gamma", num(f.line.Gamma)}, {"se_Gamma", num(f.se_Gamma)}, {"gamma", num(f.line.gamma)},
-          {"se_gamma", num(f.se_gamma)}, {"exponent", num(f.line.exponent)}, {"se_exponent", num(f.se_exponent)},
-          {"n", f.n}, {"residual_sd", num(f.residual_sd)}};
+  return {{"Gamma", num(f.line.Gamma)},
+          {"se_Gamma", num(f.se_Gamma)},
+          {"gamma", num(f.line.gamma)},
+          {"se_gamma", num(f.se_gamma)},
+          {"exponent", num(f.line.exponent)},
+          {"se_exponent", num(f.se_exponent)},
+          {"n", f.n},
+          {"residual_sd", num(f.residual_sd)}};
 }
 
 nlohmann::json phi_params(const FailureLineFit& f) {
-  return {{"phi_deg", num(f.phi_deg)}, {"se_phi_deg", num(f.se_phi_deg)}, {"tan_phi", num(f.tan_phi)},
-          {"se_tan_phi", num(f.se_tan_phi)}, {"n", f.n}, {"residual_sd_kPa", num(f.residual_sd)}};
+  return {{"phi_deg", num(f.phi_deg)},
+          {"se_phi_deg", num(f.se_phi_deg)},
+          {"tan_phi", num(f.tan_phi)},
+          {"se_tan_phi", num(f.se_tan_phi)},
+          {"n", f.n},
+          {"residual_sd_kPa", num(f.residual_sd)}};
 }
 }  // namespace
 
@@ -32,15 +43,23 @@ std::vector<FitRow> fit_rows(const CampaignAnalysis& an) {
     }
     if (a.csl_free) rows.push_back({"csl_free_exponent", a.source, 0, csl_params(*a.csl_free)});
     if (a.phi_peak) rows.push_back({"failure_line_peak", a.source, 0, phi_params(*a.phi_peak)});
-    if (a.phi_critical) rows.push_back({"failure_line_critical", a.source, 0, phi_params(*a.phi_critical)});
+    if (a.phi_critical)
+      rows.push_back({"failure_line_critical", a.source, 0, phi_params(*a.phi_critical)});
     if (a.phi_all) rows.push_back({"failure_line", a.source, 0, phi_params(*a.phi_all)});
     for (const auto& g : a.csr_n) {
       if (!g.fit) continue;
       nlohmann::json tests = nlohmann::json::array();
       for (const auto& q : g.points) tests.push_back(q.test_id);
-      rows.push_back({"csr_n", a.source, g.sigma_z0_kPa,
-                      {{"a", num(g.fit->a)}, {"se_a", num(g.fit->se_a)}, {"b", num(g.fit->b)}, {"se_b", num(g.fit->se_b)},
-                       {"n", g.fit->n}, {"criterion", std::string(criterion_name(an.options.criterion))}, {"tests", tests}}});
+      rows.push_back({"csr_n",
+                      a.source,
+                      g.sigma_z0_kPa,
+                      {{"a", num(g.fit->a)},
+                       {"se_a", num(g.fit->se_a)},
+                       {"b", num(g.fit->b)},
+                       {"se_b", num(g.fit->se_b)},
+                       {"n", g.fit->n},
+                       {"criterion", std::string(criterion_name(an.options.criterion))},
+                       {"tests", tests}}});
     }
   }
   return rows;

@@ -68,8 +68,8 @@ NonlinearFit levenberg_marquardt(const ResidualFunction& residual, const Jacobia
       const Eigen::VectorXd r_trial = residual(trial);
       const double c_trial = r_trial.squaredNorm();
       if (std::isfinite(c_trial) && c_trial < cost) {
-        const bool small = step.norm() <= 1e-12 * (p.norm() + 1e-12) ||
-                           cost - c_trial <= 1e-15 * (cost + 1e-300);
+        const bool small =
+            step.norm() <= 1e-12 * (p.norm() + 1e-12) || cost - c_trial <= 1e-15 * (cost + 1e-300);
         p = trial;
         r = r_trial;
         cost = c_trial;

@@ -21,11 +21,13 @@ LiquefactionCriterion parse_criterion(std::string_view name, const std::string& 
     if (info.name == name) return info.criterion;
     allowed += (allowed.empty() ? "" : " | ") + std::string(info.name);
   }
-  throw InputError(source, field, "unknown liquefaction criterion '" + std::string(name) +
-                                      "' (allowed: " + allowed + ")");
+  throw InputError(
+      source, field,
+      "unknown liquefaction criterion '" + std::string(name) + "' (allowed: " + allowed + ")");
 }
 
-std::optional<double> first_crossing(std::span<const double> x, std::span<const double> y, double threshold) {
+std::optional<double> first_crossing(std::span<const double> x, std::span<const double> y,
+                                     double threshold) {
   const size_t n = std::min(x.size(), y.size());
   for (size_t i = 0; i < n; ++i) {
     if (!(y[i] >= threshold)) continue;
@@ -36,7 +38,8 @@ std::optional<double> first_crossing(std::span<const double> x, std::span<const 
   return std::nullopt;
 }
 
-std::vector<double> double_amplitude_strain(std::span<const double> cycle, std::span<const double> gamma) {
+std::vector<double> double_amplitude_strain(std::span<const double> cycle,
+                                            std::span<const double> gamma) {
   const size_t n = std::min(cycle.size(), gamma.size());
   std::vector<double> da(n);
   // monotonic deques of indices: the running max and min over the window (cycle[i] - 1, cycle[i]]
@@ -80,7 +83,8 @@ std::optional<double> cycles_to_liquefaction(const CyclicHistory& h, Liquefactio
       }
       // distance to the line in kPa: crosses zero where the path touches it
       for (size_t i = 0; i < n; ++i)
-        measure[i] = std::abs(h.tau_kPa[i]) - options.failure_line_fraction * options.tan_phi * h.sigma_z_kPa[i];
+        measure[i] = std::abs(h.tau_kPa[i]) -
+                     options.failure_line_fraction * options.tan_phi * h.sigma_z_kPa[i];
       threshold = 0.0;
       break;
   }

@@ -22,14 +22,16 @@ struct CriterionInfo {
 inline constexpr std::array<CriterionInfo, 4> kLiquefactionCriteria{{
     {LiquefactionCriterion::gamma_da_7_5, "gamma_da_7.5",
      "double-amplitude shear strain within the last cycle >= 7.5 %"},
-    {LiquefactionCriterion::gamma_sa_3_75, "gamma_sa_3.75", "single-amplitude shear strain |gamma| >= 3.75 %"},
+    {LiquefactionCriterion::gamma_sa_3_75, "gamma_sa_3.75",
+     "single-amplitude shear strain |gamma| >= 3.75 %"},
     {LiquefactionCriterion::ru_0_95, "ru_0.95", "excess pore pressure ratio r_u >= 0.95"},
     {LiquefactionCriterion::failure_line, "failure_line",
      "stress path reaches the failure line |tau| >= sigma'_z tan(phi)"},
 }};
 
 // The default criterion of a campaign (docs/analysis.md says why).
-inline constexpr LiquefactionCriterion kDefaultLiquefactionCriterion = LiquefactionCriterion::gamma_da_7_5;
+inline constexpr LiquefactionCriterion kDefaultLiquefactionCriterion =
+    LiquefactionCriterion::gamma_da_7_5;
 
 std::string_view criterion_name(LiquefactionCriterion c);
 // Throws InputError(source, field, ...) naming the allowed names for an unknown one.
@@ -47,7 +49,7 @@ struct CyclicHistory {
 };
 
 struct LiquefactionOptions {
-  double tan_phi = 0;  // failure line slope; <= 0 means "no failure line known"
+  double tan_phi = 0;                  // failure line slope; <= 0 means "no failure line known"
   double failure_line_fraction = 1.0;  // reached when |tau| >= fraction * sigma'_z tan(phi)
 };
 
@@ -58,10 +60,12 @@ std::optional<double> cycles_to_liquefaction(const CyclicHistory& h, Liquefactio
                                              const LiquefactionOptions& options = {});
 
 // Double-amplitude shear strain at every sample: max - min of gamma over the last cycle.
-std::vector<double> double_amplitude_strain(std::span<const double> cycle, std::span<const double> gamma);
+std::vector<double> double_amplitude_strain(std::span<const double> cycle,
+                                            std::span<const double> gamma);
 
 // x where y first reaches `threshold` (y[i] >= threshold), interpolated linearly on the
 // segment that crosses; nullopt if never.
-std::optional<double> first_crossing(std::span<const double> x, std::span<const double> y, double threshold);
+std::optional<double> first_crossing(std::span<const double> x, std::span<const double> y,
+                                     double threshold);
 
 }  // namespace shearlab::analysis

@@ -35,7 +35,8 @@ RotationField rotation_field(const Snapshot& s) {
     field.x_mm.push_back(1e3 * s.position[3 * i]);
     field.z_mm.push_back(1e3 * s.position[3 * i + 2]);
     field.radius_mm.push_back(1e3 * s.radius[i]);
-    field.rotation_deg.push_back(s.rotation.empty() ? 0.0 : s.rotation[3 * i + 1] * 180.0 / std::numbers::pi);
+    field.rotation_deg.push_back(
+        s.rotation.empty() ? 0.0 : s.rotation[3 * i + 1] * 180.0 / std::numbers::pi);
   }
   return field;
 }
@@ -44,7 +45,8 @@ double coordination_number(const Snapshot& s) {
   if (s.n_particles == 0) return std::numeric_limits<double>::quiet_NaN();
   size_t pp = 0;
   for (size_t c = 0; c < s.n_contacts; ++c)
-    pp += is_particle(s.pair[2 * c], s.n_particles) && is_particle(s.pair[2 * c + 1], s.n_particles);
+    pp +=
+        is_particle(s.pair[2 * c], s.n_particles) && is_particle(s.pair[2 * c + 1], s.n_particles);
   return 2.0 * static_cast<double>(pp) / static_cast<double>(s.n_particles);
 }
 
@@ -55,8 +57,8 @@ double sliding_fraction(const Snapshot& s) {
   return n / static_cast<double>(s.sliding.size());
 }
 
-std::vector<size_t> pick_snapshots(std::span<const SnapshotInfo> snapshots, std::span<const double> targets,
-                                   bool by_cycle) {
+std::vector<size_t> pick_snapshots(std::span<const SnapshotInfo> snapshots,
+                                   std::span<const double> targets, bool by_cycle) {
   std::vector<size_t> picked;
   std::vector<bool> used(snapshots.size(), false);
   for (double t : targets) {

@@ -29,7 +29,7 @@ double sliding_fraction(const Snapshot& s);
 // For each target, the index of the snapshot whose `key` value (gamma, or cycle when
 // `by_cycle`) is nearest; the same snapshot is not picked twice. Fewer results when
 // there are fewer snapshots.
-std::vector<size_t> pick_snapshots(std::span<const SnapshotInfo> snapshots, std::span<const double> targets,
-                                   bool by_cycle);
+std::vector<size_t> pick_snapshots(std::span<const SnapshotInfo> snapshots,
+                                   std::span<const double> targets, bool by_cycle);
 
 }  // namespace shearlab::analysis

@@ -24,7 +24,7 @@ struct ReportOptions {
 };
 
 struct ReportResult {
-  std::filesystem::path html;  // OUT/report.html
+  std::filesystem::path html;        // OUT/report.html
   std::vector<std::string> figures;  // ids drawn
   std::vector<AbsentFigure> absent;  // not drawn for lack of data, or failed to render
   std::vector<FitRow> fits;          // what the database's fits table should record

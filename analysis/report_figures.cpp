@@ -30,13 +30,15 @@ std::vector<double> span_vec(std::span<const double> s, double scale = 1.0, bool
   return v;
 }
 
-Layer layer(std::string title, std::vector<std::string> names, std::vector<std::vector<double>> cols, std::string style) {
+Layer layer(std::string title, std::vector<std::string> names,
+            std::vector<std::vector<double>> cols, std::string style) {
   return Layer{std::move(title), std::move(names), std::move(cols), std::move(style)};
 }
 
 // A curve sampled on [lo, hi] (log-spaced when `log`).
 template <typename F>
-Layer curve(std::string title, std::string xn, std::string yn, double lo, double hi, F f, std::string style, bool log = false) {
+Layer curve(std::string title, std::string xn, std::string yn, double lo, double hi, F f,
+            std::string style, bool log = false) {
   std::vector<double> x, y;
   for (int i = 0; i <= 100; ++i) {
     const double t = i / 100.0;
@@ -50,7 +52,9 @@ Layer curve(std::string title, std::string xn, std::string yn, double lo, double
 constexpr size_t kMaxDiscs = 2000;
 constexpr size_t kMaxSegments = 15000;
 
-std::string source_label(const std::string& source) { return source == "lab" ? "Laboratory" : "DEM"; }
+std::string source_label(const std::string& source) {
+  return source == "lab" ? "Laboratory" : "DEM";
+}
 
 const char* paper_fig(const std::string& source, const char* dem, const char* lab) {
   return source == "lab" ? lab : dem;
@@ -68,35 +72,41 @@ void add_csl_figure(FigurePlan& plan, const SourceAnalysis& a) {
     const TestRecord& r = *row.test;
     if (r.series) {
       p.layers.push_back(layer(r.test_id, {"sigma_z_kPa", "e"},
-                               {span_vec((*r.series)[kSigmaColumn]), span_vec((*r.series)["e"])}, "using 1:2 with lines lw 1.5"));
+                               {span_vec((*r.series)[kSigmaColumn]), span_vec((*r.series)["e"])},
+                               "using 1:2 with lines lw 1.5"));
       for (double s : (*r.series)[kSigmaColumn])
         if (s > 0) lo = std::min(lo, s), hi = std::max(hi, s);
     }
     if (row.state.reached) ss.push_back(row.state.sigma_z_kPa), es.push_back(row.state.e);
   }
   if (p.layers.empty() && ss.empty()) {
-    plan.absent.push_back({f.id, f.title, "no monotonic " + a.source + " test with a series or an end state"});
+    plan.absent.push_back(
+        {f.id, f.title, "no monotonic " + a.source + " test with a series or an end state"});
     return;
   }
   for (double s : ss) lo = std::min(lo, s), hi = std::max(hi, s);
-  p.layers.push_back(layer("end (critical) states", {"sigma_z_kPa", "e"}, {ss, es}, "using 1:2 with points pt 7 ps 1.3 lc rgb 'black'"));
+  p.layers.push_back(layer("end (critical) states", {"sigma_z_kPa", "e"}, {ss, es},
+                           "using 1:2 with points pt 7 ps 1.3 lc rgb 'black'"));
   lo = std::max(1.0, 0.8 * lo), hi = 1.2 * hi;
   if (a.csl) {
     const auto line = a.csl->line;
-    p.layers.push_back(curve("CSL fit: Gamma = " + fmt("%.4f", line.Gamma) + ", gamma = " + fmt("%.4f", line.gamma),
-                             "sigma_z_kPa", "e_cs", lo, hi, [line](double s) { return line.e_cs(s); },
-                             "using 1:2 with lines lw 2.5 lc rgb 'black'"));
+    p.layers.push_back(curve(
+        "CSL fit: Gamma = " + fmt("%.4f", line.Gamma) + ", gamma = " + fmt("%.4f", line.gamma),
+        "sigma_z_kPa", "e_cs", lo, hi, [line](double s) { return line.e_cs(s); },
+        "using 1:2 with lines lw 2.5 lc rgb 'black'"));
   }
   const CriticalStateLine paper{a.paper_csl.Gamma, a.paper_csl.gamma, 0.7};
-  p.layers.push_back(curve("paper CSL: Gamma = " + fmt("%.3f", paper.Gamma) + ", gamma = " + fmt("%.4f", paper.gamma),
-                           "sigma_z_kPa", "e_cs_paper", lo, hi, [paper](double s) { return paper.e_cs(s); },
-                           "using 1:2 with lines lw 2 dt 2 lc rgb '#888888'"));
+  p.layers.push_back(curve(
+      "paper CSL: Gamma = " + fmt("%.3f", paper.Gamma) + ", gamma = " + fmt("%.4f", paper.gamma),
+      "sigma_z_kPa", "e_cs_paper", lo, hi, [paper](double s) { return paper.e_cs(s); },
+      "using 1:2 with lines lw 2 dt 2 lc rgb '#888888'"));
   f.panels.push_back(std::move(p));
   plan.figures.push_back(std::move(f));
 }
 
 Layer failure_line_layer(const FailureLineFit& fit, double s_max) {
-  return layer("failure line: phi = " + fmt("%.1f", fit.phi_deg) + " +/- " + fmt("%.1f", fit.se_phi_deg) + " deg",
+  return layer("failure line: phi = " + fmt("%.1f", fit.phi_deg) + " +/- " +
+                   fmt("%.1f", fit.se_phi_deg) + " deg",
                {"sigma_z_kPa", "tau_failure_kPa"}, {{0.0, s_max}, {0.0, s_max * fit.tan_phi}},
                "using 1:2 with lines lw 2 dt 2 lc rgb 'black'");
 }
@@ -104,43 +114,51 @@ Layer failure_line_layer(const FailureLineFit& fit, double s_max) {
 void add_stress_path_figure(FigurePlan& plan, const SourceAnalysis& a) {
   Figure f;
   f.id = "stress_paths_" + id_fragment(a.source);
-  f.title = source_label(a.source) + ": monotonic stress paths in the tau - sigma'_z plane with the failure line";
+  f.title = source_label(a.source) +
+            ": monotonic stress paths in the tau - sigma'_z plane with the failure line";
   f.paper_ref = paper_fig(a.source, "paper Fig. 7b", "paper Fig. 3b");
   Panel p{"", kSigmaLabel, kTauLabel, {"set key top left"}, {}};
   double s_max = 0;
   for (const auto& row : a.end_states) {
     const TestRecord& r = *row.test;
     if (!r.series) continue;
-    p.layers.push_back(layer(r.test_id, {"sigma_z_kPa", "tau_kPa"},
-                             {span_vec((*r.series)[kSigmaColumn]), span_vec((*r.series)[kTauColumn], 1.0, true)},
-                             "using 1:2 with lines lw 1.5"));
+    p.layers.push_back(
+        layer(r.test_id, {"sigma_z_kPa", "tau_kPa"},
+              {span_vec((*r.series)[kSigmaColumn]), span_vec((*r.series)[kTauColumn], 1.0, true)},
+              "using 1:2 with lines lw 1.5"));
     for (double s : (*r.series)[kSigmaColumn]) s_max = std::max(s_max, s);
   }
   if (p.layers.empty()) {
     plan.absent.push_back({f.id, f.title, "no monotonic " + a.source + " test with a series"});
     return;
   }
-  auto points = [](const std::vector<StressPoint>& pts, std::vector<double>& s, std::vector<double>& t) {
+  auto points = [](const std::vector<StressPoint>& pts, std::vector<double>& s,
+                   std::vector<double>& t) {
     for (const auto& q : pts) s.push_back(q.sigma_z_kPa), t.push_back(q.tau_kPa);
   };
   std::vector<double> ps, pt, cs, ct;
   points(a.peaks, ps, pt);
   points(a.criticals, cs, ct);
-  p.layers.push_back(layer("peak", {"sigma_z_kPa", "tau_kPa"}, {ps, pt}, "using 1:2 with points pt 9 ps 1.4 lc rgb 'black'"));
-  p.layers.push_back(layer("critical", {"sigma_z_kPa", "tau_kPa"}, {cs, ct}, "using 1:2 with points pt 7 ps 1.2 lc rgb 'black'"));
+  p.layers.push_back(layer("peak", {"sigma_z_kPa", "tau_kPa"}, {ps, pt},
+                           "using 1:2 with points pt 9 ps 1.4 lc rgb 'black'"));
+  p.layers.push_back(layer("critical", {"sigma_z_kPa", "tau_kPa"}, {cs, ct},
+                           "using 1:2 with points pt 7 ps 1.2 lc rgb 'black'"));
   if (a.phi_all) p.layers.push_back(failure_line_layer(*a.phi_all, 1.1 * s_max));
   f.panels.push_back(std::move(p));
   plan.figures.push_back(std::move(f));
 }
 
-void add_cyclic_figures(FigurePlan& plan, const SourceAnalysis& a, LiquefactionCriterion criterion) {
+void add_cyclic_figures(FigurePlan& plan, const SourceAnalysis& a,
+                        LiquefactionCriterion criterion) {
   for (const auto& row : a.liquefaction) {
     const TestRecord& r = *row.test;
     Figure f;
     f.id = "cyclic_" + id_fragment(r.test_id);
-    f.title = r.test_id + ": (a) tau and sigma'_z against cycles, (b) stress path, (c) stress-strain loops, "
-                          "(d) shear strain against cycles";
-    f.paper_ref = paper_fig(a.source, "paper Fig. 8 (and Fig. 4 for the laboratory)", "paper Fig. 4");
+    f.title = r.test_id +
+              ": (a) tau and sigma'_z against cycles, (b) stress path, (c) stress-strain loops, "
+              "(d) shear strain against cycles";
+    f.paper_ref =
+        paper_fig(a.source, "paper Fig. 8 (and Fig. 4 for the laboratory)", "paper Fig. 4");
     if (!r.series) {
       plan.absent.push_back({f.id, f.title, "no test.h5 series for " + r.test_id});
       continue;
@@ -153,9 +171,11 @@ void add_cyclic_figures(FigurePlan& plan, const SourceAnalysis& a, LiquefactionC
     const auto gam = span_vec(s["gamma"], 100.0);
     Panel pa{"(a)", "cycles N", "stress [kPa]", {}, {}};
     pa.layers.push_back(layer("tau", {"cycle", "tau_kPa"}, {n, tau}, "using 1:2 with lines lw 1"));
-    pa.layers.push_back(layer("sigma'_z", {"cycle", "sigma_z_kPa"}, {n, sig}, "using 1:2 with lines lw 1.5"));
+    pa.layers.push_back(
+        layer("sigma'_z", {"cycle", "sigma_z_kPa"}, {n, sig}, "using 1:2 with lines lw 1.5"));
     Panel pb{"(b)", kSigmaLabel, kTauLabel, {}, {}};
-    pb.layers.push_back(layer("stress path", {"sigma_z_kPa", "tau_kPa"}, {sig, tau}, "using 1:2 with lines lw 1"));
+    pb.layers.push_back(
+        layer("stress path", {"sigma_z_kPa", "tau_kPa"}, {sig, tau}, "using 1:2 with lines lw 1"));
     if (a.phi_all) {
       const double smax = 1.05 * *std::max_element(sig.begin(), sig.end());
       auto fl = failure_line_layer(*a.phi_all, smax);
@@ -167,15 +187,19 @@ void add_cyclic_figures(FigurePlan& plan, const SourceAnalysis& a, LiquefactionC
       pb.layers.push_back(neg);
     }
     Panel pc{"(c)", kGammaLabel, kTauLabel, {}, {}};
-    pc.layers.push_back(layer("", {"gamma_percent", "tau_kPa"}, {gam, tau}, "using 1:2 with lines lw 1"));
+    pc.layers.push_back(
+        layer("", {"gamma_percent", "tau_kPa"}, {gam, tau}, "using 1:2 with lines lw 1"));
     Panel pd{"(d)", "cycles N", kGammaLabel, {}, {}};
-    pd.layers.push_back(layer("", {"cycle", "gamma_percent"}, {n, gam}, "using 1:2 with lines lw 1"));
+    pd.layers.push_back(
+        layer("", {"cycle", "gamma_percent"}, {n, gam}, "using 1:2 with lines lw 1"));
     const auto& nl = row.n_liq[static_cast<size_t>(criterion)];
     if (nl) {
-      const double g = *std::max_element(gam.begin(), gam.end(), [](double x, double y) { return std::abs(x) < std::abs(y); });
-      pd.layers.push_back(layer("N_liq (" + std::string(criterion_name(criterion)) + ") = " + fmt("%.2f", *nl),
-                                {"cycle", "gamma_percent"}, {{*nl, *nl}, {-std::abs(g), std::abs(g)}},
-                                "using 1:2 with lines lw 2 dt 2 lc rgb 'red'"));
+      const double g = *std::max_element(
+          gam.begin(), gam.end(), [](double x, double y) { return std::abs(x) < std::abs(y); });
+      pd.layers.push_back(
+          layer("N_liq (" + std::string(criterion_name(criterion)) + ") = " + fmt("%.2f", *nl),
+                {"cycle", "gamma_percent"}, {{*nl, *nl}, {-std::abs(g), std::abs(g)}},
+                "using 1:2 with lines lw 2 dt 2 lc rgb 'red'"));
     }
     f.panels = {pa, pb, pc, pd};
     plan.figures.push_back(std::move(f));
@@ -196,25 +220,31 @@ void add_csr_n_figure(FigurePlan& plan, const CampaignAnalysis& an) {
       for (const auto& q : g.points) n.push_back(q.n_liq), c.push_back(q.csr);
       const std::string name = a.source + " " + fmt("%.0f", g.sigma_z0_kPa) + " kPa";
       const bool lab = a.source == "lab";
-      p.layers.push_back(layer(name, {"n_liq", "csr"}, {n, c}, lab ? "using 1:2 with points pt 5 ps 1.4" : "using 1:2 with points pt 7 ps 1.4"));
+      p.layers.push_back(
+          layer(name, {"n_liq", "csr"}, {n, c},
+                lab ? "using 1:2 with points pt 5 ps 1.4" : "using 1:2 with points pt 7 ps 1.4"));
       if (g.fit) {
         const auto fit = *g.fit;
-        const double lo = *std::min_element(n.begin(), n.end()) / 1.5, hi = *std::max_element(n.begin(), n.end()) * 1.5;
-        p.layers.push_back(curve(name + " fit: a = " + fmt("%.3f", fit.a) + ", b = " + fmt("%.3f", fit.b), "n_liq",
-                                 "csr_fit", lo, hi, [fit](double x) { return fit.csr_at(x); },
-                                 std::string("using 1:2 with lines lw 1.5") + (lab ? " dt 2" : ""), true));
+        const double lo = *std::min_element(n.begin(), n.end()) / 1.5,
+                     hi = *std::max_element(n.begin(), n.end()) * 1.5;
+        p.layers.push_back(curve(
+            name + " fit: a = " + fmt("%.3f", fit.a) + ", b = " + fmt("%.3f", fit.b), "n_liq",
+            "csr_fit", lo, hi, [fit](double x) { return fit.csr_at(x); },
+            std::string("using 1:2 with lines lw 1.5") + (lab ? " dt 2" : ""), true));
       }
     }
   }
   if (!p.has_data()) {
-    plan.absent.push_back({f.id, f.title, "no cyclic test liquefied under the criterion (or none was run)"});
+    plan.absent.push_back(
+        {f.id, f.title, "no cyclic test liquefied under the criterion (or none was run)"});
     return;
   }
   f.panels.push_back(std::move(p));
   plan.figures.push_back(std::move(f));
 }
 
-const TestRecord* pick_micro_test(const std::vector<TestRecord>& records, const std::string& wanted) {
+const TestRecord* pick_micro_test(const std::vector<TestRecord>& records,
+                                  const std::string& wanted) {
   if (!wanted.empty()) {
     for (const auto& r : records)
       if (r.test_id == wanted) return &r;
@@ -226,18 +256,27 @@ const TestRecord* pick_micro_test(const std::vector<TestRecord>& records, const 
     return nullptr;
   };
   const auto near200 = [](const TestRecord& r) { return std::abs(r.sigma_z0_kPa() - 200) < 1; };
-  if (auto r = first([&](const TestRecord& r) { return r.protocol == "undrained_monotonic" && near200(r) && !r.snapshots.empty(); })) return r;
-  if (auto r = first([](const TestRecord& r) { return r.is_monotonic() && !r.snapshots.empty(); })) return r;
-  if (auto r = first([](const TestRecord& r) { return r.protocol == "undrained_monotonic" && r.series; })) return r;
+  if (auto r = first([&](const TestRecord& r) {
+        return r.protocol == "undrained_monotonic" && near200(r) && !r.snapshots.empty();
+      }))
+    return r;
+  if (auto r = first([](const TestRecord& r) { return r.is_monotonic() && !r.snapshots.empty(); }))
+    return r;
+  if (auto r = first(
+          [](const TestRecord& r) { return r.protocol == "undrained_monotonic" && r.series; }))
+    return r;
   if (auto r = first([](const TestRecord& r) { return r.is_monotonic() && r.series; })) return r;
   return first([](const TestRecord& r) { return !r.snapshots.empty(); });
 }
 
-void add_micro_figures(FigurePlan& plan, const std::vector<TestRecord>& records, const std::string& wanted) {
+void add_micro_figures(FigurePlan& plan, const std::vector<TestRecord>& records,
+                       const std::string& wanted) {
   const TestRecord* r = pick_micro_test(records, wanted);
-  const std::string why = wanted.empty() ? "no DEM test with a series or snapshots" : "test " + wanted + " is not among the results";
+  const std::string why = wanted.empty() ? "no DEM test with a series or snapshots"
+                                         : "test " + wanted + " is not among the results";
   if (!r) {
-    plan.absent.push_back({"fig10_shear_stresses", "Shear stress at top, bottom and in the whole specimen", why});
+    plan.absent.push_back(
+        {"fig10_shear_stresses", "Shear stress at top, bottom and in the whole specimen", why});
     plan.absent.push_back({"fig11_top_wall", "tau and sigma'_z along the top wall", why});
     plan.absent.push_back({"fig12_fabric", "Contact force network and particle rotations", why});
     return;
@@ -249,15 +288,20 @@ void add_micro_figures(FigurePlan& plan, const std::vector<TestRecord>& records,
   {
     Figure f;
     f.id = "fig10_shear_stresses";
-    f.title = r->test_id + ": shear stress on the top wall, on the bottom wall and in the whole specimen";
+    f.title =
+        r->test_id + ": shear stress on the top wall, on the bottom wall and in the whole specimen";
     f.paper_ref = "paper Fig. 10";
-    if (r->series && r->series->has("tau_top_kPa") && r->series->has("tau_bottom_kPa") && r->series->has("tau_specimen_kPa")) {
+    if (r->series && r->series->has("tau_top_kPa") && r->series->has("tau_bottom_kPa") &&
+        r->series->has("tau_specimen_kPa")) {
       const Series& s = *r->series;
       const auto x = cyclic ? span_vec(s["cycle"]) : span_vec(s["gamma"], 100.0);
       Panel p{"", cyclic ? "cycles N" : kGammaLabel, kTauLabel, {}, {}};
       for (const auto& [col, name] : std::vector<std::pair<std::string, std::string>>{
-               {"tau_top_kPa", "top wall"}, {"tau_bottom_kPa", "bottom wall"}, {"tau_specimen_kPa", "specimen (Love-Weber)"}})
-        p.layers.push_back(layer(name, {cyclic ? "cycle" : "gamma_percent", col}, {x, span_vec(s[col])}, "using 1:2 with lines lw 1.8"));
+               {"tau_top_kPa", "top wall"},
+               {"tau_bottom_kPa", "bottom wall"},
+               {"tau_specimen_kPa", "specimen (Love-Weber)"}})
+        p.layers.push_back(layer(name, {cyclic ? "cycle" : "gamma_percent", col},
+                                 {x, span_vec(s[col])}, "using 1:2 with lines lw 1.8"));
       f.panels.push_back(std::move(p));
       plan.figures.push_back(std::move(f));
     } else {
@@ -265,9 +309,11 @@ void add_micro_figures(FigurePlan& plan, const std::vector<TestRecord>& records,
     }
   }
   // snapshots for Figs. 11 and 12
-  const std::vector<double> targets = cyclic ? std::vector<double>{0, 1, 5} : std::vector<double>{0.0, 0.1, 0.2};
+  const std::vector<double> targets =
+      cyclic ? std::vector<double>{0, 1, 5} : std::vector<double>{0.0, 0.1, 0.2};
   std::vector<Snapshot> snaps;
-  for (size_t k : pick_snapshots(r->snapshots, targets, cyclic)) snaps.push_back(r->load_snapshot(r->snapshots[k]));
+  for (size_t k : pick_snapshots(r->snapshots, targets, cyclic))
+    snaps.push_back(r->load_snapshot(r->snapshots[k]));
   std::sort(snaps.begin(), snaps.end(), [&](const Snapshot& a, const Snapshot& b) {
     return cyclic ? a.info.cycle < b.info.cycle : std::abs(a.info.gamma) < std::abs(b.info.gamma);
   });
@@ -285,27 +331,38 @@ void add_micro_figures(FigurePlan& plan, const std::vector<TestRecord>& records,
     Panel ps{"σ'_z on the top wall", "x [mm]", kSigmaLabel, {}, {}};
     for (const auto& s : snaps) {
       if (s.top_wall_x_mm.empty()) continue;
-      pt.layers.push_back(layer(label(s), {"x_mm", "tau_kPa"}, {s.top_wall_x_mm, s.top_wall_tau_kPa}, "using 1:2 with linespoints lw 1.5 pt 7 ps 0.6"));
-      ps.layers.push_back(layer(label(s), {"x_mm", "sigma_z_kPa"}, {s.top_wall_x_mm, s.top_wall_sigma_z_kPa}, "using 1:2 with linespoints lw 1.5 pt 7 ps 0.6"));
+      pt.layers.push_back(layer(label(s), {"x_mm", "tau_kPa"},
+                                {s.top_wall_x_mm, s.top_wall_tau_kPa},
+                                "using 1:2 with linespoints lw 1.5 pt 7 ps 0.6"));
+      ps.layers.push_back(layer(label(s), {"x_mm", "sigma_z_kPa"},
+                                {s.top_wall_x_mm, s.top_wall_sigma_z_kPa},
+                                "using 1:2 with linespoints lw 1.5 pt 7 ps 0.6"));
     }
     if (pt.has_data()) {
       f.panels = {pt, ps};
       plan.figures.push_back(std::move(f));
     } else {
-      plan.absent.push_back({f.id, f.title, r->snapshots.empty() ? "no snapshots in " + r->test_id : "snapshots of " + r->test_id + " hold no top_wall distribution"});
+      plan.absent.push_back(
+          {f.id, f.title,
+           r->snapshots.empty() ? "no snapshots in " + r->test_id
+                                : "snapshots of " + r->test_id + " hold no top_wall distribution"});
     }
   }
   // Fig. 12
   {
     Figure f;
     f.id = "fig12_fabric";
-    f.title = r->test_id + ": contact force network (left, line weight by force) and particle rotation about y (right, degrees) in the x-z plane";
+    f.title = r->test_id +
+              ": contact force network (left, line weight by force) and particle rotation about y "
+              "(right, degrees) in the x-z plane";
     f.paper_ref = "paper Fig. 12";
     f.cols = 2;
     f.width = 1100;
     f.preamble = {"set palette defined (-1 '#2c7bb6', 0 '#f7f7f7', 1 '#d7191c')",
-                  "set style arrow 1 nohead lw 0.4 lc rgb '#c8c8c8'", "set style arrow 2 nohead lw 0.8 lc rgb '#969696'",
-                  "set style arrow 3 nohead lw 1.4 lc rgb '#636363'", "set style arrow 4 nohead lw 2.2 lc rgb '#252525'",
+                  "set style arrow 1 nohead lw 0.4 lc rgb '#c8c8c8'",
+                  "set style arrow 2 nohead lw 0.8 lc rgb '#969696'",
+                  "set style arrow 3 nohead lw 1.4 lc rgb '#636363'",
+                  "set style arrow 4 nohead lw 2.2 lc rgb '#252525'",
                   "set style arrow 5 nohead lw 3.2 lc rgb '#000000'"};
     for (const auto& s : snaps) {
       if (s.n_particles == 0) continue;
@@ -327,24 +384,38 @@ void add_micro_figures(FigurePlan& plan, const std::vector<TestRecord>& records,
         force.push_back(net.force_N[c]);
         cls.push_back(rel < 0.5 ? 1 : rel < 1.0 ? 2 : rel < 1.5 ? 3 : rel < 2.5 ? 4 : 5);
       }
-      Panel pf{"forces, " + label(s) + (thin ? " (contacts above half the mean force)" : ""), "x [mm]", "z [mm]", {"set size ratio -1"}, {}};
+      Panel pf{"forces, " + label(s) + (thin ? " (contacts above half the mean force)" : ""),
+               "x [mm]",
+               "z [mm]",
+               {"set size ratio -1"},
+               {}};
       pf.layers.push_back(layer("", {"x1_mm", "z1_mm", "dx_mm", "dz_mm", "force_N", "weight_class"},
-                                {x1, z1, dx, dz, force, cls}, "using 1:2:3:4:6 with vectors arrowstyle variable"));
+                                {x1, z1, dx, dz, force, cls},
+                                "using 1:2:3:4:6 with vectors arrowstyle variable"));
       const auto rot = rotation_field(s);
-      double m = 0.5;  // degrees: a colour scale of at least +/- 0.5 so that no rotation reads as no rotation
+      double m = 0.5;  // degrees: a colour scale of at least +/- 0.5 so that no rotation reads as
+                       // no rotation
       for (double v : rot.rotation_deg) m = std::max(m, std::abs(v));
-      Panel pr{"rotation, " + label(s), "x [mm]", "z [mm]",
-               {"set size ratio -1", "set colorbox", "set cbrange [" + fmt("%g", -m) + ":" + fmt("%g", m) + "]", "set cblabel 'deg'"}, {}};
+      Panel pr{"rotation, " + label(s),
+               "x [mm]",
+               "z [mm]",
+               {"set size ratio -1", "set colorbox",
+                "set cbrange [" + fmt("%g", -m) + ":" + fmt("%g", m) + "]", "set cblabel 'deg'"},
+               {}};
       // true-size discs while the SVG stays small; dots beyond (gnuplot writes a disc as a polygon)
       const bool discs = s.n_particles <= kMaxDiscs;
-      pr.layers.push_back(layer("", {"x_mm", "z_mm", "radius_mm", "rotation_deg"}, {rot.x_mm, rot.z_mm, rot.radius_mm, rot.rotation_deg},
+      pr.layers.push_back(layer("", {"x_mm", "z_mm", "radius_mm", "rotation_deg"},
+                                {rot.x_mm, rot.z_mm, rot.radius_mm, rot.rotation_deg},
                                 discs ? "using 1:2:3:4 with circles lc palette fs solid noborder"
                                       : "using 1:2:4 with points pt 7 ps 0.35 lc palette"));
       f.panels.push_back(std::move(pf));
       f.panels.push_back(std::move(pr));
     }
     if (f.panels.empty()) {
-      plan.absent.push_back({f.id, f.title, r->snapshots.empty() ? "no snapshots in " + r->test_id : "snapshots of " + r->test_id + " hold no particles"});
+      plan.absent.push_back({f.id, f.title,
+                             r->snapshots.empty()
+                                 ? "no snapshots in " + r->test_id
+                                 : "snapshots of " + r->test_id + " hold no particles"});
     } else {
       f.rows = static_cast<int>(f.panels.size() / 2);
       f.height = 260 * f.rows + 40;
@@ -363,16 +434,23 @@ void add_fabric_series_figures(FigurePlan& plan, const std::vector<TestRecord>& 
     Panel pz{"coordination number", cyclic ? "cycles N" : kGammaLabel, "Z", {}, {}};
     Panel ps{"sliding contacts", cyclic ? "cycles N" : kGammaLabel, "fraction sliding", {}, {}};
     for (const auto& r : records) {
-      if (r.source != "DEM" || !r.series || r.is_cyclic() != cyclic || !(cyclic || r.is_monotonic())) continue;
+      if (r.source != "DEM" || !r.series || r.is_cyclic() != cyclic ||
+          !(cyclic || r.is_monotonic()))
+        continue;
       const Series& s = *r.series;
       if (!s.has("coordination") || !s.has("sliding_fraction")) continue;
       const auto x = cyclic ? span_vec(s["cycle"]) : span_vec(s["gamma"], 100.0, true);
       const std::string xn = cyclic ? "cycle" : "gamma_percent";
-      pz.layers.push_back(layer(r.test_id, {xn, "coordination"}, {x, span_vec(s["coordination"])}, "using 1:2 with lines lw 1.3"));
-      ps.layers.push_back(layer(r.test_id, {xn, "sliding_fraction"}, {x, span_vec(s["sliding_fraction"])}, "using 1:2 with lines lw 1.3"));
+      pz.layers.push_back(layer(r.test_id, {xn, "coordination"}, {x, span_vec(s["coordination"])},
+                                "using 1:2 with lines lw 1.3"));
+      ps.layers.push_back(layer(r.test_id, {xn, "sliding_fraction"},
+                                {x, span_vec(s["sliding_fraction"])},
+                                "using 1:2 with lines lw 1.3"));
     }
     if (!pz.has_data()) {
-      plan.absent.push_back({f.id, f.title, std::string("no ") + (cyclic ? "cyclic" : "monotonic") + " DEM test with coordination and sliding series"});
+      plan.absent.push_back({f.id, f.title,
+                             std::string("no ") + (cyclic ? "cyclic" : "monotonic") +
+                                 " DEM test with coordination and sliding series"});
       continue;
     }
     f.panels = {pz, ps};
@@ -384,26 +462,36 @@ void add_fabric_series_figures(FigurePlan& plan, const std::vector<TestRecord>& 
 
 std::string id_fragment(const std::string& test_id) {
   std::string s;
-  for (char c : test_id) s += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(static_cast<unsigned char>(c))) : '_';
+  for (char c : test_id)
+    s += std::isalnum(static_cast<unsigned char>(c))
+             ? static_cast<char>(std::tolower(static_cast<unsigned char>(c)))
+             : '_';
   return s;
 }
 
-FigurePlan plan_figures(const std::vector<TestRecord>& records, const CampaignAnalysis& analysis, const std::string& micro_test) {
+FigurePlan plan_figures(const std::vector<TestRecord>& records, const CampaignAnalysis& analysis,
+                        const std::string& micro_test) {
   FigurePlan plan;
   for (const char* source : {"DEM", "lab"}) {
     const SourceAnalysis* a = analysis.find(source);
     if (!a) {
       const std::string s = source;
-      const std::string what = s == "lab" ? "no measured (laboratory) data loaded" : "no DEM results";
-      plan.absent.push_back({"csl_" + id_fragment(s), source_label(s) + ": e - sigma'_z plane with the CSL", what});
-      plan.absent.push_back({"stress_paths_" + id_fragment(s), source_label(s) + ": tau - sigma'_z stress paths", what});
-      plan.absent.push_back({"cyclic_" + id_fragment(s), source_label(s) + ": cyclic test figures", what});
+      const std::string what =
+          s == "lab" ? "no measured (laboratory) data loaded" : "no DEM results";
+      plan.absent.push_back(
+          {"csl_" + id_fragment(s), source_label(s) + ": e - sigma'_z plane with the CSL", what});
+      plan.absent.push_back({"stress_paths_" + id_fragment(s),
+                             source_label(s) + ": tau - sigma'_z stress paths", what});
+      plan.absent.push_back(
+          {"cyclic_" + id_fragment(s), source_label(s) + ": cyclic test figures", what});
       continue;
     }
     add_csl_figure(plan, *a);
     add_stress_path_figure(plan, *a);
     if (a->liquefaction.empty())
-      plan.absent.push_back({"cyclic_" + id_fragment(a->source), source_label(a->source) + ": cyclic test figures", "no undrained cyclic test"});
+      plan.absent.push_back({"cyclic_" + id_fragment(a->source),
+                             source_label(a->source) + ": cyclic test figures",
+                             "no undrained cyclic test"});
     add_cyclic_figures(plan, *a, analysis.options.criterion);
   }
   add_csr_n_figure(plan, analysis);

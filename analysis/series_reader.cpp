@@ -10,7 +10,8 @@ namespace shearlab::analysis {
 
 namespace {
 
-[[noreturn]] void fail(const std::filesystem::path& file, const std::string& object, const std::string& what) {
+[[noreturn]] void fail(const std::filesystem::path& file, const std::string& object,
+                       const std::string& what) {
   throw RuntimeError(file.string() + ": " + object + ": " + what);
 }
 
@@ -103,7 +104,8 @@ Series read_series(const std::filesystem::path& h5) {
       if (first) s.rows = v.size(), first = false;
       if (v.size() != s.rows) {
         fail(h5, "/series/" + name,
-             "has " + std::to_string(v.size()) + " rows, other series have " + std::to_string(s.rows));
+             "has " + std::to_string(v.size()) + " rows, other series have " +
+                 std::to_string(s.rows));
       }
       s.columns.emplace(name, std::move(v));
     }
@@ -124,7 +126,8 @@ std::vector<SnapshotInfo> list_snapshots(const std::filesystem::path& h5) {
     for (const auto& name : children(g)) {
       if (g.childObjType(name) != H5O_TYPE_GROUP) continue;
       const H5::Group s = g.openGroup(name);
-      out.push_back({name, double_attribute(s, "gamma"), double_attribute(s, "cycle"), double_attribute(s, "time_s")});
+      out.push_back({name, double_attribute(s, "gamma"), double_attribute(s, "cycle"),
+                     double_attribute(s, "time_s")});
     }
   } catch (const H5::Exception& e) {
     fail(h5, "/snapshots", e.getDetailMsg());
@@ -135,7 +138,8 @@ std::vector<SnapshotInfo> list_snapshots(const std::filesystem::path& h5) {
 Snapshot read_snapshot(const std::filesystem::path& h5, const SnapshotInfo& which) {
   H5::H5File f = open(h5);
   const std::string path = "/snapshots/" + which.name;
-  if (!has_link(f, "snapshots") || !has_link(f.openGroup("snapshots"), which.name)) fail(h5, path, "group missing");
+  if (!has_link(f, "snapshots") || !has_link(f.openGroup("snapshots"), which.name))
+    fail(h5, path, "group missing");
   Snapshot s;
   s.info = which;
   try {
@@ -148,7 +152,8 @@ Snapshot read_snapshot(const std::filesystem::path& h5, const SnapshotInfo& whic
     }
     if (has_link(g, "contacts")) {
       const H5::Group c = g.openGroup("contacts");
-      if (has_link(c, "pair")) s.pair = read_dataset<std::int64_t>(c, "pair", H5::PredType::NATIVE_INT64);
+      if (has_link(c, "pair"))
+        s.pair = read_dataset<std::int64_t>(c, "pair", H5::PredType::NATIVE_INT64);
       s.force = optional_doubles(c, "force");
       s.branch = optional_doubles(c, "branch");
       s.sliding = optional_doubles(c, "sliding");
@@ -164,10 +169,14 @@ Snapshot read_snapshot(const std::filesystem::path& h5, const SnapshotInfo& whic
   }
   s.n_particles = s.radius.size();
   s.n_contacts = s.pair.size() / 2;
-  if (s.position.size() != 3 * s.n_particles) fail(h5, path + "/particles/position", "is not n x 3");
-  if (!s.rotation.empty() && s.rotation.size() != 3 * s.n_particles) fail(h5, path + "/particles/rotation", "is not n x 3");
-  if (!s.force.empty() && s.force.size() != 3 * s.n_contacts) fail(h5, path + "/contacts/force", "is not m x 3");
-  if (!s.sliding.empty() && s.sliding.size() != s.n_contacts) fail(h5, path + "/contacts/sliding", "is not m long");
+  if (s.position.size() != 3 * s.n_particles)
+    fail(h5, path + "/particles/position", "is not n x 3");
+  if (!s.rotation.empty() && s.rotation.size() != 3 * s.n_particles)
+    fail(h5, path + "/particles/rotation", "is not n x 3");
+  if (!s.force.empty() && s.force.size() != 3 * s.n_contacts)
+    fail(h5, path + "/contacts/force", "is not m x 3");
+  if (!s.sliding.empty() && s.sliding.size() != s.n_contacts)
+    fail(h5, path + "/contacts/sliding", "is not m long");
   return s;
 }
 

@@ -36,9 +36,9 @@ struct SnapshotInfo {
 struct Snapshot {
   SnapshotInfo info;
   size_t n_particles = 0, n_contacts = 0;
-  std::vector<double> position;  // n x 3, m
-  std::vector<double> radius;    // n, m
-  std::vector<double> rotation;  // n x 3, rad
+  std::vector<double> position;    // n x 3, m
+  std::vector<double> radius;      // n, m
+  std::vector<double> rotation;    // n x 3, rad
   std::vector<std::int64_t> pair;  // m x 2 particle indices (outside [0, n): a wall)
   std::vector<double> force;       // m x 3, N
   std::vector<double> branch;      // m x 3, m

@@ -19,7 +19,8 @@ nlohmann::json parse_json(std::string_view text, const std::string& source) {
 }
 
 std::string source_of(const std::string& test_id, const nlohmann::json& summary) {
-  if (summary.contains("source") && summary["source"].is_string()) return summary["source"].get<std::string>();
+  if (summary.contains("source") && summary["source"].is_string())
+    return summary["source"].get<std::string>();
   return test_id.rfind("Exp-", 0) == 0 ? "lab" : "DEM";
 }
 
@@ -36,14 +37,16 @@ void attach_h5(TestRecord& r) {
 }  // namespace
 
 double TestRecord::number(const char* key) const {
-  if (summary.is_object() && summary.contains(key) && summary[key].is_number()) return summary[key].get<double>();
+  if (summary.is_object() && summary.contains(key) && summary[key].is_number())
+    return summary[key].get<double>();
   return std::numeric_limits<double>::quiet_NaN();
 }
 
 TestRecord load_test_record(const std::filesystem::path& job_dir) {
   const auto summary_path = job_dir / "summary.json";
   std::ifstream in(summary_path);
-  if (!in) throw InputError(summary_path.string(), "", "cannot read (is this a job output folder?)");
+  if (!in)
+    throw InputError(summary_path.string(), "", "cannot read (is this a job output folder?)");
   std::stringstream text;
   text << in.rdbuf();
   TestRecord r;
@@ -60,18 +63,21 @@ TestRecord load_test_record(const std::filesystem::path& job_dir) {
   attach_h5(r);
   if (!r.h5.empty()) {
     const auto header = read_test_header(r.h5);
-    if (!header.spec_json.empty()) r.spec = parse_json(header.spec_json, r.h5.string() + ": / attribute spec");
+    if (!header.spec_json.empty())
+      r.spec = parse_json(header.spec_json, r.h5.string() + ": / attribute spec");
   }
   return r;
 }
 
 TestRecord make_test_record(std::string test_id, std::string protocol, std::string_view spec_json,
-                            std::string_view summary_json, const std::vector<std::filesystem::path>& artifacts) {
+                            std::string_view summary_json,
+                            const std::vector<std::filesystem::path>& artifacts) {
   TestRecord r;
   r.test_id = std::move(test_id);
   r.protocol = std::move(protocol);
   if (!spec_json.empty()) r.spec = parse_json(spec_json, "results of " + r.test_id + ": spec");
-  if (!summary_json.empty()) r.summary = parse_json(summary_json, "results of " + r.test_id + ": summary");
+  if (!summary_json.empty())
+    r.summary = parse_json(summary_json, "results of " + r.test_id + ": summary");
   r.source = source_of(r.test_id, r.summary);
   for (const auto& p : artifacts)
     if (p.filename() == "test.h5") r.h5 = p;

@@ -14,16 +14,19 @@ namespace shearlab::analysis {
 // from (a job folder, or a results row of the database).
 struct TestRecord {
   std::string test_id;
-  std::string protocol;  // drained_monotonic | undrained_monotonic | undrained_cyclic | periodic_simple_shear
-  std::string source;    // "DEM", or "lab" for measured data (test id "Exp-..." or summary "source")
-  nlohmann::json spec;     // the resolved test spec (may be empty)
-  nlohmann::json summary;  // summary.json
+  std::string protocol;  // drained_monotonic | undrained_monotonic | undrained_cyclic |
+                         // periodic_simple_shear
+  std::string source;   // "DEM", or "lab" for measured data (test id "Exp-..." or summary "source")
+  nlohmann::json spec;  // the resolved test spec (may be empty)
+  nlohmann::json summary;    // summary.json
   std::filesystem::path h5;  // test.h5, empty when there is none
   std::optional<Series> series;
   std::vector<SnapshotInfo> snapshots;
 
   bool is_cyclic() const { return protocol == "undrained_cyclic"; }
-  bool is_monotonic() const { return protocol == "drained_monotonic" || protocol == "undrained_monotonic"; }
+  bool is_monotonic() const {
+    return protocol == "drained_monotonic" || protocol == "undrained_monotonic";
+  }
   bool is_drained() const { return protocol == "drained_monotonic"; }
   // summary scalars (NaN when absent)
   double number(const char* key) const;
@@ -40,6 +43,7 @@ TestRecord load_test_record(const std::filesystem::path& job_dir);
 // From the parts a database results row holds: test id, protocol, the spec and summary
 // JSON texts and the artifact paths (test.h5 is picked out of them by name).
 TestRecord make_test_record(std::string test_id, std::string protocol, std::string_view spec_json,
-                            std::string_view summary_json, const std::vector<std::filesystem::path>& artifacts);
+                            std::string_view summary_json,
+                            const std::vector<std::filesystem::path>& artifacts);
 
 }  // namespace shearlab::analysis

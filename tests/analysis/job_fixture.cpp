@@ -15,14 +15,16 @@ namespace {
 
 using Columns = std::map<std::string, std::vector<double>>;
 
-void write_dataset(H5::Group& g, const std::string& name, const std::vector<double>& v, hsize_t cols = 1) {
+void write_dataset(H5::Group& g, const std::string& name, const std::vector<double>& v,
+                   hsize_t cols = 1) {
   hsize_t dims[2] = {v.size() / cols, cols};
   H5::DataSpace space(cols == 1 ? 1 : 2, dims);
   auto ds = g.createDataSet(name, H5::PredType::NATIVE_DOUBLE, space);
   if (!v.empty()) ds.write(v.data(), H5::PredType::NATIVE_DOUBLE);
 }
 
-void write_int_dataset(H5::Group& g, const std::string& name, const std::vector<std::int64_t>& v, hsize_t cols) {
+void write_int_dataset(H5::Group& g, const std::string& name, const std::vector<std::int64_t>& v,
+                       hsize_t cols) {
   hsize_t dims[2] = {v.size() / cols, cols};
   H5::DataSpace space(2, dims);
   auto ds = g.createDataSet(name, H5::PredType::NATIVE_INT64, space);
@@ -45,7 +47,8 @@ Columns monotonic(const SyntheticTest& t, const SyntheticCsl& csl) {
   Columns c;
   const bool drained = t.protocol == "drained_monotonic";
   // undrained: e stays e0 and sigma'_z moves to the stress where e0 is critical
-  const double sigma_cs = drained ? t.sigma_z0_kPa : 100.0 * std::pow((t.e0 - csl.Gamma) / csl.gamma, 1 / 0.7);
+  const double sigma_cs =
+      drained ? t.sigma_z0_kPa : 100.0 * std::pow((t.e0 - csl.Gamma) / csl.gamma, 1 / 0.7);
   const double e_end = drained ? csl.e_cs(t.sigma_z0_kPa) : t.e0;
   for (int i = 0; i < t.rows; ++i) {
     const double g = 0.25 * i / (t.rows - 1);
@@ -53,7 +56,8 @@ Columns monotonic(const SyntheticTest& t, const SyntheticCsl& csl) {
     const double sigma = sigma_cs + (t.sigma_z0_kPa - sigma_cs) * approach;
     const double e = e_end + (t.e0 - e_end) * approach;
     // a small peak above the critical ratio for these dense states
-    const double ratio = t.tan_phi * (1 - std::exp(-g / 0.01)) * (1 + 0.15 * g / 0.03 * std::exp(1 - g / 0.03));
+    const double ratio =
+        t.tan_phi * (1 - std::exp(-g / 0.01)) * (1 + 0.15 * g / 0.03 * std::exp(1 - g / 0.03));
     const double tau = ratio * sigma;
     c["gamma"].push_back(g);
     c["cycle"].push_back(0);
@@ -82,7 +86,8 @@ Columns cyclic(const SyntheticTest& t) {
     const double n = n_end * i / (t.rows - 1);
     const double ru = std::min(0.99, 0.95 * std::pow(n / t.n_liq, 1.5));
     const double sigma = t.sigma_z0_kPa * (1 - ru);
-    const double tau = std::min(t.csr * t.sigma_z0_kPa * std::sin(2 * std::numbers::pi * n), 0.99 * t.tan_phi * sigma);
+    const double tau = std::min(t.csr * t.sigma_z0_kPa * std::sin(2 * std::numbers::pi * n),
+                                0.99 * t.tan_phi * sigma);
     const double gamma = a0 * std::exp(k * n) * std::sin(2 * std::numbers::pi * n);
     c["gamma"].push_back(gamma);
     c["cycle"].push_back(n);
@@ -104,14 +109,15 @@ void fill_common(Columns& c, const SyntheticTest& t) {
     c["time_s"].push_back(0.001 * static_cast<double>(i));
     c["inertial_number"].push_back(2e-5 + 1e-5 * std::sin(static_cast<double>(i)));
     c["rolling_fraction"].push_back(0.05);
-    for (const char* e : {"kinetic_J", "elastic_J", "friction_dissipated_J", "rolling_dissipated_J", "damping_J",
-                          "boundary_work_J"})
+    for (const char* e : {"kinetic_J", "elastic_J", "friction_dissipated_J", "rolling_dissipated_J",
+                          "damping_J", "boundary_work_J"})
       c[e].push_back(1e-3 * static_cast<double>(i) / static_cast<double>(n));
   }
   (void)t;
 }
 
-void write_snapshot(H5::Group& snaps, int index, double gamma, double cycle, const SyntheticTest& t) {
+void write_snapshot(H5::Group& snaps, int index, double gamma, double cycle,
+                    const SyntheticTest& t) {
   char name[8];
   std::snprintf(name, sizeof name, "%04d", index);
   H5::Group g = snaps.createGroup(name);
@@ -152,7 +158,8 @@ void write_snapshot(H5::Group& snaps, int index, double gamma, double cycle, con
   for (int iz = 0; iz < nz; ++iz)
     for (int ix = 0; ix < nx; ++ix) {
       const std::int64_t i = iz * nx + ix;
-      const double chain = 1 + 4 * gamma / 0.2 * std::exp(-20 * std::pow((ix + 0.5) / nx - (iz + 0.5) / nz, 2));
+      const double chain =
+          1 + 4 * gamma / 0.2 * std::exp(-20 * std::pow((ix + 0.5) / nx - (iz + 0.5) / nz, 2));
       if (ix + 1 < nx) add(i, i + 1, 2.0 * chain * u(rng));
       if (iz + 1 < nz) add(i, i + nx, 5.0 * chain * u(rng));
       if (iz == 0) add(i, -1, 5.0);
@@ -178,9 +185,12 @@ void write_snapshot(H5::Group& snaps, int index, double gamma, double cycle, con
 
 }  // namespace
 
-double SyntheticCsl::e_cs(double sigma_kPa) const { return Gamma + gamma * std::pow(sigma_kPa / 100.0, 0.7); }
+double SyntheticCsl::e_cs(double sigma_kPa) const {
+  return Gamma + gamma * std::pow(sigma_kPa / 100.0, 0.7);
+}
 
-void write_job_dir(const std::filesystem::path& dir, const SyntheticTest& t, const SyntheticCsl& csl) {
+void write_job_dir(const std::filesystem::path& dir, const SyntheticTest& t,
+                   const SyntheticCsl& csl) {
   std::filesystem::create_directories(dir);
   const bool is_cyclic = t.protocol == "undrained_cyclic";
   Columns c = is_cyclic ? cyclic(t) : monotonic(t, csl);
@@ -193,12 +203,10 @@ void write_job_dir(const std::filesystem::path& dir, const SyntheticTest& t, con
     stress[9 * i + 0] = stress[9 * i + 4] = 0.5 * c["sigma_z_specimen_kPa"][i];
   }
 
-  nlohmann::json spec = {{"spec_version", 1},
-                         {"test_id", t.test_id},
-                         {"protocol", t.protocol},
-                         {"seed", 1},
-                         {"specimen", {{"e0", t.e0}}},
-                         {"consolidation", {{"sigma_z0_kPa", t.sigma_z0_kPa}}}};
+  nlohmann::json spec = {
+      {"spec_version", 1},          {"test_id", t.test_id},
+      {"protocol", t.protocol},     {"seed", 1},
+      {"specimen", {{"e0", t.e0}}}, {"consolidation", {{"sigma_z0_kPa", t.sigma_z0_kPa}}}};
   if (is_cyclic) spec["shear"] = {{"csr", t.csr}, {"n_cycles_max", 50}};
   const std::string engine_version = "synthetic-test-fixture";
   {
@@ -214,7 +222,8 @@ void write_job_dir(const std::filesystem::path& dir, const SyntheticTest& t, con
     H5::Group snaps = f.createGroup("snapshots");
     if (t.snapshots) {
       const double marks[3] = {0.0, 0.1, 0.2};
-      for (int k = 0; k < 3; ++k) write_snapshot(snaps, k, is_cyclic ? 0.0 : marks[k], is_cyclic ? marks[k] * 10 : 0.0, t);
+      for (int k = 0; k < 3; ++k)
+        write_snapshot(snaps, k, is_cyclic ? 0.0 : marks[k], is_cyclic ? marks[k] * 10 : 0.0, t);
     }
   }
 
@@ -227,20 +236,37 @@ void write_job_dir(const std::filesystem::path& dir, const SyntheticTest& t, con
     if (r > peak_ratio) peak_ratio = r, peak_gamma = c["gamma"][i];
   }
   nlohmann::json summary = {
-      {"test_id", t.test_id}, {"protocol", t.protocol}, {"spec_hash", "sha256-of-" + t.test_id},
-      {"engine_version", engine_version}, {"n_particles", t.particles}, {"steps", 100000},
-      {"wall_time_s", 12.5}, {"threads", 1}, {"e0", t.e0}, {"sigma_z0_kPa", t.sigma_z0_kPa},
-      {"csr", is_cyclic ? nlohmann::json(t.csr) : nlohmann::json(nullptr)}, {"density_scaling", 1},
-      {"local_damping", 0.7}, {"timestep_s", 1e-7}, {"max_inertial_number", max_i},
+      {"test_id", t.test_id},
+      {"protocol", t.protocol},
+      {"spec_hash", "sha256-of-" + t.test_id},
+      {"engine_version", engine_version},
+      {"n_particles", t.particles},
+      {"steps", 100000},
+      {"wall_time_s", 12.5},
+      {"threads", 1},
+      {"e0", t.e0},
+      {"sigma_z0_kPa", t.sigma_z0_kPa},
+      {"csr", is_cyclic ? nlohmann::json(t.csr) : nlohmann::json(nullptr)},
+      {"density_scaling", 1},
+      {"local_damping", 0.7},
+      {"timestep_s", 1e-7},
+      {"max_inertial_number", max_i},
       {"inertial_limit_exceeded", false},
       {"final",
-       {{"gamma", c["gamma"][last]}, {"e", c["e"][last]}, {"tau_kPa", c["tau_top_kPa"][last]},
+       {{"gamma", c["gamma"][last]},
+        {"e", c["e"][last]},
+        {"tau_kPa", c["tau_top_kPa"][last]},
         {"sigma_z_kPa", c["sigma_z_top_kPa"][last]},
-        {"stress_ratio", c["tau_top_kPa"][last] / c["sigma_z_top_kPa"][last]}, {"r_u", c["r_u"][last]}}},
+        {"stress_ratio", c["tau_top_kPa"][last] / c["sigma_z_top_kPa"][last]},
+        {"r_u", c["r_u"][last]}}},
       {"peak", {{"stress_ratio", peak_ratio}, {"gamma", peak_gamma}}},
-      {"critical", {{"reached", false}, {"stress_ratio", nullptr}, {"e", nullptr}, {"sigma_z_kPa", nullptr}}},
+      {"critical",
+       {{"reached", false}, {"stress_ratio", nullptr}, {"e", nullptr}, {"sigma_z_kPa", nullptr}}},
       {"n_liq",
-       {{"gamma_da_7.5", nullptr}, {"gamma_sa_3.75", nullptr}, {"ru_0.95", nullptr}, {"failure_line", nullptr}}}};
+       {{"gamma_da_7.5", nullptr},
+        {"gamma_sa_3.75", nullptr},
+        {"ru_0.95", nullptr},
+        {"failure_line", nullptr}}}};
   std::ofstream(dir / "summary.json") << summary.dump(2) << '\n';
 }
 
@@ -260,9 +286,18 @@ std::vector<std::filesystem::path> write_paper_like_campaign(const std::filesyst
   for (double s : {100.0, 200.0}) {
     const double a = s == 100.0 ? 0.22 : 0.25;
     const std::string p = s == 100.0 ? "100" : "200";
-    for (const auto& [csr, tag] : std::vector<std::pair<double, std::string>>{{0.10, "01"}, {0.12, "012"}, {0.14, "014"}}) {
-      SyntheticTest t{"DEM-CSS-U-" + p + "-" + tag, "undrained_cyclic", s == 100.0 ? 0.75 : 0.74, s, csr,
-                      std::pow(csr / a, -1 / 0.34), 0.6, 400, p == "200" && tag == "012", 240};
+    for (const auto& [csr, tag] :
+         std::vector<std::pair<double, std::string>>{{0.10, "01"}, {0.12, "012"}, {0.14, "014"}}) {
+      SyntheticTest t{"DEM-CSS-U-" + p + "-" + tag,
+                      "undrained_cyclic",
+                      s == 100.0 ? 0.75 : 0.74,
+                      s,
+                      csr,
+                      std::pow(csr / a, -1 / 0.34),
+                      0.6,
+                      400,
+                      p == "200" && tag == "012",
+                      240};
       add(t);
     }
   }

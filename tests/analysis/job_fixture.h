@@ -18,16 +18,17 @@ struct SyntheticTest {
   std::string protocol;  // drained_monotonic | undrained_monotonic | undrained_cyclic
   double e0 = 0.75;
   double sigma_z0_kPa = 200;
-  double csr = 0;          // cyclic only
-  double n_liq = 0;        // cyclic only: cycle at which gamma_DA reaches 7.5 %
-  double tan_phi = 0.6;    // critical stress ratio of the monotonic paths
+  double csr = 0;        // cyclic only
+  double n_liq = 0;      // cyclic only: cycle at which gamma_DA reaches 7.5 %
+  double tan_phi = 0.6;  // critical stress ratio of the monotonic paths
   int rows = 400;
   bool snapshots = false;  // write three snapshots with particles and contacts
   int particles = 240;
 };
 
 // Writes DIR/summary.json and DIR/test.h5 for one synthetic test.
-void write_job_dir(const std::filesystem::path& dir, const SyntheticTest& t, const SyntheticCsl& csl = {});
+void write_job_dir(const std::filesystem::path& dir, const SyntheticTest& t,
+                   const SyntheticCsl& csl = {});
 
 // A small campaign in the paper's image: 4 monotonic tests (drained and undrained at 100
 // and 200 kPa, the undrained 200 kPa one with snapshots) and 6 cyclic ones (CSR 0.10,

@@ -94,7 +94,8 @@ TEST(CriticalStateLine, fit_needs_two_distinct_stresses) {
 TEST(StateParameter, is_e0_minus_the_critical_void_ratio_at_sigma_z0) {
   const CriticalStateLine csl{kGamma, kSlope, 0.7};
   // e_cs(200) = 0.805 - 0.0108 * 2^0.7 = 0.787454...
-  EXPECT_NEAR(state_parameter(0.74, 200.0, csl), 0.74 - (0.805 - 0.0108 * std::pow(2.0, 0.7)), 1e-15);
+  EXPECT_NEAR(state_parameter(0.74, 200.0, csl), 0.74 - (0.805 - 0.0108 * std::pow(2.0, 0.7)),
+              1e-15);
   EXPECT_NEAR(state_parameter(0.75, 100.0, csl), 0.75 - 0.805 + 0.0108, 1e-15);
 }
 

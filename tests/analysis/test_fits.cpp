@@ -17,7 +17,8 @@ std::vector<StressPoint> points_on_line(double phi_deg, double noise_kPa, unsign
   std::normal_distribution<double> noise(0.0, noise_kPa);
   const double t = std::tan(phi_deg * std::numbers::pi / 180);
   std::vector<StressPoint> pts;
-  for (double s : {20.0, 50.0, 80.0, 100.0, 140.0, 200.0, 260.0}) pts.push_back({"x", "peak", s, t * s + noise(rng)});
+  for (double s : {20.0, 50.0, 80.0, 100.0, 140.0, 200.0, 260.0})
+    pts.push_back({"x", "peak", s, t * s + noise(rng)});
   return pts;
 }
 
@@ -25,7 +26,8 @@ std::vector<CsrPoint> csr_points(double a, double b, double ln_noise, unsigned s
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, ln_noise);
   std::vector<CsrPoint> pts;
-  for (double n : {2.5, 4.0, 7.0, 12.0, 25.0, 48.0}) pts.push_back({"c", n, a * std::pow(n, -b) * std::exp(noise(rng))});
+  for (double n : {2.5, 4.0, 7.0, 12.0, 25.0, 48.0})
+    pts.push_back({"c", n, a * std::pow(n, -b) * std::exp(noise(rng))});
   return pts;
 }
 }  // namespace

@@ -72,7 +72,9 @@ TEST(CyclesToLiquefaction, pore_pressure_ratio_gives_the_analytic_fractional_cyc
 TEST(CyclesToLiquefaction, failure_line_gives_the_first_touch_of_the_line) {
   // g(N) = 24 sin(2 pi N) - 0.6 * 200 (1 - N/10) first crosses zero in (8, 8.25);
   // the reference root is found by bisection on the analytic g.
-  auto g = [](double n) { return 24.0 * std::sin(2 * std::numbers::pi * n) - 120.0 * (1 - n / 10); };
+  auto g = [](double n) {
+    return 24.0 * std::sin(2 * std::numbers::pi * n) - 120.0 * (1 - n / 10);
+  };
   double lo = 8.0, hi = 8.25;
   for (int i = 0; i < 100; ++i) (g(0.5 * (lo + hi)) < 0 ? lo : hi) = 0.5 * (lo + hi);
   const auto s = make();
@@ -93,7 +95,8 @@ TEST(CyclesToLiquefaction, criterion_never_met_gives_no_cycle_count) {
 
 TEST(CyclesToLiquefaction, failure_line_without_a_fitted_line_is_an_input_error) {
   const auto s = make(2);
-  EXPECT_THROW(cycles_to_liquefaction(s.history(), LiquefactionCriterion::failure_line), shearlab::InputError);
+  EXPECT_THROW(cycles_to_liquefaction(s.history(), LiquefactionCriterion::failure_line),
+               shearlab::InputError);
 }
 
 TEST(LiquefactionCriterion, names_round_trip_and_unknown_names_list_the_allowed) {

@@ -51,10 +51,12 @@ TEST(Micromechanics, rotation_field_is_the_rotation_about_y_in_degrees) {
 }
 
 TEST(Micromechanics, snapshots_are_picked_nearest_to_the_targets_without_repeats) {
-  const std::vector<SnapshotInfo> infos{{"0000", 0.0, 0, 0}, {"0001", 0.098, 0, 0}, {"0002", 0.21, 0, 0}};
+  const std::vector<SnapshotInfo> infos{
+      {"0000", 0.0, 0, 0}, {"0001", 0.098, 0, 0}, {"0002", 0.21, 0, 0}};
   const std::vector<double> targets{0.0, 0.1, 0.2};
   EXPECT_EQ(pick_snapshots(infos, targets, false), (std::vector<size_t>{0, 1, 2}));
   const std::vector<double> twice{0.1, 0.1};
-  EXPECT_EQ(pick_snapshots(infos, twice, false), (std::vector<size_t>{1, 0}));  // 0.0 is 0.1 away, 0.21 is 0.11
+  EXPECT_EQ(pick_snapshots(infos, twice, false),
+            (std::vector<size_t>{1, 0}));  // 0.0 is 0.1 away, 0.21 is 0.11
   EXPECT_TRUE(pick_snapshots({}, targets, false).empty());
 }

@@ -35,10 +35,20 @@ std::string q(const fs::path& p) {
 }
 
 // The figure set this synthetic campaign must give: all of the DEM set, none of the lab set.
-const std::set<std::string> kExpected{
-    "csl_dem", "stress_paths_dem", "csr_n", "fig10_shear_stresses", "fig11_top_wall", "fig12_fabric",
-    "fabric_monotonic", "fabric_cyclic", "cyclic_dem_css_u_100_01", "cyclic_dem_css_u_100_012",
-    "cyclic_dem_css_u_100_014", "cyclic_dem_css_u_200_01", "cyclic_dem_css_u_200_012", "cyclic_dem_css_u_200_014"};
+const std::set<std::string> kExpected{"csl_dem",
+                                      "stress_paths_dem",
+                                      "csr_n",
+                                      "fig10_shear_stresses",
+                                      "fig11_top_wall",
+                                      "fig12_fabric",
+                                      "fabric_monotonic",
+                                      "fabric_cyclic",
+                                      "cyclic_dem_css_u_100_01",
+                                      "cyclic_dem_css_u_100_012",
+                                      "cyclic_dem_css_u_100_014",
+                                      "cyclic_dem_css_u_200_01",
+                                      "cyclic_dem_css_u_200_012",
+                                      "cyclic_dem_css_u_200_014"};
 
 class ReportOfSyntheticCampaign : public ::testing::Test {
  protected:
@@ -84,7 +94,8 @@ TEST_F(ReportOfSyntheticCampaign, every_expected_figure_has_svg_png_and_csv) {
     EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 2) << id;
     const auto at = html.find(std::string("id=\"fig-") + id + "\"");
     ASSERT_NE(at, std::string::npos) << id;
-    EXPECT_EQ(html.find("<svg", at), html.find('\n', at) + 1) << id << ": SVG not inline right after the figure tag";
+    EXPECT_EQ(html.find("<svg", at), html.find('\n', at) + 1)
+        << id << ": SVG not inline right after the figure tag";
   }
 }
 
@@ -95,7 +106,8 @@ TEST_F(ReportOfSyntheticCampaign, laboratory_figures_are_listed_as_absent_not_fa
   for (const auto& f : index["absent"]) absent.insert(f["id"].get<std::string>());
   EXPECT_EQ(absent, (std::set<std::string>{"csl_lab", "stress_paths_lab", "cyclic_lab"}));
   EXPECT_FALSE(fs::exists(out() / "figures" / "csl_lab.png"));
-  EXPECT_NE(slurp(out() / "report.html").find("no measured (laboratory) data loaded"), std::string::npos);
+  EXPECT_NE(slurp(out() / "report.html").find("no measured (laboratory) data loaded"),
+            std::string::npos);
 }
 
 TEST_F(ReportOfSyntheticCampaign, fits_recover_the_synthetic_campaign) {
@@ -127,8 +139,10 @@ namespace {
 const fs::path kChromium = "/usr/bin/chromium";
 
 std::string chromium_flags(const TempDir& profile) {
-  return std::string(" --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking "
-                     "--disable-component-update --disable-sync --user-data-dir=") +
+  return std::string(
+             " --headless --no-sandbox --disable-gpu --no-first-run "
+             "--disable-background-networking "
+             "--disable-component-update --disable-sync --user-data-dir=") +
          q(profile.path()) + " --enable-logging=stderr --v=0 ";
 }
 
@@ -144,8 +158,9 @@ Opened open_in_chromium(const fs::path& html, const fs::path& scratch) {
   const auto dom_file = scratch / (html.stem().string() + ".dom.html");
   const auto log_file = scratch / (html.stem().string() + ".chromium.log");
   // in a subshell: run_command appends its own 2>&1, which must not steal the log
-  const auto r = run_command(std::string("(timeout 120 ") + kChromium.string() + chromium_flags(profile) + "--dump-dom " +
-                             q("file://" + html.string()) + " > " + q(dom_file) + " 2> " + q(log_file) + ")");
+  const auto r = run_command(
+      std::string("(timeout 120 ") + kChromium.string() + chromium_flags(profile) + "--dump-dom " +
+      q("file://" + html.string()) + " > " + q(dom_file) + " 2> " + q(log_file) + ")");
   return {r.exit_code, slurp(dom_file), slurp(log_file)};
 }
 }  // namespace
@@ -159,16 +174,20 @@ TEST_F(ReportOfSyntheticCampaign, opens_in_headless_chromium_without_console_err
   // any console line is a failure: the report logs nothing unless a figure is missing or empty
   EXPECT_EQ(page.log.find(":CONSOLE"), std::string::npos) << page.log;
   const std::string n = std::to_string(kExpected.size());
-  EXPECT_NE(page.dom.find(std::string("data-figures-rendered=\"") + n + "/" + n + "\""), std::string::npos)
+  EXPECT_NE(page.dom.find(std::string("data-figures-rendered=\"") + n + "/" + n + "\""),
+            std::string::npos)
       << "the in-page check did not see every figure drawn";
   for (const auto& id : kExpected)
-    EXPECT_NE(page.dom.find(std::string("id=\"fig-") + id + "\" data-rendered=\"yes\""), std::string::npos) << id;
+    EXPECT_NE(page.dom.find(std::string("id=\"fig-") + id + "\" data-rendered=\"yes\""),
+              std::string::npos)
+        << id;
 
   TempDir profile;
   const auto shot = dir_->path() / "report.png";
-  const auto s = run_command(std::string("timeout 120 ") + kChromium.string() + chromium_flags(profile) +
-                             "--hide-scrollbars --window-size=1280,2400 --screenshot=" + q(shot) + " " +
-                             q("file://" + (out() / "report.html").string()) + " > /dev/null");
+  const auto s =
+      run_command(std::string("timeout 120 ") + kChromium.string() + chromium_flags(profile) +
+                  "--hide-scrollbars --window-size=1280,2400 --screenshot=" + q(shot) + " " +
+                  q("file://" + (out() / "report.html").string()) + " > /dev/null");
   ASSERT_EQ(s.exit_code, 0) << s.output;
   ASSERT_TRUE(fs::exists(shot));
   EXPECT_GT(fs::file_size(shot), 50000u);  // a page of tables and plots, not a blank one
@@ -200,15 +219,18 @@ TEST(ReportCommand, campaign_without_the_database_says_not_available_and_exits_2
 
 TEST(ReportCommand, unknown_criterion_is_a_usage_error_listing_the_allowed) {
   TempDir dir;
-  shearlab::test::write_job_dir(dir / "t", {"DEM-SS-D-100", "drained_monotonic", 0.75, 100, 0, 0, 0.6, 30, false, 24});
-  const auto r = run_shearlab(std::string("report --criterion gamma_da_5 --out ") + q(dir / "r") + " --from-dirs " + q(dir / "t"));
+  shearlab::test::write_job_dir(
+      dir / "t", {"DEM-SS-D-100", "drained_monotonic", 0.75, 100, 0, 0, 0.6, 30, false, 24});
+  const auto r = run_shearlab(std::string("report --criterion gamma_da_5 --out ") + q(dir / "r") +
+                              " --from-dirs " + q(dir / "t"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("gamma_sa_3.75"), std::string::npos) << r.output;
 }
 
 TEST(ReportCommand, folder_that_is_not_a_job_is_an_input_error_naming_summary_json) {
   TempDir dir;
-  const auto r = run_shearlab(std::string("report --quiet --out ") + q(dir / "r") + " --from-dirs " + q(dir.path()));
+  const auto r = run_shearlab(std::string("report --quiet --out ") + q(dir / "r") +
+                              " --from-dirs " + q(dir.path()));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("summary.json"), std::string::npos) << r.output;
 }

@@ -44,12 +44,14 @@ TEST(SeriesReader, job_folder_reads_back_summary_spec_series_and_snapshots) {
 
 TEST(SeriesReader, record_from_database_parts_finds_test_h5_among_the_artifacts) {
   TempDir dir;
-  SyntheticTest t{"DEM-CSS-U-100-012", "undrained_cyclic", 0.75, 100, 0.12, 6.0, 0.6, 40, false, 48};
+  SyntheticTest t{
+      "DEM-CSS-U-100-012", "undrained_cyclic", 0.75, 100, 0.12, 6.0, 0.6, 40, false, 48};
   shearlab::test::write_job_dir(dir.path(), t);
   std::ifstream in(dir / "summary.json");
   const std::string summary((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const TestRecord r = make_test_record("DEM-CSS-U-100-012", "undrained_cyclic", R"({"test_id":"x"})", summary,
-                                        {dir / "test.xmf", dir / "test.h5"});
+  const TestRecord r =
+      make_test_record("DEM-CSS-U-100-012", "undrained_cyclic", R"({"test_id":"x"})", summary,
+                       {dir / "test.xmf", dir / "test.h5"});
   EXPECT_TRUE(r.is_cyclic());
   EXPECT_DOUBLE_EQ(r.csr(), 0.12);
   ASSERT_TRUE(r.series);

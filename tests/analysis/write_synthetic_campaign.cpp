@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
     std::cerr << "usage: " << argv[0] << " DIR\n";
     return 2;
   }
-  for (const auto& d : shearlab::test::write_paper_like_campaign(argv[1])) std::cout << d.string() << '\n';
+  for (const auto& d : shearlab::test::write_paper_like_campaign(argv[1]))
+    std::cout << d.string() << '\n';
   return 0;
 }
