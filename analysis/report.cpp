@@ -275,9 +275,11 @@ document.addEventListener('DOMContentLoaded', function () {
   figs.forEach(function (f) {
     var s = f.querySelector('svg');
     if (!s) { console.error('figure ' + f.id + ' has no SVG'); f.dataset.rendered = 'no'; return; }
-    var b = s.getBBox(), marks = s.querySelectorAll('path,circle,polyline,polygon,line,rect,use').length;
-    if (b.width > 0 && b.height > 0 && marks > 10) { ok++; f.dataset.rendered = 'yes'; }
-    else { console.error('figure ' + f.id + ' is empty'); f.dataset.rendered = 'no'; }
+    // gnuplot groups each plotted data set as g#..gnuplot_plot_N; the figure says how many it drew
+    var plots = s.querySelectorAll('g[id*="gnuplot_plot_"]'), want = Number(f.dataset.layers), drawn = 0;
+    plots.forEach(function (g) { var b = g.getBBox(); if (b.width + b.height > 0) drawn++; });
+    if (drawn === want && want > 0) { ok++; f.dataset.rendered = 'yes'; }
+    else { console.error('figure ' + f.id + ': ' + drawn + ' of ' + want + ' data sets drawn'); f.dataset.rendered = 'no'; }
   });
   document.body.dataset.figuresRendered = ok + '/' + figs.length;
 });
@@ -285,7 +287,10 @@ document.addEventListener('DOMContentLoaded', function () {
 
 std::string figure_html(const Figure& f, const RenderedFigure& r) {
   std::ostringstream s;
-  s << "<figure class=\"plot\" id=\"fig-" << f.id << "\">\n"
+  size_t layers = 0;
+  for (const auto& p : f.panels)
+    for (const auto& l : p.layers) layers += l.rows() > 0;
+  s << "<figure class=\"plot\" id=\"fig-" << f.id << "\" data-layers=\"" << layers << "\">\n"
     << r.svg << "\n<figcaption><b>" << esc(f.title) << "</b>";
   if (!f.paper_ref.empty()) s << " (" << esc(f.paper_ref) << ")";
   s << ". Files: <a href=\"figures/" << f.id << ".png\">PNG</a>, <a href=\"figures/" << f.id

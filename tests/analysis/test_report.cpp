@@ -146,6 +146,13 @@ std::string chromium_flags(const TempDir& profile) {
          q(profile.path()) + " --enable-logging=stderr --v=0 ";
 }
 
+// The rest of the opening tag of figure `id` in a DOM dump ("" when absent).
+std::string figure_tag(const std::string& dom, const std::string& id) {
+  const auto at = dom.find(std::string("id=\"fig-") + id + "\"");
+  if (at == std::string::npos) return {};
+  return dom.substr(at, dom.find('>', at) - at);
+}
+
 struct Opened {
   int exit_code = -1;
   std::string dom, log;
@@ -178,9 +185,7 @@ TEST_F(ReportOfSyntheticCampaign, opens_in_headless_chromium_without_console_err
             std::string::npos)
       << "the in-page check did not see every figure drawn";
   for (const auto& id : kExpected)
-    EXPECT_NE(page.dom.find(std::string("id=\"fig-") + id + "\" data-rendered=\"yes\""),
-              std::string::npos)
-        << id;
+    EXPECT_NE(figure_tag(page.dom, id).find("data-rendered=\"yes\""), std::string::npos) << id;
 
   TempDir profile;
   const auto shot = dir_->path() / "report.png";
@@ -194,7 +199,8 @@ TEST_F(ReportOfSyntheticCampaign, opens_in_headless_chromium_without_console_err
 }
 
 TEST_F(ReportOfSyntheticCampaign, chromium_check_catches_a_figure_without_its_svg) {
-  // The check above must be able to fail: the same report with one figure's SVG cut out.
+  // The check above must be able to fail: the same report with one figure's SVG cut out
+  // and one data set of another figure gone.
   ASSERT_EQ(result_->exit_code, 0) << result_->output;
   if (!fs::exists(kChromium)) GTEST_SKIP() << "chromium is not installed";
   std::string html = slurp(out() / "report.html");
@@ -202,12 +208,19 @@ TEST_F(ReportOfSyntheticCampaign, chromium_check_catches_a_figure_without_its_sv
   ASSERT_NE(fig, std::string::npos);
   const auto a = html.find("<svg", fig), b = html.find("</svg>", fig);
   html.erase(a, b + 6 - a);
+  // and one data set of another figure no longer drawn
+  const std::string group = "id=\"csl_dem_gnuplot_plot_1\"";
+  const auto g = html.find(group);
+  ASSERT_NE(g, std::string::npos);
+  html.replace(g, group.size(), "id=\"not_a_plot\"");
   const auto broken = out() / "broken.html";
   std::ofstream(broken) << html;
   const auto page = open_in_chromium(broken, dir_->path());
   ASSERT_EQ(page.exit_code, 0) << page.log;
   EXPECT_NE(page.log.find("figure fig-csr_n has no SVG"), std::string::npos) << page.log;
-  EXPECT_NE(page.dom.find("id=\"fig-csr_n\" data-rendered=\"no\""), std::string::npos);
+  EXPECT_NE(figure_tag(page.dom, "csr_n").find("data-rendered=\"no\""), std::string::npos);
+  EXPECT_NE(page.log.find("figure fig-csl_dem: "), std::string::npos) << page.log;
+  EXPECT_NE(figure_tag(page.dom, "csl_dem").find("data-rendered=\"no\""), std::string::npos);
 }
 
 TEST(ReportCommand, campaign_without_the_database_says_not_available_and_exits_2) {
