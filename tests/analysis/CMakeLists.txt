@@ -10,7 +10,7 @@ shearlab_target_defaults(analysis_job_fixture)
 
 shearlab_add_test(NAME analysis_fits_test LABELS unit
   SOURCES test_critical_state.cpp test_fits.cpp test_liquefaction.cpp test_micromechanics.cpp
-    test_figure.cpp
+    test_figure.cpp test_campaign_analysis.cpp
   LIBS shearlab::analysis)
 
 shearlab_add_test(NAME analysis_series_reader_test LABELS integration

@@ -1,0 +1,133 @@
+// The campaign-level analysis on in-memory records: which tests enter which fit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "analysis/campaign_analysis.h"
+#include "analysis/report_figures.h"
+
+using namespace shearlab::analysis;
+
+namespace {
+constexpr double kGamma = 0.805, kSlope = -0.0108;
+double e_cs(double s) { return kGamma + kSlope * std::pow(s / 100, 0.7); }
+
+TestRecord record(const std::string& id, const std::string& protocol, double sigma0, double e0,
+                  double csr = std::nan("")) {
+  TestRecord r;
+  r.test_id = id;
+  r.protocol = protocol;
+  r.source = id.rfind("Exp-", 0) == 0 ? "lab" : "DEM";
+  r.summary = {{"test_id", id}, {"protocol", protocol}, {"e0", e0}, {"sigma_z0_kPa", sigma0}};
+  if (std::isfinite(csr)) r.summary["csr"] = csr;
+  r.series = Series{};
+  return r;
+}
+
+void set(TestRecord& r, const std::string& name, std::vector<double> v) {
+  r.series->rows = v.size();
+  r.series->columns[name] = std::move(v);
+}
+
+// Drained path reaching the CSL at sigma0 with stress ratio 0.6 (or still hardening).
+TestRecord drained(const std::string& id, double sigma0, double gamma_end = 0.25) {
+  TestRecord r = record(id, "drained_monotonic", sigma0, e_cs(sigma0) - 0.04);
+  std::vector<double> g, tau, sig, e;
+  for (int i = 0; i <= 200; ++i) {
+    const double x = gamma_end * i / 200, a = std::exp(-x / 0.02);
+    g.push_back(x);
+    sig.push_back(sigma0);
+    tau.push_back(0.6 * sigma0 * (1 - a));
+    e.push_back(e_cs(sigma0) - 0.04 * a);
+  }
+  set(r, "gamma", g);
+  set(r, "tau_top_kPa", tau);
+  set(r, "sigma_z_top_kPa", sig);
+  set(r, "e", e);
+  return r;
+}
+
+// Cyclic path whose r_u rises linearly to 1 at N = n_ru and whose strain stays small.
+TestRecord cyclic(const std::string& id, double sigma0, double csr, double n_ru) {
+  TestRecord r = record(id, "undrained_cyclic", sigma0, 0.75, csr);
+  std::vector<double> n, g, ru, tau, sig;
+  for (int i = 0; i <= 400; ++i) {
+    const double c = 1.2 * n_ru * i / 400, u = std::min(1.0, c / n_ru);
+    n.push_back(c);
+    g.push_back(0.001 * std::sin(2 * std::numbers::pi * c));
+    ru.push_back(u);
+    tau.push_back(csr * sigma0 * std::sin(2 * std::numbers::pi * c));
+    sig.push_back(sigma0 * (1 - u));
+  }
+  set(r, "cycle", n);
+  set(r, "gamma", g);
+  set(r, "r_u", ru);
+  set(r, "tau_top_kPa", tau);
+  set(r, "sigma_z_top_kPa", sig);
+  return r;
+}
+}  // namespace
+
+TEST(CampaignAnalysis, tests_not_at_critical_state_are_left_out_of_the_csl) {
+  const std::vector<TestRecord> recs{drained("D-100", 100), drained("D-200", 200),
+                                     drained("D-400", 400), drained("D-short", 300, 0.04)};
+  const auto an = analyse_campaign(recs, {});
+  ASSERT_EQ(an.sources.size(), 1u);
+  const auto& a = an.sources[0];
+  ASSERT_TRUE(a.csl) << a.csl_error;
+  EXPECT_EQ(a.csl->n, 3);
+  EXPECT_NEAR(a.csl->line.Gamma, kGamma, 1e-6);
+  EXPECT_NEAR(a.csl->line.gamma, kSlope, 1e-6);
+  EXPECT_FALSE(a.end_states[3].state.reached);
+  EXPECT_TRUE(std::isnan(a.end_states[3].csl_residual));
+  ASSERT_TRUE(a.phi_critical);
+  // the window mean keeps the 0.6 exp(-gamma/0.02) tail, about 1e-5 over gamma 0.2-0.25
+  EXPECT_NEAR(a.phi_critical->tan_phi, 0.6, 5e-5);
+  // psi0 of every test from the fitted line: e0 was set 0.04 below it
+  for (const auto& row : a.table3) EXPECT_NEAR(row.psi0, -0.04, 1e-6) << row.test->test_id;
+}
+
+TEST(CampaignAnalysis, csr_n_uses_the_campaign_criterion_and_lists_tests_that_did_not_liquefy) {
+  std::vector<TestRecord> recs{drained("D-100", 100), drained("D-200", 200)};
+  // r_u reaches 0.95 at 0.95 n_ru: CSR = 0.3 N^-0.4 by construction
+  for (double csr : {0.10, 0.12, 0.14}) {
+    const double n = std::pow(csr / 0.3, -1 / 0.4);
+    recs.push_back(cyclic("C-" + std::to_string(csr), 100, csr, n / 0.95));
+  }
+  AnalysisOptions o;
+  o.criterion = LiquefactionCriterion::ru_0_95;
+  const auto an = analyse_campaign(recs, o);
+  const auto& a = an.sources[0];
+  ASSERT_EQ(a.csr_n.size(), 1u);
+  ASSERT_TRUE(a.csr_n[0].fit) << a.csr_n[0].error;
+  EXPECT_NEAR(a.csr_n[0].fit->a, 0.3, 1e-3);
+  EXPECT_NEAR(a.csr_n[0].fit->b, 0.4, 1e-3);
+  // the strain criteria are never met by these small strains
+  for (const auto& row : a.liquefaction) {
+    EXPECT_FALSE(row.n_liq[0]);
+    EXPECT_EQ(row.note[0], "not reached");
+    EXPECT_TRUE(row.n_liq[3]) << "the failure line from the drained tests is reached";
+  }
+  o.criterion = LiquefactionCriterion::gamma_da_7_5;
+  const auto strain = analyse_campaign(recs, o);
+  EXPECT_EQ(strain.sources[0].csr_n[0].not_liquefied.size(), 3u);
+  EXPECT_FALSE(strain.sources[0].csr_n[0].fit);
+}
+
+TEST(CampaignAnalysis, laboratory_records_are_fitted_apart_and_get_their_own_figures) {
+  const std::vector<TestRecord> recs{drained("DEM-SS-D-100", 100), drained("DEM-SS-D-200", 200),
+                                     drained("Exp-SS-D-100", 100), drained("Exp-SS-D-200", 200)};
+  const auto an = analyse_campaign(recs, {});
+  ASSERT_EQ(an.sources.size(), 2u);
+  EXPECT_EQ(an.sources[0].source, "DEM");
+  ASSERT_NE(an.find("lab"), nullptr);
+  EXPECT_DOUBLE_EQ(an.find("lab")->paper_csl.Gamma, 0.69);
+  EXPECT_EQ(an.find("lab")->csl->n, 2);
+  const auto plan = plan_figures(recs, an, "");
+  std::vector<std::string> ids;
+  for (const auto& f : plan.figures) ids.push_back(f.id);
+  for (const char* id : {"csl_dem", "csl_lab", "stress_paths_lab"})
+    EXPECT_NE(std::find(ids.begin(), ids.end(), id), ids.end()) << id;
+  for (const auto& a : plan.absent) EXPECT_NE(a.id, "csl_lab");
+}
