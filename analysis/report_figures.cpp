@@ -50,7 +50,7 @@ Layer curve(std::string title, std::string xn, std::string yn, double lo, double
 }
 
 constexpr size_t kMaxDiscs = 2000;
-constexpr size_t kMaxSegments = 15000;
+constexpr size_t kMaxSegments = 6000;
 
 std::string source_label(const std::string& source) {
   return source == "lab" ? "Laboratory" : "DEM";
@@ -370,13 +370,13 @@ void add_micro_figures(FigurePlan& plan, const std::vector<TestRecord>& records,
       double mean = 0;
       for (double v : net.force_N) mean += v;
       mean = net.force_N.empty() ? 1.0 : mean / static_cast<double>(net.force_N.size());
-      // a large network keeps only its contacts above half the mean force, so that the
-      // page stays light; the panel title says so
+      // a large network keeps only its strong part (forces above the mean, the network
+      // that carries the deviatoric load), so that the page stays light; the title says so
       const bool thin = net.force_N.size() > kMaxSegments;
       std::vector<double> x1, z1, dx, dz, force, cls;
       for (size_t c = 0; c < net.force_N.size(); ++c) {
         const double rel = net.force_N[c] / (mean > 0 ? mean : 1.0);
-        if (thin && rel < 0.5) continue;
+        if (thin && rel < 1.0) continue;
         x1.push_back(net.x1_mm[c]);
         z1.push_back(net.z1_mm[c]);
         dx.push_back(net.x2_mm[c] - net.x1_mm[c]);
@@ -384,7 +384,7 @@ void add_micro_figures(FigurePlan& plan, const std::vector<TestRecord>& records,
         force.push_back(net.force_N[c]);
         cls.push_back(rel < 0.5 ? 1 : rel < 1.0 ? 2 : rel < 1.5 ? 3 : rel < 2.5 ? 4 : 5);
       }
-      Panel pf{"forces, " + label(s) + (thin ? " (contacts above half the mean force)" : ""),
+      Panel pf{"forces, " + label(s) + (thin ? " (strong network: above the mean force)" : ""),
                "x [mm]",
                "z [mm]",
                {"set size ratio -1"},
