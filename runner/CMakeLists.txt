@@ -3,7 +3,11 @@
 add_library(shearlab_runner STATIC
   sha256.cpp
   spec_schema.cpp
-  test_spec.cpp)
+  test_spec.cpp
+  campaign.cpp
+  result_columns.cpp
+  json_schema.cpp
+  submit.cpp)
 add_library(shearlab::runner ALIAS shearlab_runner)
 target_include_directories(shearlab_runner PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(shearlab_runner PUBLIC shearlab::core shearlab::db nlohmann_json::nlohmann_json)

@@ -2,3 +2,6 @@
 shearlab_add_test(NAME runner_test_spec LABELS unit
   SOURCES test_test_spec.cpp
   LIBS shearlab::runner)
+shearlab_add_test(NAME runner_campaign LABELS unit
+  SOURCES test_campaign.cpp
+  LIBS shearlab::runner)
