@@ -5,3 +5,9 @@ shearlab_add_test(NAME runner_test_spec LABELS unit
 shearlab_add_test(NAME runner_campaign LABELS unit
   SOURCES test_campaign.cpp
   LIBS shearlab::runner)
+
+# TEST FIXTURE (not a simulation): a tiny job program with the `shearlab sim` command
+# line, for the queue tests and the queue benchmark.
+add_executable(fixture_job fixture_job.cpp)
+target_link_libraries(fixture_job PRIVATE nlohmann_json::nlohmann_json)
+shearlab_target_defaults(fixture_job)
