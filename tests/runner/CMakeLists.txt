@@ -11,3 +11,9 @@ shearlab_add_test(NAME runner_campaign LABELS unit
 add_executable(fixture_job fixture_job.cpp)
 target_link_libraries(fixture_job PRIVATE nlohmann_json::nlohmann_json)
 shearlab_target_defaults(fixture_job)
+
+shearlab_add_test(NAME runner_workers LABELS integration
+  SOURCES test_workers.cpp
+  LIBS shearlab::runner SQLite::SQLite3)
+target_compile_definitions(runner_workers PRIVATE FIXTURE_JOB="$<TARGET_FILE:fixture_job>")
+add_dependencies(runner_workers fixture_job)

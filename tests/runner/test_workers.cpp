@@ -1,0 +1,273 @@
+// Queue workers with real SQLite files and real processes (the fixture job program
+// stands in for `shearlab sim`; it is a test fixture, not a simulation).
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+#include <set>
+
+#include "db/database.h"
+#include "db/queue.h"
+#include "db/results.h"
+#include "runner/verify.h"
+#include "tests/runner/process_helpers.h"
+#include "tests/support/run_command.h"
+#include "tests/support/temp_dir.h"
+
+using namespace shearlab;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kShearlab = SHEARLAB_BIN;
+const std::string kFixture = FIXTURE_JOB;
+
+std::vector<std::string> run_args(const fs::path& db, const std::vector<std::string>& extra) {
+  std::vector<std::string> a = {kShearlab, "--db", db.string(), "run", "--job-command", kFixture, "--progress", "plain"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+std::map<std::string, int> events_per_job(db::Database& d, const std::string& kind) {
+  db::Statement s(d, "SELECT job_hash, COUNT(*) FROM events WHERE kind = ?1 GROUP BY job_hash");
+  s.bind(1, kind);
+  std::map<std::string, int> out;
+  while (s.step()) out[s.column_text(0)] = static_cast<int>(s.column_int(1));
+  return out;
+}
+
+std::string integrity(db::Database& d) {
+  db::Statement s(d, "PRAGMA integrity_check");
+  s.step();
+  return s.column_text(0);
+}
+
+void submit(const fs::path& db, const fs::path& campaign) {
+  const auto r = test::run_shearlab("--db '" + db.string() + "' campaign submit '" + campaign.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+}
+
+}  // namespace
+
+TEST(Workers, eight_workers_on_500_jobs_never_run_a_job_twice_and_finish_all) {
+  test::TempDir dir;
+  const auto db = dir / "q.db";
+  test::write_fixture_campaign(dir / "c.json", "many", 500);
+  submit(db, dir / "c.json");
+  const std::string run_log = (dir / "runs.log").string();
+  std::vector<pid_t> pids;
+  for (int i = 0; i < 8; ++i) {
+    pids.push_back(test::spawn(run_args(db, {"--workers", "1", "--lease-s", "30"}), {"FIXTURE_RUN_LOG=" + run_log},
+                               (dir / ("worker" + std::to_string(i) + ".log")).string()));
+  }
+  for (auto pid : pids) EXPECT_EQ(test::wait_exit(pid), 0);
+  // Every start of the job program is logged: 500 lines, 500 distinct tests.
+  std::ifstream in(run_log);
+  std::set<std::string> ids;
+  std::set<std::string> pids_seen;
+  std::string id, pid;
+  int lines = 0;
+  while (in >> id >> pid) {
+    ++lines;
+    ids.insert(id);
+  }
+  EXPECT_EQ(lines, 500);
+  EXPECT_EQ(ids.size(), 500u);
+  db::Database d(db);
+  const auto counts = db::state_counts(d);
+  ASSERT_EQ(counts.size(), 1u);
+  EXPECT_EQ(counts[0].done, 500);
+  for (const auto& [job, n] : events_per_job(d, "claimed")) EXPECT_EQ(n, 1) << job;
+  // the work was shared: more than one worker process ran jobs
+  db::Statement s(d, "SELECT COUNT(DISTINCT owner) FROM events WHERE kind = 'done'");
+  s.step();
+  EXPECT_GT(s.column_int(0), 1);
+}
+
+TEST(Workers, sigkill_of_workers_at_random_moments_loses_nothing) {
+  test::TempDir dir;
+  const auto db = dir / "q.db";
+  test::write_fixture_campaign(dir / "c.json", "kills", 20, 50);
+  submit(db, dir / "c.json");
+  std::mt19937 rng(12345);
+  std::uniform_int_distribution<int> delay_ms(30, 400);
+  const std::vector<std::string> env = {"FIXTURE_SLEEP_MS=150"};
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  int kills = 0;
+  auto done = [&] {
+    db::Database d(db, db::Database::Mode::read_only);
+    return db::state_counts(d)[0].done;
+  };
+  // Six rounds in which both worker processes die by SIGKILL at random moments (one of
+  // them with its job mid-way, the fixture sleeping 150 ms per job), then one clean run.
+  const auto log = (dir / "workers.log").string();
+  for (int round = 0; round < 6 && done() < 20; ++round) {
+    const pid_t a = test::spawn(run_args(db, {"--workers", "2", "--lease-s", "1"}), env, log);
+    const pid_t b = test::spawn(run_args(db, {"--workers", "1", "--lease-s", "1"}), env, log);
+    const bool a_first = rng() % 2;
+    for (const pid_t victim : {a_first ? a : b, a_first ? b : a}) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
+      if (kill(victim, SIGKILL) == 0) ++kills;
+      test::wait_exit(victim);
+    }
+  }
+  while (done() < 20 && std::chrono::steady_clock::now() < deadline) {
+    test::wait_exit(test::spawn(run_args(db, {"--workers", "2", "--lease-s", "1"}), env, log));
+  }
+  ASSERT_EQ(done(), 20) << "after " << kills << " kills";
+  EXPECT_GE(kills, 6);
+  {
+    // the kills did hit running jobs: some needed more than one attempt
+    db::Database d(db, db::Database::Mode::read_only);
+    db::Statement s(d, "SELECT MAX(attempts) FROM jobs");
+    s.step();
+    EXPECT_GT(s.column_int(0), 1);
+  }
+  db::Database d(db);
+  EXPECT_EQ(integrity(d), "ok");
+  for (const auto& [job, n] : events_per_job(d, "done")) EXPECT_EQ(n, 1) << job;
+  db::Statement s(d, "SELECT COUNT(*), COUNT(DISTINCT job_hash) FROM results");
+  s.step();
+  EXPECT_EQ(s.column_int(0), 20);
+  EXPECT_EQ(s.column_int(1), 20);
+  EXPECT_TRUE(runner::verify_artifacts(d, std::nullopt).empty());
+  const auto results = db::campaign_results(d, "kills");
+  ASSERT_EQ(results.size(), 20u);
+  for (const auto& r : results) EXPECT_FALSE(r.artifact_path("test.h5").empty());
+}
+
+TEST(Workers, crashes_are_retried_in_the_same_folder_and_bad_specs_fail_at_once) {
+  test::TempDir dir;
+  const auto db = dir / "q.db";
+  nlohmann::json c = {{"name", "faults"},
+                      {"max_attempts", 3},
+                      {"defaults", {{"specimen", {{"e0", 0.7}}}, {"consolidation", {{"sigma_z0_kPa", 100}}}, {"protocol", "drained_monotonic"}}},
+                      {"tests",
+                       {{{"test_id", "t-crash-once"}}, {{"test_id", "t-bad-spec"}}, {{"test_id", "t-always-crash"}}, {{"test_id", "t-ok"}}}}};
+  std::ofstream(dir / "c.json") << c.dump();
+  submit(db, dir / "c.json");
+  const int rc = test::wait_exit(test::spawn(run_args(db, {"--workers", "2"}), {}, (dir / "run.log").string()));
+  EXPECT_EQ(rc, 1);  // some jobs failed
+  db::Database d(db, db::Database::Mode::read_only);
+  std::map<std::string, db::JobRow> by_id;
+  for (auto& r : db::list_jobs(d, {})) by_id[r.test_id] = r;
+  EXPECT_EQ(by_id["t-ok"].state, "done");
+  EXPECT_EQ(by_id["t-crash-once"].state, "done");
+  EXPECT_EQ(by_id["t-crash-once"].attempts, 2);
+  EXPECT_EQ(test::count_lines(fs::path(*by_id["t-crash-once"].out_dir) / "runs.log"), 2);  // same folder
+  EXPECT_EQ(by_id["t-bad-spec"].state, "failed");
+  EXPECT_EQ(by_id["t-bad-spec"].attempts, 1);
+  EXPECT_NE(by_id["t-bad-spec"].error->find("bad test spec"), std::string::npos) << *by_id["t-bad-spec"].error;
+  EXPECT_EQ(by_id["t-always-crash"].state, "failed");
+  EXPECT_EQ(by_id["t-always-crash"].attempts, 3);
+  EXPECT_NE(by_id["t-always-crash"].error->find("signal"), std::string::npos) << *by_id["t-always-crash"].error;
+  const auto status = test::run_shearlab("--db '" + db.string() + "' status");
+  EXPECT_NE(status.output.find("t-always-crash (3 attempts)"), std::string::npos) << status.output;
+}
+
+TEST(Workers, sigterm_stops_cleanly_and_the_next_run_resumes) {
+  test::TempDir dir;
+  const auto db = dir / "q.db";
+  test::write_fixture_campaign(dir / "c.json", "stop", 2);
+  submit(db, dir / "c.json");
+  const pid_t pid = test::spawn(run_args(db, {"--workers", "2"}), {"FIXTURE_SLEEP_MS=20000"}, (dir / "run.log").string());
+  // wait until both jobs run
+  for (int i = 0; i < 200; ++i) {
+    db::Database d(db, db::Database::Mode::read_only);
+    if (db::state_counts(d)[0].running == 2) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  }
+  kill(pid, SIGTERM);
+  EXPECT_EQ(test::wait_exit(pid), 128 + SIGTERM);
+  {
+    db::Database d(db, db::Database::Mode::read_only);
+    const auto jobs = db::list_jobs(d, {});
+    for (const auto& j : jobs) {
+      EXPECT_EQ(j.state, "pending") << j.test_id;
+      EXPECT_EQ(j.attempts, 0) << j.test_id;  // a clean stop uses up no attempt
+      EXPECT_TRUE(fs::exists(fs::path(*j.out_dir) / "checkpoint.h5")) << "the job can resume";
+    }
+  }
+  EXPECT_EQ(test::wait_exit(test::spawn(run_args(db, {"--workers", "2"}), {}, (dir / "run.log").string())), 0);
+  db::Database d(db, db::Database::Mode::read_only);
+  EXPECT_EQ(db::state_counts(d)[0].done, 2);
+  for (const auto& r : db::campaign_results(d, "stop")) {
+    EXPECT_TRUE(nlohmann::json::parse(r.summary_json)["resumed"].get<bool>()) << r.test_id;
+  }
+}
+
+TEST(Workers, heartbeat_keeps_a_long_job_from_being_reclaimed) {
+  test::TempDir dir;
+  const auto db = dir / "q.db";
+  test::write_fixture_campaign(dir / "c.json", "long", 1);
+  submit(db, dir / "c.json");
+  // the job takes 2 s; the lease is 0.6 s; a second worker waits to grab it if it expires
+  const std::vector<std::string> env = {"FIXTURE_SLEEP_MS=2000"};
+  const pid_t a = test::spawn(run_args(db, {"--workers", "1", "--lease-s", "0.6"}), env, (dir / "a.log").string());
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const pid_t b = test::spawn(run_args(db, {"--workers", "1", "--lease-s", "0.6"}), env, (dir / "b.log").string());
+  EXPECT_EQ(test::wait_exit(a), 0);
+  EXPECT_EQ(test::wait_exit(b), 0);
+  db::Database d(db, db::Database::Mode::read_only);
+  const auto jobs = db::list_jobs(d, {});
+  ASSERT_EQ(jobs.size(), 1u);
+  EXPECT_EQ(jobs[0].state, "done");
+  EXPECT_EQ(jobs[0].attempts, 1);
+  EXPECT_EQ(test::count_lines(fs::path(*jobs[0].out_dir) / "runs.log"), 1);
+}
+
+TEST(Workers, corrupted_or_missing_artifacts_are_detected) {
+  test::TempDir dir;
+  const auto db = dir / "q.db";
+  test::write_fixture_campaign(dir / "c.json", "art", 3);
+  submit(db, dir / "c.json");
+  ASSERT_EQ(test::wait_exit(test::spawn(run_args(db, {"--workers", "2"}), {}, (dir / "run.log").string())), 0);
+  auto r = test::run_shearlab("--db '" + db.string() + "' status --verify");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  std::vector<db::CampaignResult> results;
+  {
+    db::Database d(db, db::Database::Mode::read_only);
+    results = db::campaign_results(d, "art");
+  }
+  ASSERT_EQ(results.size(), 3u);
+  {
+    // same size, one byte changed
+    std::fstream f(results[0].artifact_path("test.h5"), std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(10);
+    f.put('#');
+  }
+  fs::remove(results[1].artifact_path("summary.json"));
+  r = test::run_shearlab("--db '" + db.string() + "' status --verify");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(results[0].test_id + ": " + results[0].artifact_path("test.h5") + ": sha256 differs"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find(results[1].artifact_path("summary.json") + ": missing"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find(results[2].test_id + ":"), std::string::npos) << r.output;
+}
+
+TEST(Workers, export_and_query_read_the_results) {
+  test::TempDir dir;
+  const auto db = dir / "q.db";
+  test::write_fixture_campaign(dir / "c.json", "exp", 3);
+  submit(db, dir / "c.json");
+  ASSERT_EQ(test::wait_exit(test::spawn(run_args(db, {"--workers", "1"}), {}, (dir / "run.log").string())), 0);
+  const std::string pre = "--db '" + db.string() + "' ";
+  auto r = test::run_shearlab(pre + "export --csv --campaign exp");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 4);
+  EXPECT_NE(r.output.find("final_e"), std::string::npos);
+  r = test::run_shearlab(pre + "export --json");
+  const auto rows = nlohmann::json::parse(r.output);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0]["summary"]["final"]["e"], 0.7);
+  EXPECT_EQ(rows[0]["artifacts"].size(), 2u);
+  r = test::run_shearlab(pre + "query --sql \"SELECT COUNT(*) AS n FROM results WHERE spec_seed >= 1\"");
+  EXPECT_EQ(r.output, "n\n2\n");
+  r = test::run_shearlab(pre + "query --sql \"UPDATE jobs SET state = 'pending'\"");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("readonly"), std::string::npos) << r.output;
+  r = test::run_shearlab(pre + "query --param seed=2");
+  EXPECT_NE(r.output.find("job-2\t"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("job-1\t"), std::string::npos) << r.output;
+}
