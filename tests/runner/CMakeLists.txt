@@ -17,3 +17,11 @@ shearlab_add_test(NAME runner_workers LABELS integration
   LIBS shearlab::runner SQLite::SQLite3)
 target_compile_definitions(runner_workers PRIVATE FIXTURE_JOB="$<TARGET_FILE:fixture_job>")
 add_dependencies(runner_workers fixture_job)
+
+# Starts a private one-node Slurm (needs root and Debian's slurm-wlm and munge; skips
+# if the binaries are absent).
+shearlab_add_test(NAME runner_slurm LABELS integration TIMEOUT 180
+  SOURCES test_slurm.cpp
+  LIBS shearlab::runner SQLite::SQLite3)
+target_compile_definitions(runner_slurm PRIVATE FIXTURE_JOB="$<TARGET_FILE:fixture_job>")
+add_dependencies(runner_slurm fixture_job)

@@ -1,0 +1,87 @@
+// The Slurm backend against a real one-node Slurm (slurmctld, slurmd, munge) that the
+// test starts itself under a temporary folder and stops by PID
+// (tests/runner/slurm/start-slurm.sh, stop-slurm.sh). The jobs run the fixture job
+// program (a test fixture, not a simulation) through `sbatch --array`.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <set>
+
+#include "db/database.h"
+#include "db/queue.h"
+#include "db/results.h"
+#include "tests/support/run_command.h"
+#include "tests/support/temp_dir.h"
+
+using namespace shearlab;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kScripts = fs::path(SHEARLAB_SOURCE_DIR) / "tests" / "runner" / "slurm";
+
+std::string missing_slurm_binaries() {
+  std::string missing;
+  for (const char* b : {"slurmctld", "slurmd", "sbatch", "squeue", "scontrol", "sinfo", "munged", "munge"}) {
+    const auto r = test::run_command(std::string("PATH=\"$PATH:/usr/sbin\" command -v ") + b);
+    if (r.exit_code != 0) {
+      if (!missing.empty()) missing += ", ";
+      missing += b;
+    }
+  }
+  return missing;
+}
+
+// 'a b' -> "'a b'" (paths here contain no quote); built by appending, which GCC 12's
+// -Wrestrict does not misread as `"'" + string` can be.
+std::string quoted(const fs::path& p) {
+  std::string s(1, '\'');
+  s += p.string();
+  s += '\'';
+  return s;
+}
+
+// Stops the private Slurm whatever way the test ends.
+struct SlurmGuard {
+  fs::path dir;
+  ~SlurmGuard() { test::run_command(quoted(kScripts / "stop-slurm.sh") + " " + quoted(dir)); }
+};
+
+}  // namespace
+
+TEST(Slurm, demo_campaign_runs_as_a_job_array_through_the_same_queue) {
+  const auto missing = missing_slurm_binaries();
+  if (!missing.empty()) GTEST_SKIP() << "Slurm binaries absent: " << missing;
+  test::TempDir dir;
+  const auto slurm_dir = dir / "slurm";
+  SlurmGuard guard{slurm_dir};
+  auto r = test::run_command(quoted(kScripts / "start-slurm.sh") + " " + quoted(slurm_dir));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  setenv("SLURM_CONF", (slurm_dir / "slurm.conf").c_str(), 1);
+
+  const auto db = dir / "q.db";
+  const std::string pre = "--db " + quoted(db) + " ";
+  r = test::run_shearlab(pre + "campaign submit " + quoted(fs::path(SHEARLAB_SOURCE_DIR) / "campaigns" / "demo.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = test::run_shearlab(pre + "run --backend slurm --workers 2 --wait --jobs-dir " + quoted(dir / "jobs") +
+                         " --job-command " + quoted(FIXTURE_JOB));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("submitted Slurm array"), std::string::npos) << r.output;
+
+  db::Database d(db, db::Database::Mode::read_only);
+  const auto counts = db::state_counts(d);
+  ASSERT_EQ(counts.size(), 1u);
+  EXPECT_EQ(counts[0].done, 5) << r.output;
+  // every job was claimed by its own array task (one process each)
+  db::Statement s(d, "SELECT COUNT(DISTINCT owner), COUNT(*) FROM events WHERE kind = 'done'");
+  s.step();
+  EXPECT_EQ(s.column_int(0), 5);
+  EXPECT_EQ(s.column_int(1), 5);
+  EXPECT_EQ(db::campaign_results(d, "demo").size(), 5u);
+
+  // status shows Slurm's view beside the database's
+  r = test::run_shearlab(pre + "status");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("5 COMPLETED"), std::string::npos) << r.output;
+  unsetenv("SLURM_CONF");
+}
