@@ -75,14 +75,20 @@ std::optional<ClaimedJob> claim_job(Database& db, const ClaimOptions& options, d
       WHERE state = 'running' AND lease_expires < ?1 AND attempts >= max_attempts)sql");
     s.bind(1, now).run();
   }
+  // First a job whose lease expired (its worker died), else the oldest pending one. Each
+  // branch walks the (state, rowid) index, so a claim costs the same with 10 or 10^5 jobs.
   Statement claim(db, R"sql(
     UPDATE jobs SET state = 'running', owner = ?2, attempts = attempts + 1, lease_expires = ?1 + ?3,
       heartbeat = ?1, started = ?1, out_dir = ?4 || '/' || job_hash
-    WHERE job_hash = (
-      SELECT job_hash FROM jobs
-      WHERE (state = 'pending' OR (state = 'running' AND lease_expires < ?1)) AND attempts < max_attempts
-        AND (?5 IS NULL OR job_hash IN (SELECT job_hash FROM campaign_jobs WHERE campaign = ?5))
-      ORDER BY rowid LIMIT 1)
+    WHERE job_hash = COALESCE(
+      (SELECT job_hash FROM jobs
+       WHERE state = 'running' AND lease_expires < ?1 AND attempts < max_attempts
+         AND (?5 IS NULL OR job_hash IN (SELECT job_hash FROM campaign_jobs WHERE campaign = ?5))
+       ORDER BY rowid LIMIT 1),
+      (SELECT job_hash FROM jobs
+       WHERE state = 'pending' AND attempts < max_attempts
+         AND (?5 IS NULL OR job_hash IN (SELECT job_hash FROM campaign_jobs WHERE campaign = ?5))
+       ORDER BY rowid LIMIT 1))
     RETURNING job_hash, test_id, protocol, spec, out_dir, attempts, max_attempts)sql");
   claim.bind(1, now).bind(2, options.owner).bind(3, options.lease_s).bind(4, options.jobs_dir).bind(5, options.campaign);
   if (!claim.step()) {

@@ -2,7 +2,9 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <poll.h>
 #include <sys/prctl.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -61,9 +63,29 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::file
     ::_exit(127);
   }
   ::close(log);
+#ifdef SYS_pidfd_open
+  pidfd_ = static_cast<int>(::syscall(SYS_pidfd_open, pid_, 0));
+#endif
+}
+
+std::optional<ExitStatus> ChildProcess::wait_for(double seconds) {
+  if (auto s = poll()) return s;
+  if (pidfd_ >= 0) {
+    pollfd p{pidfd_, POLLIN, 0};
+    ::poll(&p, 1, static_cast<int>(seconds * 1000));
+    return poll();
+  }
+  // No pidfd: nap in short steps so that a short job is not waited on for long.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (auto s = poll()) return s;
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  return poll();
 }
 
 ChildProcess::~ChildProcess() {
+  if (pidfd_ >= 0) ::close(pidfd_);
   if (pid_ > 0 && !status_) {
     ::kill(pid_, SIGKILL);
     int st = 0;

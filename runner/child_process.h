@@ -31,11 +31,14 @@ class ChildProcess {
   pid_t pid() const { return pid_; }
   // The exit status once it has ended; nullopt while it runs.
   std::optional<ExitStatus> poll();
+  // Waits up to `seconds` for the end (woken at once by it, through a pidfd).
+  std::optional<ExitStatus> wait_for(double seconds);
   // SIGTERM, then SIGKILL after `grace_s`; waits for the end.
   ExitStatus stop(double grace_s);
 
  private:
   pid_t pid_ = -1;
+  int pidfd_ = -1;  // -1 where the kernel has no pidfd_open: wait_for then naps
   std::optional<ExitStatus> status_;
 };
 

@@ -140,9 +140,10 @@ WorkerStats run_worker(const WorkerOptions& options, const std::atomic<bool>& st
       const auto heartbeat_every = std::chrono::duration<double>(options.lease_s / 3.0);
       auto next_heartbeat = Clock::now() + heartbeat_every;
       auto next_progress = Clock::now() + std::chrono::milliseconds(250);
-      auto nap = std::chrono::microseconds(200);  // short jobs finish fast: poll fast first
       for (;;) {
-        status = child.poll();
+        // Woken at once when the child ends; otherwise every 100 ms for the stop flag,
+        // the heartbeat and the progress file.
+        status = child.wait_for(0.1);
         if (status) break;
         if (stop.load()) {
           status = child.stop(options.stop_grace_s);
@@ -164,8 +165,6 @@ WorkerStats run_worker(const WorkerOptions& options, const std::atomic<bool>& st
           board->set(options.index, progress);
           next_progress = now + std::chrono::milliseconds(250);
         }
-        std::this_thread::sleep_for(nap);
-        nap = std::min(nap * 2, std::chrono::microseconds(50000));
       }
     }
     const double elapsed = db::unix_now() - progress.started_unix;
