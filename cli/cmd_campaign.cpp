@@ -66,7 +66,15 @@ void register_campaign(CLI::App& app, Context& ctx) {
   });
 
   auto* schema = campaign->add_subcommand("schema", "Print the campaign JSON Schema (docs/campaign.schema.json)");
-  schema->callback([] { std::cout << runner::campaign_json_schema().dump(2) << '\n'; });
+  static bool markdown = false;
+  schema->add_flag("--markdown", markdown, "the test-spec field table (docs/campaign.md) instead");
+  schema->callback([] {
+    if (markdown) {
+      std::cout << runner::spec_fields_markdown();
+    } else {
+      std::cout << runner::campaign_json_schema().dump(2) << '\n';
+    }
+  });
 }
 
 }  // namespace shearlab::cli

@@ -1,6 +1,8 @@
 #include "runner/json_schema.h"
 
+#include <initializer_list>
 #include <map>
+#include <string_view>
 
 #include "runner/campaign.h"
 #include "runner/spec_schema.h"
@@ -146,6 +148,58 @@ json campaign_json_schema() {
               {"test", {{"$ref", "#/$defs/entry"}}},
               {"axes", {{"type", "object"}, {"minProperties", 1}, {"additionalProperties", {{"type", "array"}, {"minItems", 1}}}}}}}}}}}}}};
   return schema;
+}
+
+}  // namespace shearlab::runner
+
+namespace shearlab::runner {
+
+namespace {
+// Concatenation by appending: GCC 12's -Wrestrict misfires on `"text" + std::string`.
+std::string cat(std::initializer_list<std::string_view> parts) {
+  std::string s;
+  for (auto p : parts) s.append(p);
+  return s;
+}
+}  // namespace
+
+std::string spec_fields_markdown() {
+  auto type_name = [](const SpecField& f) -> std::string {
+    switch (f.type) {
+      case FieldType::number:
+        return "number";
+      case FieldType::integer:
+        return "integer";
+      case FieldType::string:
+        return "string";
+      case FieldType::choice: {
+        std::string s;
+        for (const auto& c : f.choices) s += cat({s.empty() ? "" : " \\| ", "`", c, "`"});
+        return s;
+      }
+      case FieldType::number_array:
+        return "array of numbers";
+      case FieldType::integer_array:
+        return "array of integers";
+      case FieldType::number_or_null:
+        return "number or null";
+      case FieldType::number_or_choice:
+        return cat({"number or `", f.choices.front(), "`"});
+    }
+    return "";
+  };
+  std::string out = "| field | type | unit | range | default | meaning |\n|---|---|---|---|---|---|\n";
+  for (const auto& f : test_spec_fields()) {
+    std::string def = f.required ? std::string("required") : (f.has_default ? cat({"`", f.default_value.dump(), "`"}) : std::string());
+    if (f.when) {
+      std::string vals;
+      for (const auto& v : f.when->values) vals += cat({vals.empty() ? "" : ", ", v});
+      def += cat({" (when ", f.when->path, " = ", vals, ")"});
+    }
+    const std::string range = f.range.unbounded() ? std::string() : f.range.text();
+    out += cat({"| `", f.path, "` | ", type_name(f), " | ", f.unit, " | ", range, " | ", def, " | ", f.doc, " |\n"});
+  }
+  return out;
 }
 
 }  // namespace shearlab::runner

@@ -240,3 +240,13 @@ TEST(CampaignCli, resubmission_is_idempotent_and_a_changed_parameter_adds_only_t
   r = shearlab::test::run_shearlab(db + "campaign submit '" + (dir / "demo.json").string() + "'");
   EXPECT_NE(r.output.find("1 new jobs, 4 already known, 1 superseded"), std::string::npos) << r.output;
 }
+
+TEST(CampaignSchema, field_table_in_the_docs_equals_the_schema_table) {
+  const auto doc = slurp(fs::path(SHEARLAB_SOURCE_DIR) / "docs" / "campaign.md");
+  const std::string begin = "<!-- spec-fields:begin -->\n", end = "<!-- spec-fields:end -->";
+  const auto b = doc.find(begin), e = doc.find(end);
+  ASSERT_NE(b, std::string::npos);
+  ASSERT_NE(e, std::string::npos);
+  EXPECT_EQ(doc.substr(b + begin.size(), e - b - begin.size()), spec_fields_markdown())
+      << "regenerate the block with: shearlab campaign schema --markdown";
+}
