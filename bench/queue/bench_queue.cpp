@@ -94,53 +94,60 @@ int main(int argc, char** argv) {
   }
 
 #ifdef FIXTURE_JOB
+  // B and C alternate in rounds of n/rounds jobs, so that a change in the machine's load
+  // (it is shared) hits both alike.
+  const int rounds = 10;
+  const int chunk = n / rounds;
   double b = 0, c = 0;
-  // C: child processes without a queue (the baseline)
-  {
-    const auto spec = dir / "spec.json";
-    std::ofstream(spec) << R"({"test_id":"bench","protocol":"drained_monotonic"})";
-    std::atomic<int> next{0};
-    const auto t0 = Clock::now();
-    std::vector<std::thread> threads;
-    for (int w = 0; w < workers; ++w) {
-      threads.emplace_back([&, w] {
-        const auto out = dir / ("jobs-c-" + std::to_string(w));
-        fs::create_directories(out);
-        while (next.fetch_add(1) < n) {
-          runner::ChildProcess child(runner::job_argv({FIXTURE_JOB}, spec.string(), out.string()), out / "job.log", out);
-          while (!child.wait_for(1.0)) {
+  const auto spec = dir / "spec.json";
+  std::ofstream(spec) << R"({"test_id":"bench","protocol":"drained_monotonic"})";
+  const auto db_path = dir / "b.db";
+  submit_empty_jobs(db_path, chunk * rounds);
+  for (int round = 0; round < rounds; ++round) {
+    {  // C: child processes without a queue (the baseline)
+      std::atomic<int> next{0};
+      const auto t0 = Clock::now();
+      std::vector<std::thread> threads;
+      for (int w = 0; w < workers; ++w) {
+        threads.emplace_back([&, w] {
+          const auto out = dir / ("jobs-c-" + std::to_string(w));
+          fs::create_directories(out);
+          while (next.fetch_add(1) < chunk) {
+            runner::ChildProcess child(runner::job_argv({FIXTURE_JOB}, spec.string(), out.string()), out / "job.log",
+                                       out);
+            while (!child.wait_for(1.0)) {
+            }
           }
-        }
-      });
+        });
+      }
+      for (auto& t : threads) t.join();
+      c += seconds_since(t0);
     }
-    for (auto& t : threads) t.join();
-    c = seconds_since(t0);
-    report("C  child processes alone (baseline)", n, workers, c);
-  }
-  // B: the real worker
-  {
-    const auto db_path = dir / "b.db";
-    submit_empty_jobs(db_path, n);
-    const std::atomic<bool> stop{false};
-    const auto t0 = Clock::now();
-    std::vector<std::thread> threads;
-    for (int w = 0; w < workers; ++w) {
-      threads.emplace_back([&, w] {
-        runner::WorkerOptions o;
-        o.db_path = db_path;
-        o.jobs_dir = dir / "jobs-b";
-        o.job_command = {FIXTURE_JOB};
-        o.index = w;
-        o.owner = "bench:" + std::to_string(w);
-        runner::run_worker(o, stop, nullptr);
-      });
+    {  // B: the real worker, chunk jobs in all
+      const std::atomic<bool> stop{false};
+      const auto t0 = Clock::now();
+      std::vector<std::thread> threads;
+      for (int w = 0; w < workers; ++w) {
+        threads.emplace_back([&, w] {
+          runner::WorkerOptions o;
+          o.db_path = db_path;
+          o.jobs_dir = dir / "jobs-b";
+          o.job_command = {FIXTURE_JOB};
+          o.index = w;
+          o.owner = "bench:" + std::to_string(w);
+          o.max_jobs = chunk / workers + (w < chunk % workers ? 1 : 0);
+          runner::run_worker(o, stop, nullptr);
+        });
+      }
+      for (auto& t : threads) t.join();
+      b += seconds_since(t0);
     }
-    for (auto& t : threads) t.join();
-    b = seconds_since(t0);
-    if (done_jobs(db_path) != n) std::abort();
-    report("B  full worker path (run_worker + child)", n, workers, b);
   }
-  std::printf("B / C = %.2f; queue overhead per job (B - C) = %.3f ms per worker\n", b / c, 1e3 * (b - c) * workers / n);
+  if (done_jobs(db_path) != chunk * rounds) std::abort();
+  report("C  child processes alone (baseline)", chunk * rounds, workers, c);
+  report("B  full worker path (run_worker + child)", chunk * rounds, workers, b);
+  std::printf("B / C = %.2f; queue overhead per job (B - C) = %.3f ms per worker\n", b / c,
+              1e3 * (b - c) * workers / (chunk * rounds));
 #else
   std::printf("B, C skipped: built without the fixture job (SHEARLAB_BUILD_TESTS=OFF)\n");
 #endif
