@@ -1,4 +1,5 @@
 // campaign validate|submit|list|schema (docs/campaign.md).
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -55,6 +56,7 @@ void register_campaign(CLI::App& app, Context& ctx) {
 
   auto* list = campaign->add_subcommand("list", "List submitted campaigns and their job counts");
   list->callback([&ctx] {
+    if (!std::filesystem::exists(ctx.db_path)) throw InputError(ctx.db_path, "", "no such database");
     db::Database database(ctx.db_path, db::Database::Mode::read_only);
     std::cout << "campaign                 pending running    done  failed  superseded\n";
     for (const auto& c : db::state_counts(database)) {

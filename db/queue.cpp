@@ -35,6 +35,8 @@ SubmitReport submit_campaign(Database& db, const CampaignRecord& campaign, const
     INSERT OR IGNORE INTO jobs (job_hash, test_id, protocol, spec, reference, engine_version, max_attempts, created)
     VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8))sql");
   Statement revive(db, "UPDATE jobs SET state = 'pending' WHERE job_hash = ?1 AND state = 'superseded'");
+  // The paper's reference values are not part of the identity: keep the latest.
+  Statement refresh(db, "UPDATE jobs SET reference = ?2 WHERE job_hash = ?1 AND reference IS NOT ?2");
   Statement link(db, "INSERT OR IGNORE INTO campaign_jobs (campaign, job_hash, position) VALUES (?1, ?2, ?3)");
   int position = 0;
   for (const auto& job : jobs) {
@@ -47,6 +49,8 @@ SubmitReport submit_campaign(Database& db, const CampaignRecord& campaign, const
       ++report.existing;
       revive.reset();
       revive.bind(1, job.job_hash).run();
+      refresh.reset();
+      refresh.bind(1, job.job_hash).bind(2, job.reference_json).run();
     }
     link.reset();
     link.bind(1, campaign.name).bind(2, job.job_hash).bind(3, position++);

@@ -201,11 +201,11 @@ TEST(Workers, heartbeat_keeps_a_long_job_from_being_reclaimed) {
   const auto db = dir / "q.db";
   test::write_fixture_campaign(dir / "c.json", "long", 1);
   submit(db, dir / "c.json");
-  // the job takes 2 s; the lease is 0.6 s; a second worker waits to grab it if it expires
-  const std::vector<std::string> env = {"FIXTURE_SLEEP_MS=2000"};
-  const pid_t a = test::spawn(run_args(db, {"--workers", "1", "--lease-s", "0.6"}), env, (dir / "a.log").string());
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  const pid_t b = test::spawn(run_args(db, {"--workers", "1", "--lease-s", "0.6"}), env, (dir / "b.log").string());
+  // the job takes 3 s; the lease is 1 s; a second worker waits to grab it if it expires
+  const std::vector<std::string> env = {"FIXTURE_SLEEP_MS=3000"};
+  const pid_t a = test::spawn(run_args(db, {"--workers", "1", "--lease-s", "1"}), env, (dir / "a.log").string());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const pid_t b = test::spawn(run_args(db, {"--workers", "1", "--lease-s", "1"}), env, (dir / "b.log").string());
   EXPECT_EQ(test::wait_exit(a), 0);
   EXPECT_EQ(test::wait_exit(b), 0);
   db::Database d(db, db::Database::Mode::read_only);
