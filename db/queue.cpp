@@ -79,11 +79,13 @@ std::optional<ClaimedJob> claim_job(Database& db, const ClaimOptions& options, d
       WHERE state = 'running' AND lease_expires < ?1 AND attempts >= max_attempts)sql");
     s.bind(1, now).run();
   }
+  // A retry keeps the folder of its first attempt (checkpoint.h5 is there), whichever
+  // jobs dir the new worker was given.
   // First a job whose lease expired (its worker died), else the oldest pending one. Each
   // branch walks the (state, rowid) index, so a claim costs the same with 10 or 10^5 jobs.
   Statement claim(db, R"sql(
     UPDATE jobs SET state = 'running', owner = ?2, attempts = attempts + 1, lease_expires = ?1 + ?3,
-      heartbeat = ?1, started = ?1, out_dir = ?4 || '/' || job_hash
+      heartbeat = ?1, started = ?1, out_dir = COALESCE(out_dir, ?4 || '/' || job_hash)
     WHERE job_hash = COALESCE(
       (SELECT job_hash FROM jobs
        WHERE state = 'running' AND lease_expires < ?1 AND attempts < max_attempts

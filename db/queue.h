@@ -60,7 +60,7 @@ struct ClaimedJob {
 struct ClaimOptions {
   std::string owner;      // unique per worker
   double lease_s = 60;    // the lease the worker must renew by heartbeat
-  std::string jobs_dir;   // out_dir = jobs_dir/job_hash
+  std::string jobs_dir;   // out_dir = jobs_dir/job_hash on the first attempt
   std::optional<std::string> campaign;  // only jobs of this campaign
 };
 

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <thread>
 
@@ -119,9 +120,23 @@ WorkerStats run_worker(const WorkerOptions& options, const std::atomic<bool>& st
     }
     ++claims;
     const fs::path dir = job->out_dir;
-    fs::create_directories(dir);
-    // Same spec, same dir on every attempt: a restarted job resumes from checkpoint.h5.
-    write_file_atomically(dir / "spec.json", job->spec_json);
+    std::unique_ptr<ChildProcess> child;
+    try {
+      fs::create_directories(dir);
+      // Same spec, same dir on every attempt: a restarted job resumes from checkpoint.h5.
+      write_file_atomically(dir / "spec.json", job->spec_json);
+      child = std::make_unique<ChildProcess>(job_argv(command, (dir / "spec.json").string(), dir.string()),
+                                             dir / "job.log", dir);
+    } catch (const std::exception& e) {
+      // A full disk or a missing program: this job fails (and is retried); the worker goes on.
+      std::string state;
+      if (db::fail_job(database, job->job_hash, owner, std::string("could not start: ") + e.what(), false,
+                       db::unix_now(), &state)) {
+        ++(state == "failed" ? stats.failed : stats.retried);
+      }
+      say("could not start " + job->test_id + ": " + e.what());
+      continue;
+    }
     JobProgress progress;
     progress.busy = true;
     progress.test_id = job->test_id;
@@ -136,17 +151,16 @@ WorkerStats run_worker(const WorkerOptions& options, const std::atomic<bool>& st
     bool lease_lost = false;
     bool stopped = false;
     {
-      ChildProcess child(job_argv(command, (dir / "spec.json").string(), dir.string()), dir / "job.log", dir);
       const auto heartbeat_every = std::chrono::duration<double>(options.lease_s / 3.0);
       auto next_heartbeat = Clock::now() + heartbeat_every;
       auto next_progress = Clock::now() + std::chrono::milliseconds(250);
       for (;;) {
         // Woken at once when the child ends; otherwise every 100 ms for the stop flag,
         // the heartbeat and the progress file.
-        status = child.wait_for(0.1);
+        status = child->wait_for(0.1);
         if (status) break;
         if (stop.load()) {
-          status = child.stop(options.stop_grace_s);
+          status = child->stop(options.stop_grace_s);
           stopped = true;
           break;
         }
@@ -155,7 +169,7 @@ WorkerStats run_worker(const WorkerOptions& options, const std::atomic<bool>& st
           if (!db::heartbeat_job(database, job->job_hash, owner, options.lease_s, db::unix_now())) {
             // Someone reclaimed it (we were too slow): stop, and write nothing.
             lease_lost = true;
-            child.stop(options.stop_grace_s);
+            child->stop(options.stop_grace_s);
             break;
           }
           next_heartbeat = now + heartbeat_every;
@@ -182,7 +196,7 @@ WorkerStats run_worker(const WorkerOptions& options, const std::atomic<bool>& st
       std::string problem;
       try {
         artifacts = collect_artifacts(dir, summary);
-      } catch (const RuntimeError& e) {
+      } catch (const std::exception& e) {
         problem = e.what();
       }
       if (problem.empty()) {

@@ -172,6 +172,18 @@ TEST(Queue, failure_retries_until_max_attempts_then_fails_without_blocking_other
   EXPECT_EQ(retry_failed(db, std::string("c"), 8.0), 2);
 }
 
+TEST(Queue, a_retry_keeps_the_folder_of_its_first_attempt) {
+  shearlab::test::TempDir dir;
+  Database db(dir / "q.db");
+  submit_campaign(db, campaign("c"), jobs_named({"a"}), 1.0);
+  auto j = claim_job(db, worker("w1"), 2.0);
+  ASSERT_TRUE(fail_job(db, j->job_hash, "w1", "crash", false, 3.0));
+  ClaimOptions other = worker("w2");
+  other.jobs_dir = "/elsewhere";
+  j = claim_job(db, other, 4.0);
+  EXPECT_EQ(j->out_dir, "/jobs/hash-a");
+}
+
 TEST(Queue, release_keeps_the_attempt_for_a_clean_restart) {
   shearlab::test::TempDir dir;
   Database db(dir / "q.db");

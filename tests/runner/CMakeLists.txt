@@ -25,3 +25,7 @@ shearlab_add_test(NAME runner_slurm LABELS integration TIMEOUT 180
   LIBS shearlab::runner SQLite::SQLite3)
 target_compile_definitions(runner_slurm PRIVATE FIXTURE_JOB="$<TARGET_FILE:fixture_job>")
 add_dependencies(runner_slurm fixture_job)
+
+shearlab_add_test(NAME runner_child_process LABELS unit
+  SOURCES test_child_process.cpp
+  LIBS shearlab::runner)

@@ -63,8 +63,11 @@ TEST(Slurm, demo_campaign_runs_as_a_job_array_through_the_same_queue) {
   const std::string pre = "--db " + quoted(db) + " ";
   r = test::run_shearlab(pre + "campaign submit " + quoted(fs::path(SHEARLAB_SOURCE_DIR) / "campaigns" / "demo.json"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  // SHEARLAB_SLURM_TEST_REAL_SIM=1 runs the demo's real simulations (`shearlab sim`)
+  // instead of the fixture job program.
+  const bool real_sim = std::getenv("SHEARLAB_SLURM_TEST_REAL_SIM") != nullptr;
   r = test::run_shearlab(pre + "run --backend slurm --workers 2 --wait --jobs-dir " + quoted(dir / "jobs") +
-                         " --job-command " + quoted(FIXTURE_JOB));
+                         (real_sim ? std::string() : " --job-command " + quoted(FIXTURE_JOB)));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("submitted Slurm array"), std::string::npos) << r.output;
 
