@@ -32,16 +32,21 @@ void register_campaign(CLI::App& app, Context& ctx) {
   campaign->require_subcommand(1);
   auto args = std::make_shared<CampaignArgs>();
 
-  auto* validate = campaign->add_subcommand("validate", "Check a campaign file; every error with its JSON path");
+  auto* validate =
+      campaign->add_subcommand("validate", "Check a campaign file; every error with its JSON path");
   validate->add_option("FILE", args->file, "campaign JSON file")->required();
   validate->add_option("--allow", args->allowed, "extra folder that file paths may point into");
   validate->callback([args] {
     const auto c = runner::load_campaign(args->file, options_of(*args));
-    std::cout << args->file << ": campaign " << c.name << " is valid: " << c.jobs.size() << " tests\n";
-    for (const auto& j : c.jobs) std::cout << "  " << j.test_id << "  " << j.protocol << "  " << j.job_hash.substr(0, 12) << '\n';
+    std::cout << args->file << ": campaign " << c.name << " is valid: " << c.jobs.size()
+              << " tests\n";
+    for (const auto& j : c.jobs)
+      std::cout << "  " << j.test_id << "  " << j.protocol << "  " << j.job_hash.substr(0, 12)
+                << '\n';
   });
 
-  auto* submit = campaign->add_subcommand("submit", "Expand a campaign into queued jobs (idempotent)");
+  auto* submit =
+      campaign->add_subcommand("submit", "Expand a campaign into queued jobs (idempotent)");
   submit->add_option("FILE", args->file, "campaign JSON file")->required();
   submit->add_option("--allow", args->allowed, "extra folder that file paths may point into");
   submit->callback([args, &ctx] {
@@ -49,25 +54,28 @@ void register_campaign(CLI::App& app, Context& ctx) {
     const auto c = runner::load_campaign(args->file, options_of(*args));
     auto database = runner::open_results_database(ctx.db_path);
     const auto r = runner::submit_campaign(database, c);
-    std::cout << "campaign " << c.name << ": " << c.jobs.size() << " tests, " << r.added << " new jobs, " << r.existing
-              << " already known" << (r.superseded ? ", " + std::to_string(r.superseded) + " superseded" : "")
-              << " (" << ctx.db_path << ")\n";
+    std::cout << "campaign " << c.name << ": " << c.jobs.size() << " tests, " << r.added
+              << " new jobs, " << r.existing << " already known"
+              << (r.superseded ? ", " + std::to_string(r.superseded) + " superseded" : "") << " ("
+              << ctx.db_path << ")\n";
   });
 
   auto* list = campaign->add_subcommand("list", "List submitted campaigns and their job counts");
   list->callback([&ctx] {
-    if (!std::filesystem::exists(ctx.db_path)) throw InputError(ctx.db_path, "", "no such database");
+    if (!std::filesystem::exists(ctx.db_path))
+      throw InputError(ctx.db_path, "", "no such database");
     db::Database database(ctx.db_path, db::Database::Mode::read_only);
     std::cout << "campaign                 pending running    done  failed  superseded\n";
     for (const auto& c : db::state_counts(database)) {
       char line[160];
-      std::snprintf(line, sizeof line, "%-24s %7d %7d %7d %7d %11d\n", c.campaign.c_str(), c.pending, c.running,
-                    c.done, c.failed, c.superseded);
+      std::snprintf(line, sizeof line, "%-24s %7d %7d %7d %7d %11d\n", c.campaign.c_str(),
+                    c.pending, c.running, c.done, c.failed, c.superseded);
       std::cout << line;
     }
   });
 
-  auto* schema = campaign->add_subcommand("schema", "Print the campaign JSON Schema (docs/campaign.schema.json)");
+  auto* schema = campaign->add_subcommand(
+      "schema", "Print the campaign JSON Schema (docs/campaign.schema.json)");
   static bool markdown = false;
   schema->add_flag("--markdown", markdown, "the test-spec field table (docs/campaign.md) instead");
   schema->callback([] {

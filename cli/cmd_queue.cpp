@@ -43,7 +43,9 @@ std::string default_jobs_dir(const std::string& db_path) {
   return (fs::absolute(db_path).parent_path() / "jobs").string();
 }
 
-std::optional<std::string> opt(const std::string& s) { return s.empty() ? std::nullopt : std::optional(s); }
+std::optional<std::string> opt(const std::string& s) {
+  return s.empty() ? std::nullopt : std::optional(s);
+}
 
 std::string fmt(const char* f, auto... args) {
   char buf[512];
@@ -52,10 +54,11 @@ std::string fmt(const char* f, auto... args) {
 }
 
 void print_counts(db::Database& database) {
-  std::cout << fmt("%-24s %8s %8s %8s %8s %11s\n", "campaign", "pending", "running", "done", "failed", "superseded");
+  std::cout << fmt("%-24s %8s %8s %8s %8s %11s\n", "campaign", "pending", "running", "done",
+                   "failed", "superseded");
   for (const auto& c : db::state_counts(database)) {
-    std::cout << fmt("%-24s %8d %8d %8d %8d %11d\n", c.campaign.c_str(), c.pending, c.running, c.done, c.failed,
-                     c.superseded);
+    std::cout << fmt("%-24s %8d %8d %8d %8d %11d\n", c.campaign.c_str(), c.pending, c.running,
+                     c.done, c.failed, c.superseded);
   }
 }
 
@@ -109,7 +112,8 @@ db::JobFilter::Param parse_param(const std::string& text) {
       return {text.substr(0, pos), op, text.substr(pos + std::string(op).size())};
     }
   }
-  throw InputError("command line", "--param", "'" + text + "' is not PATH=VALUE (or != < <= > >=), e.g. shear.csr>=0.12");
+  throw InputError("command line", "--param",
+                   "'" + text + "' is not PATH=VALUE (or != < <= > >=), e.g. shear.csr>=0.12");
 }
 
 void register_run(CLI::App& app, Context& ctx) {
@@ -118,27 +122,38 @@ void register_run(CLI::App& app, Context& ctx) {
   cmd->add_option("--workers,-j", a->workers, "local worker threads, or Slurm tasks at a time")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
-  cmd->add_option("--backend", a->backend, "local or slurm")->check(CLI::IsMember({"local", "slurm"}))->capture_default_str();
+  cmd->add_option("--backend", a->backend, "local or slurm")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->capture_default_str();
   cmd->add_option("--jobs-dir", a->jobs_dir, "job folders (default: jobs/ beside the database)");
   cmd->add_option("--job-command", a->job_command,
-                  "job program instead of `shearlab sim` ({spec} and {out} are replaced, else SPEC --out DIR is appended)");
-  cmd->add_option("--lease-s", a->lease_s, "lease a worker renews every third of it")->check(CLI::Range(0.5, 86400.0))->capture_default_str();
+                  "job program instead of `shearlab sim` ({spec} and {out} are replaced, else SPEC "
+                  "--out DIR is appended)");
+  cmd->add_option("--lease-s", a->lease_s, "lease a worker renews every third of it")
+      ->check(CLI::Range(0.5, 86400.0))
+      ->capture_default_str();
   cmd->add_option("--campaign", a->campaign, "only this campaign's jobs");
   cmd->add_option("--max-jobs", a->max_jobs, "stop each worker after this many jobs");
-  cmd->add_flag("--no-wait", a->no_wait, "leave when nothing is claimable, even if others still run jobs");
-  cmd->add_flag("--retry-failed", a->retry_failed, "put failed jobs back to pending first (attempts reset)");
+  cmd->add_flag("--no-wait", a->no_wait,
+                "leave when nothing is claimable, even if others still run jobs");
+  cmd->add_flag("--retry-failed", a->retry_failed,
+                "put failed jobs back to pending first (attempts reset)");
   cmd->add_option("--progress", a->progress, "auto (bars on a terminal), bars, plain or none")
       ->check(CLI::IsMember({"auto", "bars", "plain", "none"}))
       ->capture_default_str();
-  cmd->add_flag("--wait", a->slurm_wait, "slurm: wait until the array has run (and resubmit retries)");
+  cmd->add_flag("--wait", a->slurm_wait,
+                "slurm: wait until the array has run (and resubmit retries)");
   cmd->add_option("--sbatch-arg", a->sbatch_args, "slurm: extra sbatch argument (repeatable)");
   cmd->callback([a, &ctx] {
     const auto jobs_dir = a->jobs_dir.empty() ? default_jobs_dir(ctx.db_path) : a->jobs_dir;
     if (!fs::exists(ctx.db_path)) {
-      throw InputError(ctx.db_path, "", "no such database: submit a campaign first (shearlab campaign submit FILE)");
+      throw InputError(ctx.db_path, "",
+                       "no such database: submit a campaign first (shearlab campaign submit FILE)");
     }
     auto database = runner::open_results_database(ctx.db_path);
-    if (a->retry_failed) std::cout << db::retry_failed(database, opt(a->campaign), db::unix_now()) << " failed jobs back to pending\n";
+    if (a->retry_failed)
+      std::cout << db::retry_failed(database, opt(a->campaign), db::unix_now())
+                << " failed jobs back to pending\n";
     const auto command = runner::split_command(a->job_command);
     if (a->backend == "slurm") {
       runner::SlurmRunOptions o;
@@ -167,7 +182,8 @@ void register_run(CLI::App& app, Context& ctx) {
                    : a->progress == "none"  ? runner::ProgressMode::none
                                             : runner::ProgressMode::automatic;
       const auto s = runner::run_local(o);
-      std::cout << "run: " << s.done << " done, " << s.retried << " to retry, " << s.failed << " failed";
+      std::cout << "run: " << s.done << " done, " << s.retried << " to retry, " << s.failed
+                << " failed";
       if (s.released) std::cout << ", " << s.released << " stopped (resumable)";
       if (s.lost) std::cout << ", " << s.lost << " lost their lease";
       std::cout << '\n';
@@ -189,9 +205,11 @@ struct StatusArgs {
 
 void register_status(CLI::App& app, Context& ctx) {
   auto a = std::make_shared<StatusArgs>();
-  auto* cmd = app.add_subcommand("status", "Show the state of campaigns and jobs (and Slurm's view)");
+  auto* cmd =
+      app.add_subcommand("status", "Show the state of campaigns and jobs (and Slurm's view)");
   cmd->add_option("--campaign", a->campaign, "only this campaign");
-  cmd->add_flag("--verify", a->verify, "check every artifact's size and SHA-256 (exit 1 on a problem)");
+  cmd->add_flag("--verify", a->verify,
+                "check every artifact's size and SHA-256 (exit 1 on a problem)");
   cmd->add_flag("--slurm", a->slurm, "show Slurm's view even if no array is recorded");
   cmd->callback([a, &ctx] {
     if (!fs::exists(ctx.db_path)) throw InputError(ctx.db_path, "", "no such database");
@@ -204,9 +222,10 @@ void register_status(CLI::App& app, Context& ctx) {
     auto running = db::list_jobs(database, f);
     if (!running.empty()) std::cout << "\nrunning:\n";
     for (const auto& j : running) {
-      std::cout << fmt("  %-24s attempt %d/%d  %s  heartbeat %.0f s ago%s\n", j.test_id.c_str(), j.attempts,
-                       j.max_attempts, j.owner.value_or("?").c_str(), now - j.heartbeat.value_or(now),
-                       j.lease_expires && *j.lease_expires < now ? "  (lease expired: will be reclaimed)" : "");
+      std::cout << fmt(
+          "  %-24s attempt %d/%d  %s  heartbeat %.0f s ago%s\n", j.test_id.c_str(), j.attempts,
+          j.max_attempts, j.owner.value_or("?").c_str(), now - j.heartbeat.value_or(now),
+          j.lease_expires && *j.lease_expires < now ? "  (lease expired: will be reclaimed)" : "");
     }
     f.state = "failed";
     auto failed = db::list_jobs(database, f);
@@ -227,15 +246,18 @@ void register_status(CLI::App& app, Context& ctx) {
         std::map<std::string, int> by_state;
         for (const auto& t : runner::slurm_tasks(id)) ++by_state[t.state];
         std::cout << "  array " << id << ":";
-        if (by_state.empty()) std::cout << " unknown to Slurm now (finished more than MinJobAge ago)";
+        if (by_state.empty())
+          std::cout << " unknown to Slurm now (finished more than MinJobAge ago)";
         for (const auto& [state, n] : by_state) std::cout << ' ' << n << ' ' << state;
         std::cout << '\n';
       }
     }
     if (a->verify) {
       const auto problems = runner::verify_artifacts(database, opt(a->campaign));
-      std::cout << "\nartifacts: " << (problems.empty() ? "all present, sizes and SHA-256 match" : "PROBLEMS") << '\n';
-      for (const auto& p : problems) std::cout << "  " << p.test_id << ": " << p.path << ": " << p.problem << '\n';
+      std::cout << "\nartifacts: "
+                << (problems.empty() ? "all present, sizes and SHA-256 match" : "PROBLEMS") << '\n';
+      for (const auto& p : problems)
+        std::cout << "  " << p.test_id << ": " << p.path << ": " << p.problem << '\n';
       if (!problems.empty()) ctx.exit_code = 1;
     }
   });
@@ -249,13 +271,16 @@ struct QueryArgs {
 
 void register_query(CLI::App& app, Context& ctx) {
   auto a = std::make_shared<QueryArgs>();
-  auto* cmd = app.add_subcommand("query", "List jobs by campaign, test id, state, parameter; or read-only SQL");
+  auto* cmd = app.add_subcommand(
+      "query", "List jobs by campaign, test id, state, parameter; or read-only SQL");
   cmd->add_option("--campaign", a->campaign, "campaign name");
   cmd->add_option("--test-id", a->test_id, "test id, glob pattern (DEM-CSS-*)");
   cmd->add_option("--state", a->state, "pending, running, done, failed, superseded")
       ->check(CLI::IsMember({"pending", "running", "done", "failed", "superseded"}));
-  cmd->add_option("--param", a->params, "spec condition PATH=VALUE, or != < <= > >= (e.g. shear.csr>=0.12)");
-  cmd->add_option("--sql", a->sql, "read-only SQL on a read-only connection (tables: docs/database.md)");
+  cmd->add_option("--param", a->params,
+                  "spec condition PATH=VALUE, or != < <= > >= (e.g. shear.csr>=0.12)");
+  cmd->add_option("--sql", a->sql,
+                  "read-only SQL on a read-only connection (tables: docs/database.md)");
   cmd->add_flag("--json", a->as_json, "JSON instead of tab-separated text");
   cmd->callback([a, &ctx] {
     if (!fs::exists(ctx.db_path)) throw InputError(ctx.db_path, "", "no such database");
@@ -278,17 +303,23 @@ void register_query(CLI::App& app, Context& ctx) {
     if (a->as_json) {
       json out = json::array();
       for (const auto& r : rows) {
-        out.push_back({{"job_hash", r.job_hash}, {"test_id", r.test_id}, {"protocol", r.protocol}, {"state", r.state},
-                       {"attempts", r.attempts}, {"campaigns", r.campaigns}, {"error", r.error ? json(*r.error) : json()},
-                       {"out_dir", r.out_dir ? json(*r.out_dir) : json()}, {"spec", json::parse(r.spec_json)}});
+        out.push_back({{"job_hash", r.job_hash},
+                       {"test_id", r.test_id},
+                       {"protocol", r.protocol},
+                       {"state", r.state},
+                       {"attempts", r.attempts},
+                       {"campaigns", r.campaigns},
+                       {"error", r.error ? json(*r.error) : json()},
+                       {"out_dir", r.out_dir ? json(*r.out_dir) : json()},
+                       {"spec", json::parse(r.spec_json)}});
       }
       std::cout << out.dump(2) << '\n';
       return;
     }
     std::cout << "test_id\tprotocol\tstate\tattempts\tcampaigns\tjob_hash\n";
     for (const auto& r : rows) {
-      std::cout << r.test_id << '\t' << r.protocol << '\t' << r.state << '\t' << r.attempts << '\t' << r.campaigns << '\t'
-                << r.job_hash.substr(0, 12) << '\n';
+      std::cout << r.test_id << '\t' << r.protocol << '\t' << r.state << '\t' << r.attempts << '\t'
+                << r.campaigns << '\t' << r.job_hash.substr(0, 12) << '\n';
     }
   });
 }
@@ -302,12 +333,14 @@ void register_export(CLI::App& app, Context& ctx) {
   auto a = std::make_shared<ExportArgs>();
   auto* cmd = app.add_subcommand("export", "Export results as CSV or JSON");
   auto* csv = cmd->add_flag("--csv", a->csv, "one row per done job, one column per scalar");
-  auto* js = cmd->add_flag("--json", a->as_json, "one object per done job with spec, summary and artifacts");
+  auto* js = cmd->add_flag("--json", a->as_json,
+                           "one object per done job with spec, summary and artifacts");
   csv->excludes(js);
   cmd->add_option("--campaign", a->campaign, "only this campaign");
   cmd->add_option("--out,-o", a->out, "file to write (default: stdout)");
   cmd->callback([a, &ctx] {
-    if (!a->csv && !a->as_json) throw InputError("command line", "export", "choose --csv or --json");
+    if (!a->csv && !a->as_json)
+      throw InputError("command line", "export", "choose --csv or --json");
     if (!fs::exists(ctx.db_path)) throw InputError(ctx.db_path, "", "no such database");
     db::Database database(ctx.db_path, db::Database::Mode::read_only);
     std::ofstream file;
@@ -357,7 +390,8 @@ void register_export(CLI::App& app, Context& ctx) {
       }
       json artifacts = json::array();
       for (const auto& art : db::job_artifacts(database, row["job_hash"].get<std::string>())) {
-        artifacts.push_back({{"name", art.name}, {"path", art.path}, {"size", art.size}, {"sha256", art.sha256}});
+        artifacts.push_back(
+            {{"name", art.name}, {"path", art.path}, {"size", art.size}, {"sha256", art.sha256}});
       }
       row["artifacts"] = artifacts;
       rows.push_back(row);

@@ -18,7 +18,8 @@ namespace {
 }  // namespace
 
 Database::Database(const std::filesystem::path& file, Mode mode) : file_(file), mode_(mode) {
-  const int flags = mode == Mode::read_only ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  const int flags =
+      mode == Mode::read_only ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   if (sqlite3_open_v2(file.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
     const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
@@ -30,8 +31,9 @@ Database::Database(const std::filesystem::path& file, Mode mode) : file_(file), 
   if (mode == Mode::read_only) {
     exec("PRAGMA query_only = ON");
     if (user_version() > schema_version()) {
-      throw RuntimeError("database: " + file.string() + " has schema version " + std::to_string(user_version()) +
-                         ", newer than this build knows (" + std::to_string(schema_version()) + ")");
+      throw RuntimeError("database: " + file.string() + " has schema version " +
+                         std::to_string(user_version()) + ", newer than this build knows (" +
+                         std::to_string(schema_version()) + ")");
     }
     return;
   }
@@ -79,7 +81,8 @@ int Database::user_version() {
 }
 
 Statement::Statement(Database& db, std::string_view sql) : db_(&db) {
-  if (sqlite3_prepare_v2(db.handle(), sql.data(), static_cast<int>(sql.size()), &stmt_, nullptr) != SQLITE_OK) {
+  if (sqlite3_prepare_v2(db.handle(), sql.data(), static_cast<int>(sql.size()), &stmt_, nullptr) !=
+      SQLITE_OK) {
     fail(db.handle(), "cannot prepare '" + std::string(sql.substr(0, 120)) + "'");
   }
   if (!stmt_) throw RuntimeError("database: empty statement");
@@ -96,7 +99,8 @@ Statement& Statement::bind(int index, double value) {
   return *this;
 }
 Statement& Statement::bind(int index, std::string_view value) {
-  if (sqlite3_bind_text(stmt_, index, value.data(), static_cast<int>(value.size()), SQLITE_TRANSIENT) != SQLITE_OK) {
+  if (sqlite3_bind_text(stmt_, index, value.data(), static_cast<int>(value.size()),
+                        SQLITE_TRANSIENT) != SQLITE_OK) {
     fail(db_->handle(), "bind");
   }
   return *this;
@@ -135,7 +139,8 @@ double Statement::column_double(int i) const { return sqlite3_column_double(stmt
 int Statement::column_type(int i) const { return sqlite3_column_type(stmt_, i); }
 std::string Statement::column_text(int i) const {
   const auto* p = sqlite3_column_text(stmt_, i);
-  return p ? std::string(reinterpret_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(stmt_, i)))
+  return p ? std::string(reinterpret_cast<const char*>(p),
+                         static_cast<std::size_t>(sqlite3_column_bytes(stmt_, i)))
            : std::string();
 }
 std::optional<std::string> Statement::column_optional_text(int i) const {

@@ -10,13 +10,15 @@ namespace shearlab::db {
 void log_event(Database& db, const std::string& kind, const std::optional<std::string>& job_hash,
                const std::optional<std::string>& campaign, const std::optional<std::string>& owner,
                const std::string& detail, double now) {
-  Statement s(db, "INSERT INTO events (time, kind, job_hash, campaign, owner, detail) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+  Statement s(db,
+              "INSERT INTO events (time, kind, job_hash, campaign, owner, detail) VALUES (?1, ?2, "
+              "?3, ?4, ?5, ?6)");
   s.bind(1, now).bind(2, kind).bind(3, job_hash).bind(4, campaign).bind(5, owner).bind(6, detail);
   s.run();
 }
 
-SubmitReport submit_campaign(Database& db, const CampaignRecord& campaign, const std::vector<NewJob>& jobs,
-                             double now) {
+SubmitReport submit_campaign(Database& db, const CampaignRecord& campaign,
+                             const std::vector<NewJob>& jobs, double now) {
   SubmitReport report;
   Transaction tx(db);
   {
@@ -34,15 +36,21 @@ SubmitReport submit_campaign(Database& db, const CampaignRecord& campaign, const
   Statement insert(db, R"sql(
     INSERT OR IGNORE INTO jobs (job_hash, test_id, protocol, spec, reference, engine_version, max_attempts, created)
     VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8))sql");
-  Statement revive(db, "UPDATE jobs SET state = 'pending' WHERE job_hash = ?1 AND state = 'superseded'");
+  Statement revive(
+      db, "UPDATE jobs SET state = 'pending' WHERE job_hash = ?1 AND state = 'superseded'");
   // The paper's reference values are not part of the identity: keep the latest.
-  Statement refresh(db, "UPDATE jobs SET reference = ?2 WHERE job_hash = ?1 AND reference IS NOT ?2");
-  Statement link(db, "INSERT OR IGNORE INTO campaign_jobs (campaign, job_hash, position) VALUES (?1, ?2, ?3)");
+  Statement refresh(db,
+                    "UPDATE jobs SET reference = ?2 WHERE job_hash = ?1 AND reference IS NOT ?2");
+  Statement link(
+      db, "INSERT OR IGNORE INTO campaign_jobs (campaign, job_hash, position) VALUES (?1, ?2, ?3)");
   int position = 0;
   for (const auto& job : jobs) {
     insert.reset();
     insert.bind(1, job.job_hash).bind(2, job.test_id).bind(3, job.protocol).bind(4, job.spec_json);
-    insert.bind(5, job.reference_json).bind(6, job.engine_version).bind(7, job.max_attempts).bind(8, now);
+    insert.bind(5, job.reference_json)
+        .bind(6, job.engine_version)
+        .bind(7, job.max_attempts)
+        .bind(8, now);
     if (insert.run() == 1) {
       ++report.added;
     } else {
@@ -61,8 +69,8 @@ SubmitReport submit_campaign(Database& db, const CampaignRecord& campaign, const
     WHERE state = 'pending' AND job_hash NOT IN (SELECT job_hash FROM campaign_jobs))sql")
                           .run();
   log_event(db, "submitted", std::nullopt, campaign.name, std::nullopt,
-            std::to_string(report.added) + " added, " + std::to_string(report.existing) + " existing, " +
-                std::to_string(report.superseded) + " superseded",
+            std::to_string(report.added) + " added, " + std::to_string(report.existing) +
+                " existing, " + std::to_string(report.superseded) + " superseded",
             now);
   tx.commit();
   return report;
@@ -96,7 +104,11 @@ std::optional<ClaimedJob> claim_job(Database& db, const ClaimOptions& options, d
          AND (?5 IS NULL OR job_hash IN (SELECT job_hash FROM campaign_jobs WHERE campaign = ?5))
        ORDER BY rowid LIMIT 1))
     RETURNING job_hash, test_id, protocol, spec, out_dir, attempts, max_attempts)sql");
-  claim.bind(1, now).bind(2, options.owner).bind(3, options.lease_s).bind(4, options.jobs_dir).bind(5, options.campaign);
+  claim.bind(1, now)
+      .bind(2, options.owner)
+      .bind(3, options.lease_s)
+      .bind(4, options.jobs_dir)
+      .bind(5, options.campaign);
   if (!claim.step()) {
     tx.commit();
     return std::nullopt;
@@ -112,12 +124,14 @@ std::optional<ClaimedJob> claim_job(Database& db, const ClaimOptions& options, d
   while (claim.step()) {
   }
   log_event(db, "claimed", job.job_hash, std::nullopt, options.owner,
-            "attempt " + std::to_string(job.attempt) + " of " + std::to_string(job.max_attempts), now);
+            "attempt " + std::to_string(job.attempt) + " of " + std::to_string(job.max_attempts),
+            now);
   tx.commit();
   return job;
 }
 
-bool heartbeat_job(Database& db, const std::string& job_hash, const std::string& owner, double lease_s, double now) {
+bool heartbeat_job(Database& db, const std::string& job_hash, const std::string& owner,
+                   double lease_s, double now) {
   Statement s(db, R"sql(
     UPDATE jobs SET heartbeat = ?1, lease_expires = ?1 + ?2
     WHERE job_hash = ?3 AND state = 'running' AND owner = ?4)sql");
@@ -126,7 +140,8 @@ bool heartbeat_job(Database& db, const std::string& job_hash, const std::string&
 }
 
 bool complete_job(Database& db, const std::string& job_hash, const std::string& owner,
-                  const std::string& summary_json, const std::vector<Artifact>& artifacts, double now) {
+                  const std::string& summary_json, const std::vector<Artifact>& artifacts,
+                  double now) {
   Transaction tx(db);
   {
     Statement s(db, R"sql(
@@ -143,7 +158,8 @@ bool complete_job(Database& db, const std::string& job_hash, const std::string& 
     if (s.run() != 1) throw RuntimeError("database: result of job " + job_hash + " not recorded");
   }
   Statement(db, "DELETE FROM artifacts WHERE job_hash = ?1").bind(1, job_hash).run();
-  Statement add(db, "INSERT INTO artifacts (job_hash, name, path, size, sha256) VALUES (?1, ?2, ?3, ?4, ?5)");
+  Statement add(
+      db, "INSERT INTO artifacts (job_hash, name, path, size, sha256) VALUES (?1, ?2, ?3, ?4, ?5)");
   for (const auto& a : artifacts) {
     add.reset();
     add.bind(1, job_hash).bind(2, a.name).bind(3, a.path).bind(4, a.size).bind(5, a.sha256);
@@ -154,8 +170,8 @@ bool complete_job(Database& db, const std::string& job_hash, const std::string& 
   return true;
 }
 
-bool fail_job(Database& db, const std::string& job_hash, const std::string& owner, const std::string& error,
-              bool permanent, double now, std::string* new_state) {
+bool fail_job(Database& db, const std::string& job_hash, const std::string& owner,
+              const std::string& error, bool permanent, double now, std::string* new_state) {
   Transaction tx(db);
   Statement s(db, R"sql(
     UPDATE jobs SET
@@ -184,7 +200,8 @@ bool release_job(Database& db, const std::string& job_hash, const std::string& o
     WHERE job_hash = ?1 AND state = 'running' AND owner = ?2)sql");
   s.bind(1, job_hash).bind(2, owner);
   if (s.run() != 1) return false;
-  log_event(db, "released", job_hash, std::nullopt, owner, "stopped by signal; resumes from its checkpoint", now);
+  log_event(db, "released", job_hash, std::nullopt, owner,
+            "stopped by signal; resumes from its checkpoint", now);
   tx.commit();
   return true;
 }
@@ -197,7 +214,8 @@ int retry_failed(Database& db, const std::optional<std::string>& campaign, doubl
       AND (?1 IS NULL OR job_hash IN (SELECT job_hash FROM campaign_jobs WHERE campaign = ?1)))sql");
   s.bind(1, campaign);
   const int n = s.run();
-  log_event(db, "retry_failed", std::nullopt, campaign, std::nullopt, std::to_string(n) + " jobs", now);
+  log_event(db, "retry_failed", std::nullopt, campaign, std::nullopt, std::to_string(n) + " jobs",
+            now);
   tx.commit();
   return n;
 }
@@ -234,7 +252,8 @@ std::vector<JobRow> list_jobs(Database& db, const JobFilter& filter) {
   std::vector<std::pair<int, std::string>> text_binds;
   std::vector<std::pair<int, double>> number_binds;
   if (filter.campaign) {
-    sql += " AND j.job_hash IN (SELECT job_hash FROM campaign_jobs WHERE campaign = ?" + std::to_string(++n) + ")";
+    sql += " AND j.job_hash IN (SELECT job_hash FROM campaign_jobs WHERE campaign = ?" +
+           std::to_string(++n) + ")";
     text_binds.emplace_back(n, *filter.campaign);
   }
   if (filter.test_id) {
@@ -246,7 +265,8 @@ std::vector<JobRow> list_jobs(Database& db, const JobFilter& filter) {
     text_binds.emplace_back(n, *filter.state);
   }
   for (const auto& p : filter.params) {
-    if (!ops.count(p.op)) throw InputError("command line", "--param", "unknown operator '" + p.op + "'");
+    if (!ops.count(p.op))
+      throw InputError("command line", "--param", "unknown operator '" + p.op + "'");
     sql += " AND json_extract(j.spec, ?" + std::to_string(++n) + ")";
     text_binds.emplace_back(n, "$." + p.path);
     sql += " " + p.op + " ?" + std::to_string(++n);
@@ -263,7 +283,9 @@ std::vector<JobRow> list_jobs(Database& db, const JobFilter& filter) {
   for (const auto& [i, v] : text_binds) s.bind(i, v);
   for (const auto& [i, v] : number_binds) s.bind(i, v);
   std::vector<JobRow> out;
-  auto opt_double = [&](int i) { return s.is_null(i) ? std::nullopt : std::optional<double>(s.column_double(i)); };
+  auto opt_double = [&](int i) {
+    return s.is_null(i) ? std::nullopt : std::optional<double>(s.column_double(i));
+  };
   while (s.step()) {
     JobRow r;
     r.job_hash = s.column_text(0);

@@ -44,8 +44,8 @@ struct SubmitReport {
 
 // Records the campaign and links it to exactly `jobs` (in order); inserts the jobs that
 // are new. One transaction: on any error nothing changes.
-SubmitReport submit_campaign(Database& db, const CampaignRecord& campaign, const std::vector<NewJob>& jobs,
-                             double now);
+SubmitReport submit_campaign(Database& db, const CampaignRecord& campaign,
+                             const std::vector<NewJob>& jobs, double now);
 
 struct ClaimedJob {
   std::string job_hash;
@@ -58,9 +58,9 @@ struct ClaimedJob {
 };
 
 struct ClaimOptions {
-  std::string owner;      // unique per worker
-  double lease_s = 60;    // the lease the worker must renew by heartbeat
-  std::string jobs_dir;   // out_dir = jobs_dir/job_hash on the first attempt
+  std::string owner;                    // unique per worker
+  double lease_s = 60;                  // the lease the worker must renew by heartbeat
+  std::string jobs_dir;                 // out_dir = jobs_dir/job_hash on the first attempt
   std::optional<std::string> campaign;  // only jobs of this campaign
 };
 
@@ -69,17 +69,20 @@ struct ClaimOptions {
 std::optional<ClaimedJob> claim_job(Database& db, const ClaimOptions& options, double now);
 
 // Renews the lease; false if this owner no longer holds the job (it was reclaimed).
-bool heartbeat_job(Database& db, const std::string& job_hash, const std::string& owner, double lease_s, double now);
+bool heartbeat_job(Database& db, const std::string& job_hash, const std::string& owner,
+                   double lease_s, double now);
 
 // running -> done with its result and artifacts, atomically; false if the lease was lost
 // (then nothing is written).
 bool complete_job(Database& db, const std::string& job_hash, const std::string& owner,
-                  const std::string& summary_json, const std::vector<Artifact>& artifacts, double now);
+                  const std::string& summary_json, const std::vector<Artifact>& artifacts,
+                  double now);
 
 // running -> pending (retry) or failed (permanent, or out of attempts); false if the
 // lease was lost. Returns the new state in `new_state`.
-bool fail_job(Database& db, const std::string& job_hash, const std::string& owner, const std::string& error,
-              bool permanent, double now, std::string* new_state = nullptr);
+bool fail_job(Database& db, const std::string& job_hash, const std::string& owner,
+              const std::string& error, bool permanent, double now,
+              std::string* new_state = nullptr);
 
 // running -> pending without using up the attempt (a clean stop: SIGINT/SIGTERM).
 bool release_job(Database& db, const std::string& job_hash, const std::string& owner, double now);

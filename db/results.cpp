@@ -28,8 +28,8 @@ void ensure_result_columns(Database& db, const std::vector<ResultColumn>& column
         (c.sql_type != "REAL" && c.sql_type != "INTEGER" && c.sql_type != "TEXT")) {
       throw RuntimeError("database: bad result column definition " + c.name);
     }
-    db.exec("ALTER TABLE results ADD COLUMN " + c.name + " " + c.sql_type + " GENERATED ALWAYS AS (json_extract(" +
-            c.source + ", '" + c.json_path + "')) VIRTUAL");
+    db.exec("ALTER TABLE results ADD COLUMN " + c.name + " " + c.sql_type +
+            " GENERATED ALWAYS AS (json_extract(" + c.source + ", '" + c.json_path + "')) VIRTUAL");
     existing.insert(c.name);
   }
   tx.commit();
@@ -43,10 +43,12 @@ std::string CampaignResult::artifact_path(const std::string& name) const {
 }
 
 std::vector<Artifact> job_artifacts(Database& db, const std::string& job_hash) {
-  Statement s(db, "SELECT name, path, size, sha256 FROM artifacts WHERE job_hash = ?1 ORDER BY name");
+  Statement s(db,
+              "SELECT name, path, size, sha256 FROM artifacts WHERE job_hash = ?1 ORDER BY name");
   s.bind(1, job_hash);
   std::vector<Artifact> out;
-  while (s.step()) out.push_back({s.column_text(0), s.column_text(1), s.column_int(2), s.column_text(3)});
+  while (s.step())
+    out.push_back({s.column_text(0), s.column_text(1), s.column_int(2), s.column_text(3)});
   return out;
 }
 
@@ -75,7 +77,9 @@ std::vector<CampaignResult> campaign_results(Database& db, const std::string& ca
 
 std::int64_t record_fit(Database& db, const std::string& campaign, const std::string& kind,
                         const std::string& parameters_json, double now) {
-  Statement s(db, "INSERT INTO fits (campaign, kind, parameters, created) VALUES (?1, ?2, ?3, ?4) RETURNING id");
+  Statement s(db,
+              "INSERT INTO fits (campaign, kind, parameters, created) VALUES (?1, ?2, ?3, ?4) "
+              "RETURNING id");
   s.bind(1, campaign).bind(2, kind).bind(3, parameters_json).bind(4, now);
   if (!s.step()) throw RuntimeError("database: fit not recorded");
   const auto id = s.column_int(0);
@@ -84,14 +88,16 @@ std::int64_t record_fit(Database& db, const std::string& campaign, const std::st
   return id;
 }
 
-std::vector<FitRow> campaign_fits(Database& db, const std::string& campaign, const std::optional<std::string>& kind) {
+std::vector<FitRow> campaign_fits(Database& db, const std::string& campaign,
+                                  const std::optional<std::string>& kind) {
   Statement s(db, R"sql(
     SELECT id, campaign, kind, parameters, created FROM fits
     WHERE campaign = ?1 AND (?2 IS NULL OR kind = ?2) ORDER BY created DESC, id DESC)sql");
   s.bind(1, campaign).bind(2, kind);
   std::vector<FitRow> out;
   while (s.step()) {
-    out.push_back({s.column_int(0), s.column_text(1), s.column_text(2), s.column_text(3), s.column_double(4)});
+    out.push_back({s.column_int(0), s.column_text(1), s.column_text(2), s.column_text(3),
+                   s.column_double(4)});
   }
   return out;
 }

@@ -28,8 +28,8 @@ struct CampaignResult {
   std::string job_hash;
   std::string test_id;
   std::string protocol;
-  std::string spec_json;     // the resolved test spec
-  std::string summary_json;  // summary.json as the job wrote it
+  std::string spec_json;                      // the resolved test spec
+  std::string summary_json;                   // summary.json as the job wrote it
   std::optional<std::string> reference_json;  // the paper's values, if the campaign gave them
   std::string out_dir;
   std::vector<Artifact> artifacts;

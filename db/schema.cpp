@@ -106,8 +106,9 @@ void migrate(Database& db) {
     Transaction tx(db);  // BEGIN IMMEDIATE: two processes opening a new file migrate once
     const int v = db.user_version();
     if (v > schema_version()) {
-      throw RuntimeError("database: " + db.file().string() + " has schema version " + std::to_string(v) +
-                         ", newer than this build knows (" + std::to_string(schema_version()) + ")");
+      throw RuntimeError("database: " + db.file().string() + " has schema version " +
+                         std::to_string(v) + ", newer than this build knows (" +
+                         std::to_string(schema_version()) + ")");
     }
     if (v == schema_version()) {
       tx.commit();

@@ -151,7 +151,8 @@ class Expander {
     }
     const auto& v = doc[key];
     if (!v.is_string() || (name_like && !std::regex_match(v.get<std::string>(), kName))) {
-      issue(key, v.dump() + (name_like ? " must be a string matching [A-Za-z0-9._-]+" : " must be a string"));
+      issue(key, v.dump() + (name_like ? " must be a string matching [A-Za-z0-9._-]+"
+                                       : " must be a string"));
       return {};
     }
     return v.get<std::string>();
@@ -166,7 +167,8 @@ class Expander {
     }
     for (std::size_t i = 0; i < a.size(); ++i) {
       if (!a[i].is_string()) {
-        issue("allowed_folders[" + std::to_string(i) + "]", "expected a string, got " + a[i].dump());
+        issue("allowed_folders[" + std::to_string(i) + "]",
+              "expected a string, got " + a[i].dump());
         continue;
       }
       fs::path p(a[i].get<std::string>());
@@ -183,9 +185,11 @@ class Expander {
     }
     for (const auto& [key, value] : csl.items()) {
       (void)value;
-      if (key != "Gamma" && key != "gamma" && key != "exponent") issue("csl." + key, "unknown field");
+      if (key != "Gamma" && key != "gamma" && key != "exponent")
+        issue("csl." + key, "unknown field");
     }
-    auto number = [&](const char* key, double lo, double hi, std::optional<double> fallback) -> double {
+    auto number = [&](const char* key, double lo, double hi,
+                      std::optional<double> fallback) -> double {
       if (!csl.contains(key)) {
         if (fallback) return *fallback;
         issue(std::string("csl.") + key, "is required");
@@ -193,13 +197,15 @@ class Expander {
       }
       const auto& v = csl[key];
       if (!v.is_number() || !(v.get<double>() > lo && v.get<double>() < hi)) {
-        issue(std::string("csl.") + key, v.dump() + " is outside (" + std::to_string(lo).substr(0, 4) + ", " +
+        issue(std::string("csl.") + key, v.dump() + " is outside (" +
+                                             std::to_string(lo).substr(0, 4) + ", " +
                                              std::to_string(hi).substr(0, 4) + ")");
         return 0;
       }
       return v.get<double>();
     };
-    csl_ = Csl{number("Gamma", 0, 5, std::nullopt), number("gamma", -1, 1, std::nullopt), number("exponent", 0, 2, 0.7)};
+    csl_ = Csl{number("Gamma", 0, 5, std::nullopt), number("gamma", -1, 1, std::nullopt),
+               number("exponent", 0, 2, 0.7)};
   }
 
   void read_seeds(const json& doc) {
@@ -241,8 +247,9 @@ class Expander {
         if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
           issue(where + ".reference." + key, "unknown field");
         } else if (text ? !value.is_string() : !(value.is_number() || value.is_null())) {
-          issue(where + ".reference." + key, "expected " + std::string(text ? "a string" : "a number") + ", got " +
-                                                 value.dump());
+          issue(
+              where + ".reference." + key,
+              "expected " + std::string(text ? "a string" : "a number") + ", got " + value.dump());
         }
       }
     }
@@ -263,12 +270,15 @@ class Expander {
     check_entry_keys(entry, where);
     json partial = merge_partial(defaults_, entry);
     std::optional<json> reference;
-    if (partial.contains("reference") && partial["reference"].is_object()) reference = partial["reference"];
+    if (partial.contains("reference") && partial["reference"].is_object())
+      reference = partial["reference"];
     std::optional<double> psi0;
     if (entry.contains("psi0") && entry["psi0"].is_number()) {
       psi0 = entry["psi0"].get<double>();
-      if (has_path(entry, "specimen.e0")) issue(where + ".psi0", "give either psi0 or specimen.e0, not both");
-    } else if (!has_path(entry, "specimen.e0") && defaults_.contains("psi0") && defaults_["psi0"].is_number()) {
+      if (has_path(entry, "specimen.e0"))
+        issue(where + ".psi0", "give either psi0 or specimen.e0, not both");
+    } else if (!has_path(entry, "specimen.e0") && defaults_.contains("psi0") &&
+               defaults_["psi0"].is_number()) {
       psi0 = defaults_["psi0"].get<double>();
     }
     partial.erase("psi0");
@@ -277,7 +287,8 @@ class Expander {
         partial["consolidation"]["sigma_z0_kPa"].is_number()) {
       // paper eq. 1: e_cs = Gamma + gamma (sigma'_z / 100 kPa)^0.7; psi0 = e0 - e_cs
       const double sigma = partial["consolidation"]["sigma_z0_kPa"].get<double>();
-      const double e_cs = csl_->Gamma + csl_->gamma * std::pow(std::max(sigma, 0.0) / 100.0, csl_->exponent);
+      const double e_cs =
+          csl_->Gamma + csl_->gamma * std::pow(std::max(sigma, 0.0) / 100.0, csl_->exponent);
       partial["specimen"]["e0"] = std::round((*psi0 + e_cs) * 1e6) / 1e6;
     }
     const std::vector<std::int64_t> seeds = seeds_.empty() ? std::vector<std::int64_t>{-1} : seeds_;
@@ -291,7 +302,8 @@ class Expander {
       }
       std::vector<SpecIssue> spec_issues;
       auto spec = resolve_test_spec(p, spec_options_, spec_issues);
-      for (const auto& i : spec_issues) issue(origin_of(i.path, entry, where, axis_origins), i.message);
+      for (const auto& i : spec_issues)
+        issue(origin_of(i.path, entry, where, axis_origins), i.message);
       if (!spec_issues.empty()) continue;
       CampaignJob job;
       job.origin = origin;
@@ -315,7 +327,9 @@ class Expander {
       if (key != "id" && key != "test" && key != "axes") issue(where + "." + key, "unknown field");
     }
     if (!m.contains("id") || !m["id"].is_string()) {
-      issue(where + ".id", "is required: a test id template such as \"DEM-CSS-U-{consolidation.sigma_z0_kPa}-{shear.csr}\"");
+      issue(where + ".id",
+            "is required: a test id template such as "
+            "\"DEM-CSS-U-{consolidation.sigma_z0_kPa}-{shear.csr}\"");
       return false;
     }
     const json base = m.contains("test") ? m["test"] : json::object();
@@ -351,7 +365,8 @@ class Expander {
         entry[pointer(path)] = values[index[a]];
         origins[path] = where + ".axes." + path + "[" + std::to_string(index[a]) + "]";
         const std::string placeholder = "{" + path + "}";
-        for (auto pos = id.find(placeholder); pos != std::string::npos; pos = id.find(placeholder)) {
+        for (auto pos = id.find(placeholder); pos != std::string::npos;
+             pos = id.find(placeholder)) {
           id.replace(pos, placeholder.size(), id_text(values[index[a]]));
         }
       }
@@ -373,7 +388,8 @@ class Expander {
     std::map<std::string, std::string> seen;
     for (const auto& j : c.jobs) {
       auto [it, inserted] = seen.emplace(j.test_id, j.origin);
-      if (!inserted) issue(j.origin + ".test_id", "\"" + j.test_id + "\" is also the id of " + it->second);
+      if (!inserted)
+        issue(j.origin + ".test_id", "\"" + j.test_id + "\" is also the id of " + it->second);
     }
   }
 
@@ -392,8 +408,9 @@ class Expander {
 }  // namespace
 
 const std::vector<std::string>& campaign_keys() {
-  static const std::vector<std::string> keys = {"name",  "description", "allowed_folders", "max_attempts", "csl",
-                                                "seeds", "defaults",    "tests",           "matrix",       "$schema"};
+  static const std::vector<std::string> keys = {
+      "name",  "description", "allowed_folders", "max_attempts", "csl",
+      "seeds", "defaults",    "tests",           "matrix",       "$schema"};
   return keys;
 }
 
@@ -403,7 +420,8 @@ const std::vector<std::string>& campaign_test_extra_keys() {
 }
 
 const std::vector<std::string>& reference_keys() {
-  static const std::vector<std::string> keys = {"source", "test_id", "e0", "psi0", "sigma_z0_kPa", "csr"};
+  static const std::vector<std::string> keys = {"source", "test_id",      "e0",
+                                                "psi0",   "sigma_z0_kPa", "csr"};
   return keys;
 }
 

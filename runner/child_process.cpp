@@ -1,8 +1,8 @@
 #include "runner/child_process.h"
 
 #include <fcntl.h>
-#include <signal.h>
 #include <poll.h>
+#include <signal.h>
 #include <sys/prctl.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
@@ -18,11 +18,14 @@
 namespace shearlab::runner {
 
 std::string ExitStatus::text() const {
-  if (!exited()) return std::string("killed by signal ") + std::to_string(signal) + " (" + strsignal(signal) + ")";
+  if (!exited())
+    return std::string("killed by signal ") + std::to_string(signal) + " (" + strsignal(signal) +
+           ")";
   return "exit code " + std::to_string(code);
 }
 
-ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::filesystem::path& log_file,
+ChildProcess::ChildProcess(const std::vector<std::string>& argv,
+                           const std::filesystem::path& log_file,
                            const std::filesystem::path& work_dir) {
   if (argv.empty()) throw RuntimeError("empty job command");
   // Everything the child needs is prepared before fork: after it, only
@@ -127,15 +130,19 @@ ExitStatus ChildProcess::stop(double grace_s) {
   }
 }
 
-std::filesystem::path current_executable() { return std::filesystem::read_symlink("/proc/self/exe"); }
+std::filesystem::path current_executable() {
+  return std::filesystem::read_symlink("/proc/self/exe");
+}
 
 std::vector<std::string> job_argv(const std::vector<std::string>& command, const std::string& spec,
                                   const std::string& out) {
   std::vector<std::string> argv;
   bool placeholders = false;
   for (auto a : command) {
-    for (const auto& [key, value] : {std::pair{std::string("{spec}"), spec}, std::pair{std::string("{out}"), out}}) {
-      for (auto pos = a.find(key); pos != std::string::npos; pos = a.find(key, pos + value.size())) {
+    for (const auto& [key, value] :
+         {std::pair{std::string("{spec}"), spec}, std::pair{std::string("{out}"), out}}) {
+      for (auto pos = a.find(key); pos != std::string::npos;
+           pos = a.find(key, pos + value.size())) {
         a.replace(pos, key.size(), value);
         placeholders = true;
       }

@@ -10,8 +10,8 @@
 namespace shearlab::runner {
 
 struct ExitStatus {
-  int code = -1;    // exit code if it exited
-  int signal = 0;   // the signal if it was killed
+  int code = -1;   // exit code if it exited
+  int signal = 0;  // the signal if it was killed
   bool exited() const { return signal == 0; }
   std::string text() const;
 };

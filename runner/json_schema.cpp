@@ -67,7 +67,8 @@ json field_schema(const SpecField& f) {
 }  // namespace
 
 json test_spec_json_schema() {
-  json schema = {{"type", "object"}, {"additionalProperties", false}, {"properties", json::object()}};
+  json schema = {
+      {"type", "object"}, {"additionalProperties", false}, {"properties", json::object()}};
   std::map<std::string, json> objects;
   for (const auto& f : test_spec_fields()) {
     const auto dot = f.path.find('.');
@@ -76,7 +77,8 @@ json test_spec_json_schema() {
       continue;
     }
     auto& obj = objects[f.path.substr(0, dot)];
-    if (obj.is_null()) obj = {{"type", "object"}, {"additionalProperties", false}, {"properties", json::object()}};
+    if (obj.is_null())
+      obj = {{"type", "object"}, {"additionalProperties", false}, {"properties", json::object()}};
     obj["properties"][f.path.substr(dot + 1)] = field_schema(f);
   }
   for (auto& [name, obj] : objects) schema["properties"][name] = obj;
@@ -86,28 +88,32 @@ json test_spec_json_schema() {
 json campaign_json_schema() {
   json spec = test_spec_json_schema();
   // A campaign entry: a partial spec plus the campaign-only keys.
-  json reference = {{"type", "object"},
-                    {"additionalProperties", false},
-                    {"description", "the paper's values for this test (not part of the job identity)"},
-                    {"properties",
-                     {{"source", {{"type", "string"}}},
-                      {"test_id", {{"type", "string"}}},
-                      {"e0", {{"type", {"number", "null"}}}},
-                      {"psi0", {{"type", {"number", "null"}}}},
-                      {"sigma_z0_kPa", {{"type", {"number", "null"}}}},
-                      {"csr", {{"type", {"number", "null"}}}}}}};
+  json reference = {
+      {"type", "object"},
+      {"additionalProperties", false},
+      {"description", "the paper's values for this test (not part of the job identity)"},
+      {"properties",
+       {{"source", {{"type", "string"}}},
+        {"test_id", {{"type", "string"}}},
+        {"e0", {{"type", {"number", "null"}}}},
+        {"psi0", {{"type", {"number", "null"}}}},
+        {"sigma_z0_kPa", {{"type", {"number", "null"}}}},
+        {"csr", {{"type", {"number", "null"}}}}}}};
   json entry = spec;
-  entry["properties"]["psi0"] = {{"type", "number"},
-                                 {"exclusiveMinimum", -1},
-                                 {"exclusiveMaximum", 1},
-                                 {"description", "target state parameter; e0 = psi0 + e_cs(sigma_z0) from the campaign's csl"}};
+  entry["properties"]["psi0"] = {
+      {"type", "number"},
+      {"exclusiveMinimum", -1},
+      {"exclusiveMaximum", 1},
+      {"description",
+       "target state parameter; e0 = psi0 + e_cs(sigma_z0) from the campaign's csl"}};
   entry["properties"]["reference"] = reference;
   json name = {{"type", "string"}, {"pattern", "^[A-Za-z0-9._-]+$"}};
   json schema = {
       {"$schema", "https://json-schema.org/draft/2020-12/schema"},
       {"$id", "https://shearlab.invalid/campaign.schema.json"},
       {"title", "shearlab campaign"},
-      {"description", "Generated from runner/spec_schema.cpp by `shearlab campaign schema`; do not edit by hand."},
+      {"description",
+       "Generated from runner/spec_schema.cpp by `shearlab campaign schema`; do not edit by hand."},
       {"type", "object"},
       {"additionalProperties", false},
       {"required", {"name"}},
@@ -119,17 +125,24 @@ json campaign_json_schema() {
         {"allowed_folders",
          {{"type", "array"},
           {"items", {{"type", "string"}}},
-          {"description", "extra folders (relative to the campaign file) that file paths may point into"}}},
+          {"description",
+           "extra folders (relative to the campaign file) that file paths may point into"}}},
         {"max_attempts", {{"type", "integer"}, {"minimum", 1}, {"maximum", 100}}},
         {"csl",
          {{"type", "object"},
           {"additionalProperties", false},
           {"required", {"Gamma", "gamma"}},
-          {"description", "critical state line e_cs = Gamma + gamma (sigma_z/100 kPa)^exponent (paper eq. 1), for psi0 targets"},
+          {"description",
+           "critical state line e_cs = Gamma + gamma (sigma_z/100 kPa)^exponent (paper eq. 1), for "
+           "psi0 targets"},
           {"properties",
            {{"Gamma", {{"type", "number"}, {"exclusiveMinimum", 0}, {"exclusiveMaximum", 5}}},
             {"gamma", {{"type", "number"}, {"exclusiveMinimum", -1}, {"exclusiveMaximum", 1}}},
-            {"exponent", {{"type", "number"}, {"exclusiveMinimum", 0}, {"exclusiveMaximum", 2}, {"default", 0.7}}}}}}},
+            {"exponent",
+             {{"type", "number"},
+              {"exclusiveMinimum", 0},
+              {"exclusiveMaximum", 2},
+              {"default", 0.7}}}}}}},
         {"seeds",
          {{"type", "array"},
           {"minItems", 1},
@@ -144,9 +157,15 @@ json campaign_json_schema() {
             {"additionalProperties", false},
             {"required", {"id", "axes"}},
             {"properties",
-             {{"id", {{"type", "string"}, {"description", "test id template; {spec.path} is replaced by the value, decimal point removed"}}},
+             {{"id",
+               {{"type", "string"},
+                {"description",
+                 "test id template; {spec.path} is replaced by the value, decimal point removed"}}},
               {"test", {{"$ref", "#/$defs/entry"}}},
-              {"axes", {{"type", "object"}, {"minProperties", 1}, {"additionalProperties", {{"type", "array"}, {"minItems", 1}}}}}}}}}}}}}};
+              {"axes",
+               {{"type", "object"},
+                {"minProperties", 1},
+                {"additionalProperties", {{"type", "array"}, {"minItems", 1}}}}}}}}}}}}}};
   return schema;
 }
 
@@ -188,16 +207,20 @@ std::string spec_fields_markdown() {
     }
     return "";
   };
-  std::string out = "| field | type | unit | range | default | meaning |\n|---|---|---|---|---|---|\n";
+  std::string out =
+      "| field | type | unit | range | default | meaning |\n|---|---|---|---|---|---|\n";
   for (const auto& f : test_spec_fields()) {
-    std::string def = f.required ? std::string("required") : (f.has_default ? cat({"`", f.default_value.dump(), "`"}) : std::string());
+    std::string def =
+        f.required ? std::string("required")
+                   : (f.has_default ? cat({"`", f.default_value.dump(), "`"}) : std::string());
     if (f.when) {
       std::string vals;
       for (const auto& v : f.when->values) vals += cat({vals.empty() ? "" : ", ", v});
       def += cat({" (when ", f.when->path, " = ", vals, ")"});
     }
     const std::string range = f.range.unbounded() ? std::string() : f.range.text();
-    out += cat({"| `", f.path, "` | ", type_name(f), " | ", f.unit, " | ", range, " | ", def, " | ", f.doc, " |\n"});
+    out += cat({"| `", f.path, "` | ", type_name(f), " | ", f.unit, " | ", range, " | ", def, " | ",
+                f.doc, " |\n"});
   }
   return out;
 }

@@ -21,8 +21,9 @@ std::string totals_line(db::Database& database, const std::optional<std::string>
     if (campaign && c.campaign != *campaign) continue;
     if (c.total() == c.superseded) continue;
     char buf[200];
-    std::snprintf(buf, sizeof buf, "%s%s: %d/%d done, %d running, %d pending, %d failed", s.empty() ? "" : " | ",
-                  c.campaign.c_str(), c.done, c.total() - c.superseded, c.running, c.pending, c.failed);
+    std::snprintf(buf, sizeof buf, "%s%s: %d/%d done, %d running, %d pending, %d failed",
+                  s.empty() ? "" : " | ", c.campaign.c_str(), c.done, c.total() - c.superseded,
+                  c.running, c.pending, c.failed);
     s += buf;
   }
   return s;
@@ -33,7 +34,8 @@ std::string totals_line(db::Database& database, const std::optional<std::string>
 WorkerStats run_local(const LocalRunOptions& options) {
   const auto& stop = install_stop_signal_handlers();
   ProgressMode mode = options.progress;
-  if (mode == ProgressMode::automatic) mode = ::isatty(STDOUT_FILENO) ? ProgressMode::bars : ProgressMode::plain;
+  if (mode == ProgressMode::automatic)
+    mode = ::isatty(STDOUT_FILENO) ? ProgressMode::bars : ProgressMode::plain;
   ProgressBoard board(options.workers);
   std::vector<WorkerStats> stats(static_cast<std::size_t>(options.workers));
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(options.workers));
@@ -48,7 +50,8 @@ WorkerStats run_local(const LocalRunOptions& options) {
       w.index = i;
       if (w.owner.empty()) w.owner = default_owner(i);
       try {
-        stats[static_cast<std::size_t>(i)] = run_worker(w, any_stop, mode == ProgressMode::none ? nullptr : &board);
+        stats[static_cast<std::size_t>(i)] =
+            run_worker(w, any_stop, mode == ProgressMode::none ? nullptr : &board);
       } catch (...) {
         errors[static_cast<std::size_t>(i)] = std::current_exception();
         abort.store(true);
@@ -71,10 +74,12 @@ WorkerStats run_local(const LocalRunOptions& options) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     if (mode == ProgressMode::plain) {
       for (const auto& l : board.take_lines()) std::cout << l << '\n' << std::flush;
-    } else if (mode == ProgressMode::bars && std::chrono::steady_clock::now() - last_draw > std::chrono::milliseconds(300)) {
+    } else if (mode == ProgressMode::bars &&
+               std::chrono::steady_clock::now() - last_draw > std::chrono::milliseconds(300)) {
       last_draw = std::chrono::steady_clock::now();
       std::string frame;
-      if (drawn > 0) frame += "\033[" + std::to_string(drawn) + "F\033[J";  // back over the last bars
+      if (drawn > 0)
+        frame += "\033[" + std::to_string(drawn) + "F\033[J";  // back over the last bars
       for (const auto& l : board.take_lines()) frame += l + "\n";
       drawn = 0;
       const double now = db::unix_now();

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 #include <cstdio>
 #include <fstream>
+#include <utility>
 
 namespace shearlab::runner {
 
@@ -60,7 +60,8 @@ std::string duration_text(double s) {
   } else if (s < 3600) {
     std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s / 60), static_cast<int>(s) % 60);
   } else {
-    std::snprintf(buf, sizeof buf, "%dh%02dm", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
+    std::snprintf(buf, sizeof buf, "%dh%02dm", static_cast<int>(s / 3600),
+                  static_cast<int>(s / 60) % 60);
   }
   return buf;
 }
@@ -74,8 +75,8 @@ std::string render_bar(const JobProgress& p, int width, double now) {
   bar.back() = ']';
   for (int i = 0; i < filled; ++i) bar[static_cast<std::size_t>(i) + 1] = '#';
   char head[160];
-  std::snprintf(head, sizeof head, "%-22.22s %-13.13s %s %3.0f%%", p.test_id.c_str(), p.phase.c_str(), bar.c_str(),
-                100 * f);
+  std::snprintf(head, sizeof head, "%-22.22s %-13.13s %s %3.0f%%", p.test_id.c_str(),
+                p.phase.c_str(), bar.c_str(), 100 * f);
   std::string s = head;
   char tail[96];
   if (p.cycle && p.phase == "cyclic") {

@@ -57,9 +57,9 @@ std::vector<db::ResultColumn> result_columns() {
     for (auto& ch : name) {
       if (ch == '.') ch = '_';
     }
-    const char* type = f.type == FieldType::integer                                     ? "INTEGER"
+    const char* type = f.type == FieldType::integer                                   ? "INTEGER"
                        : (f.type == FieldType::string || f.type == FieldType::choice) ? "TEXT"
-                                                                                        : "REAL";
+                                                                                      : "REAL";
     out.push_back({name, "spec", "$." + f.path, type});
   }
   return out;

@@ -3,11 +3,11 @@
 #include <sys/wait.h>
 
 #include <array>
-#include <map>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -29,10 +29,11 @@ int pending_jobs(db::Database& database, const std::optional<std::string>& campa
 }
 
 std::string task_script(const SlurmRunOptions& o) {
-  std::string cmd = shell_quote(current_executable().string()) + " --db " +
-                    shell_quote(fs::absolute(o.db_path).string()) + " run --backend local --workers 1 --max-jobs 1" +
-                    " --no-wait --progress plain --jobs-dir " + shell_quote(fs::absolute(o.jobs_dir).string()) +
-                    " --lease-s " + std::to_string(o.lease_s);
+  std::string cmd =
+      shell_quote(current_executable().string()) + " --db " +
+      shell_quote(fs::absolute(o.db_path).string()) +
+      " run --backend local --workers 1 --max-jobs 1" + " --no-wait --progress plain --jobs-dir " +
+      shell_quote(fs::absolute(o.jobs_dir).string()) + " --lease-s " + std::to_string(o.lease_s);
   if (o.campaign) cmd += " --campaign " + shell_quote(*o.campaign);
   if (!o.job_command.empty()) {
     std::string line;
@@ -42,7 +43,9 @@ std::string task_script(const SlurmRunOptions& o) {
     }
     cmd += " --job-command " + shell_quote(line);
   }
-  return "#!/bin/sh\n# One array task = one queue job, claimed through the database (shearlab run).\nexec " + cmd + "\n";
+  return "#!/bin/sh\n# One array task = one queue job, claimed through the database (shearlab "
+         "run).\nexec " +
+         cmd + "\n";
 }
 
 std::string submit_array(db::Database& database, const SlurmRunOptions& o, int tasks) {
@@ -56,9 +59,10 @@ std::string submit_array(db::Database& database, const SlurmRunOptions& o, int t
     out << text;
   }
   fs::permissions(script, fs::perms::owner_all | fs::perms::group_read | fs::perms::others_read);
-  std::string cmd = "sbatch --parsable --job-name=shearlab --array=0-" + std::to_string(tasks - 1) + "%" +
-                    std::to_string(std::max(1, o.concurrency)) + " --ntasks=1 --cpus-per-task=1 --chdir=" +
-                    shell_quote(dir.string()) + " --output=" + shell_quote((dir / "%A_%a.out").string());
+  std::string cmd = "sbatch --parsable --job-name=shearlab --array=0-" + std::to_string(tasks - 1) +
+                    "%" + std::to_string(std::max(1, o.concurrency)) +
+                    " --ntasks=1 --cpus-per-task=1 --chdir=" + shell_quote(dir.string()) +
+                    " --output=" + shell_quote((dir / "%A_%a.out").string());
   for (const auto& a : o.sbatch_args) {
     cmd += ' ';
     cmd += shell_quote(a);
@@ -74,7 +78,8 @@ std::string submit_array(db::Database& database, const SlurmRunOptions& o, int t
     throw RuntimeError("sbatch printed no job id: " + out);
   }
   db::Statement s(database,
-                  "INSERT INTO slurm_arrays (array_job_id, campaign, tasks, script, submitted) VALUES (?1, ?2, ?3, ?4, ?5)");
+                  "INSERT INTO slurm_arrays (array_job_id, campaign, tasks, script, submitted) "
+                  "VALUES (?1, ?2, ?3, ?4, ?5)");
   s.bind(1, id).bind(2, o.campaign).bind(3, tasks).bind(4, text).bind(5, db::unix_now());
   s.run();
   return id;
@@ -108,7 +113,8 @@ std::string capture_command(const std::string& command_line, int* status) {
   std::size_t n = 0;
   while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
   const int st = ::pclose(pipe);
-  if (status) *status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+  if (status)
+    *status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
   return out;
 }
 
@@ -119,7 +125,8 @@ bool slurm_available() {
 }
 
 std::vector<std::string> run_on_slurm(db::Database& database, const SlurmRunOptions& options) {
-  if (!slurm_available()) throw RuntimeError("the slurm backend needs sbatch, squeue and scontrol on PATH");
+  if (!slurm_available())
+    throw RuntimeError("the slurm backend needs sbatch, squeue and scontrol on PATH");
   const auto& stop = install_stop_signal_handlers();
   std::vector<std::string> ids;
   for (int round = 0; round < (options.wait ? options.max_rounds : 1); ++round) {
@@ -127,7 +134,8 @@ std::vector<std::string> run_on_slurm(db::Database& database, const SlurmRunOpti
     if (n == 0) break;
     const auto id = submit_array(database, options, n);
     ids.push_back(id);
-    std::cout << "submitted Slurm array " << id << ": " << n << " tasks, " << options.concurrency << " at a time\n"
+    std::cout << "submitted Slurm array " << id << ": " << n << " tasks, " << options.concurrency
+              << " at a time\n"
               << std::flush;
     if (!options.wait) break;
     std::string last;
@@ -135,7 +143,8 @@ std::vector<std::string> run_on_slurm(db::Database& database, const SlurmRunOpti
       if (stop.load()) {
         // Leave the array alone: its tasks stop cleanly on scancel's SIGTERM if the user
         // wants that; the jobs in the database stay resumable either way.
-        std::cout << "stopped waiting; array " << id << " keeps running (scancel " << id << " to stop it)\n";
+        std::cout << "stopped waiting; array " << id << " keeps running (scancel " << id
+                  << " to stop it)\n";
         return ids;
       }
       std::map<std::string, int> by_state;
@@ -160,7 +169,8 @@ std::vector<SlurmTask> slurm_tasks(const std::string& array_job_id) {
   std::vector<SlurmTask> out;
   int status = 0;
   // scontrol knows pending, running and (for MinJobAge) finished tasks; one line each.
-  const auto text = capture_command("scontrol -o show job " + shell_quote(array_job_id) + " 2>/dev/null", &status);
+  const auto text = capture_command(
+      "scontrol -o show job " + shell_quote(array_job_id) + " 2>/dev/null", &status);
   if (status == 0) {
     std::istringstream lines(text);
     std::string line;
@@ -176,7 +186,8 @@ std::vector<SlurmTask> slurm_tasks(const std::string& array_job_id) {
     }
   }
   if (out.empty()) {
-    const auto q = capture_command("squeue -h -j " + shell_quote(array_job_id) + " -o '%i %T' 2>/dev/null", &status);
+    const auto q = capture_command(
+        "squeue -h -j " + shell_quote(array_job_id) + " -o '%i %T' 2>/dev/null", &status);
     std::istringstream lines(q);
     std::string id, state;
     while (lines >> id >> state) out.push_back({id, state});
@@ -185,7 +196,8 @@ std::vector<SlurmTask> slurm_tasks(const std::string& array_job_id) {
 }
 
 std::vector<std::string> recorded_arrays(db::Database& database, int limit) {
-  db::Statement s(database, "SELECT array_job_id FROM slurm_arrays ORDER BY submitted DESC LIMIT ?1");
+  db::Statement s(database,
+                  "SELECT array_job_id FROM slurm_arrays ORDER BY submitted DESC LIMIT ?1");
   s.bind(1, limit);
   std::vector<std::string> out;
   while (s.step()) out.push_back(s.column_text(0));

@@ -18,12 +18,12 @@ struct SlurmRunOptions {
   std::filesystem::path jobs_dir;
   std::vector<std::string> job_command;  // passed on to the tasks (empty: shearlab sim)
   std::optional<std::string> campaign;
-  int concurrency = 1;                   // the %N of --array: tasks running at once
+  int concurrency = 1;  // the %N of --array: tasks running at once
   double lease_s = 30;
   std::vector<std::string> sbatch_args;  // e.g. --partition=debug --time=60
   bool wait = false;                     // poll squeue until the array has left the queue
   double poll_s = 1.0;
-  int max_rounds = 5;                    // with wait: resubmit for jobs that came back for a retry
+  int max_rounds = 5;  // with wait: resubmit for jobs that came back for a retry
 };
 
 struct SlurmTask {

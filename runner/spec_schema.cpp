@@ -58,15 +58,17 @@ std::vector<SpecField> build_table() {
   std::vector<SpecField> t;
   auto add = [&](SpecField f) { t.push_back(std::move(f)); };
 
-  add(with_default(field("spec_version", T::integer, "-", cc(1, 1), "version of this spec layout"), 1));
+  add(with_default(field("spec_version", T::integer, "-", cc(1, 1), "version of this spec layout"),
+                   1));
   {
-    auto f = required(field("test_id", T::string, "-", any(), "test identifier, e.g. DEM-CSS-U-200-012"));
+    auto f = required(
+        field("test_id", T::string, "-", any(), "test identifier, e.g. DEM-CSS-U-200-012"));
     f.pattern = "[A-Za-z0-9._-]+";
     add(f);
   }
-  add(required(choices(field("protocol", T::choice, "-", any(), "loading protocol"),
-                       {"drained_monotonic", "undrained_monotonic", "undrained_cyclic",
-                        "periodic_simple_shear"})));
+  add(required(choices(
+      field("protocol", T::choice, "-", any(), "loading protocol"),
+      {"drained_monotonic", "undrained_monotonic", "undrained_cyclic", "periodic_simple_shear"})));
   add(with_default(field("seed", T::integer, "-", ge(0), "random seed of specimen generation"), 1));
 
   // material: the `paper` set = Table 2
@@ -74,10 +76,13 @@ std::vector<SpecField> build_table() {
                                  "named defaults for the material fields (paper = Table 2)"),
                            {"paper"}),
                    "paper"));
-  add(with_default(field("material.friction", T::number, "-", cc(0, 10), "interparticle friction mu"), 0.575));
-  add(with_default(field("material.e_star_kPa", T::number, "kPa", oo(0, 1e9), "contact Young modulus E_mod"),
-                   4.0e5));
-  add(with_default(field("material.kratio", T::number, "-", oc(0, 100), "normal / shear stiffness ratio"), 2.0));
+  add(with_default(
+      field("material.friction", T::number, "-", cc(0, 10), "interparticle friction mu"), 0.575));
+  add(with_default(
+      field("material.e_star_kPa", T::number, "kPa", oo(0, 1e9), "contact Young modulus E_mod"),
+      4.0e5));
+  add(with_default(
+      field("material.kratio", T::number, "-", oc(0, 100), "normal / shear stiffness ratio"), 2.0));
   add(with_default(field("material.particle_density_kg_m3", T::number, "kg/m3", oo(0, 1e5),
                          "grain density (Gs 2.65)"),
                    2650.0));
@@ -85,91 +90,119 @@ std::vector<SpecField> build_table() {
                                  "how a contact mixes the two particles' mu_r"),
                            {"mean", "min"}),
                    "mean"));
-  add(with_default(choices(field("material.rolling_friction", T::number_or_choice, "-", ge(0),
-                                 "rolling friction: from sphericity (paper eq. 3) or one number for all"),
-                           {"sphericity"}),
-                   "sphericity"));
-  add(with_default(field("material.side_wall_friction", T::number, "-", cc(0, 10), "side wall friction"), 0.15));
+  add(with_default(
+      choices(field("material.rolling_friction", T::number_or_choice, "-", ge(0),
+                    "rolling friction: from sphericity (paper eq. 3) or one number for all"),
+              {"sphericity"}),
+      "sphericity"));
+  add(with_default(
+      field("material.side_wall_friction", T::number, "-", cc(0, 10), "side wall friction"), 0.15));
   add(with_default(field("material.top_bottom_wall_friction", T::number, "-", cc(0, 10),
                          "top and bottom wall friction"),
                    1.0));
-  add(with_default(field("material.normal_damping_ratio", T::number, "-", co(0, 1), "normal contact damping"), 0.0));
-  add(with_default(field("material.shear_damping_ratio", T::number, "-", co(0, 1), "shear contact damping"), 0.0));
+  add(with_default(
+      field("material.normal_damping_ratio", T::number, "-", co(0, 1), "normal contact damping"),
+      0.0));
+  add(with_default(
+      field("material.shear_damping_ratio", T::number, "-", co(0, 1), "shear contact damping"),
+      0.0));
 
   // psd: cumulative by mass
   add(with_default(choices(field("psd.kind", T::choice, "-", any(), "how the grading is given"),
                            {"uniform_by_mass", "table", "file"}),
                    "uniform_by_mass"));
-  add(when(with_default(field("psd.d_min_mm", T::number, "mm", oo(0, 1e3), "smallest diameter"), 1.0), "psd.kind",
-           {"uniform_by_mass"}));
-  add(when(with_default(field("psd.d_max_mm", T::number, "mm", oo(0, 1e3), "largest diameter"), 2.0), "psd.kind",
-           {"uniform_by_mass"}));
-  add(when(required(field("psd.d_mm", T::number_array, "mm", oo(0, 1e3), "increasing sizes")), "psd.kind",
-           {"table"}));
+  add(when(
+      with_default(field("psd.d_min_mm", T::number, "mm", oo(0, 1e3), "smallest diameter"), 1.0),
+      "psd.kind", {"uniform_by_mass"}));
+  add(when(
+      with_default(field("psd.d_max_mm", T::number, "mm", oo(0, 1e3), "largest diameter"), 2.0),
+      "psd.kind", {"uniform_by_mass"}));
+  add(when(required(field("psd.d_mm", T::number_array, "mm", oo(0, 1e3), "increasing sizes")),
+           "psd.kind", {"table"}));
   add(when(required(field("psd.passing", T::number_array, "-", cc(0, 1),
                           "mass fraction passing, non-decreasing, ends at 1")),
            "psd.kind", {"table"}));
-  add(when(required(field("psd.path", T::string, "-", any(), "CSV d_mm,passing, relative to the campaign file")),
+  add(when(required(field("psd.path", T::string, "-", any(),
+                          "CSV d_mm,passing, relative to the campaign file")),
            "psd.kind", {"file"}));
 
   // sphericity distribution
-  add(with_default(choices(field("sphericity.kind", T::choice, "-", any(), "how the sphericity S is given"),
-                           {"constant", "uniform", "table", "file"}),
-                   "constant"));
-  add(when(with_default(field("sphericity.value", T::number, "-", oc(0, 1), "S of every grain"), 0.9),
-           "sphericity.kind", {"constant"}));
-  add(when(required(field("sphericity.min", T::number, "-", oc(0, 1), "smallest S")), "sphericity.kind",
-           {"uniform"}));
-  add(when(required(field("sphericity.max", T::number, "-", oc(0, 1), "largest S")), "sphericity.kind",
-           {"uniform"}));
+  add(with_default(
+      choices(field("sphericity.kind", T::choice, "-", any(), "how the sphericity S is given"),
+              {"constant", "uniform", "table", "file"}),
+      "constant"));
+  add(when(
+      with_default(field("sphericity.value", T::number, "-", oc(0, 1), "S of every grain"), 0.9),
+      "sphericity.kind", {"constant"}));
+  add(when(required(field("sphericity.min", T::number, "-", oc(0, 1), "smallest S")),
+           "sphericity.kind", {"uniform"}));
+  add(when(required(field("sphericity.max", T::number, "-", oc(0, 1), "largest S")),
+           "sphericity.kind", {"uniform"}));
   add(when(required(field("sphericity.s", T::number_array, "-", oc(0, 1), "increasing S values")),
            "sphericity.kind", {"table"}));
-  add(when(required(field("sphericity.cdf", T::number_array, "-", cc(0, 1), "cumulative fraction, ends at 1")),
+  add(when(required(field("sphericity.cdf", T::number_array, "-", cc(0, 1),
+                          "cumulative fraction, ends at 1")),
            "sphericity.kind", {"table"}));
-  add(when(required(field("sphericity.path", T::string, "-", any(), "CSV s,cdf, relative to the campaign file")),
+  add(when(required(field("sphericity.path", T::string, "-", any(),
+                          "CSV s,cdf, relative to the campaign file")),
            "sphericity.kind", {"file"}));
 
   // specimen
-  add(with_default(field("specimen.length_mm", T::number, "mm", oc(0, 1e4), "specimen length (x)"), 70.0));
-  add(with_default(field("specimen.height_mm", T::number, "mm", oc(0, 1e4), "specimen height (z)"), 30.0));
+  add(with_default(field("specimen.length_mm", T::number, "mm", oc(0, 1e4), "specimen length (x)"),
+                   70.0));
+  add(with_default(field("specimen.height_mm", T::number, "mm", oc(0, 1e4), "specimen height (z)"),
+                   30.0));
   add(with_default(field("specimen.thickness_dmax", T::number, "d_max", ge(2),
                          "periodic out-of-plane thickness in d_max"),
                    2.5));
-  add(required(field("specimen.e0", T::number, "-", oo(0.3, 2), "target void ratio after consolidation")));
+  add(required(
+      field("specimen.e0", T::number, "-", oo(0.3, 2), "target void ratio after consolidation")));
   add(with_default(field("specimen.generation_friction", T::number, "-", cc(0, 10),
                          "friction while the radii grow (dense states)"),
                    0.0));
 
-  add(required(field("consolidation.sigma_z0_kPa", T::number, "kPa", oc(0, 1e5), "vertical consolidation stress")));
+  add(required(field("consolidation.sigma_z0_kPa", T::number, "kPa", oc(0, 1e5),
+                     "vertical consolidation stress")));
 
   // shear
-  add(with_default(field("shear.gamma_max", T::number, "-", oc(0, 2), "monotonic end shear strain"), 0.25));
-  add(when(required(field("shear.csr", T::number, "-", oo(0, 1), "cyclic stress ratio tau_cyc / sigma_z0")),
+  add(with_default(field("shear.gamma_max", T::number, "-", oc(0, 2), "monotonic end shear strain"),
+                   0.25));
+  add(when(required(field("shear.csr", T::number, "-", oo(0, 1),
+                          "cyclic stress ratio tau_cyc / sigma_z0")),
            "protocol", {"undrained_cyclic"}));
-  add(with_default(field("shear.n_cycles_max", T::integer, "-", ge(1), "cyclic cap on cycles"), 50));
+  add(with_default(field("shear.n_cycles_max", T::integer, "-", ge(1), "cyclic cap on cycles"),
+                   50));
   add(with_default(field("shear.inertial_number_max", T::number, "-", oo(0, 1),
                          "inertial number limit; picks the strain rate / period"),
                    1e-4));
   add(with_default(field("shear.strain_rate_per_s", T::number_or_null, "1/s", gt(0),
                          "shear strain rate (null = automatic from inertial_number_max)"),
                    nullptr));
-  add(with_default(field("shear.period_s", T::number_or_null, "s", gt(0), "cyclic period (null = automatic)"),
-                   nullptr));
+  add(with_default(
+      field("shear.period_s", T::number_or_null, "s", gt(0), "cyclic period (null = automatic)"),
+      nullptr));
 
-  add(with_default(choices(field("stop.liquefaction", T::choice, "-", any(), "liquefaction criterion that stops a cyclic test"),
+  add(with_default(choices(field("stop.liquefaction", T::choice, "-", any(),
+                                 "liquefaction criterion that stops a cyclic test"),
                            {"gamma_da_7.5", "gamma_sa_3.75", "ru_0.95", "failure_line"}),
                    "gamma_da_7.5"));
 
   // numerics
-  add(with_default(field("numerics.timestep_safety", T::number, "-", oc(0, 1), "fraction of the critical time step"),
+  add(with_default(field("numerics.timestep_safety", T::number, "-", oc(0, 1),
+                         "fraction of the critical time step"),
                    0.2));
-  add(with_default(field("numerics.local_damping", T::number, "-", co(0, 1), "local (Cundall) damping"), 0.7));
-  add(with_default(field("numerics.density_scaling", T::number, "-", ge(1), "density scaling factor"), 1.0));
-  add(with_default(field("numerics.output_points", T::integer, "-", ge(10), "time-series rows per test"), 400));
-  add(with_default(field("numerics.snapshot_gammas", T::number_array, "-", ge(0), "monotonic snapshot strains"),
-                   json::array({0.0, 0.1, 0.2})));
-  add(with_default(field("numerics.snapshot_cycles", T::integer_array, "-", ge(0), "cyclic snapshot cycles"),
-                   json::array({0, 1, 5})));
+  add(with_default(
+      field("numerics.local_damping", T::number, "-", co(0, 1), "local (Cundall) damping"), 0.7));
+  add(with_default(
+      field("numerics.density_scaling", T::number, "-", ge(1), "density scaling factor"), 1.0));
+  add(with_default(
+      field("numerics.output_points", T::integer, "-", ge(10), "time-series rows per test"), 400));
+  add(with_default(
+      field("numerics.snapshot_gammas", T::number_array, "-", ge(0), "monotonic snapshot strains"),
+      json::array({0.0, 0.1, 0.2})));
+  add(with_default(
+      field("numerics.snapshot_cycles", T::integer_array, "-", ge(0), "cyclic snapshot cycles"),
+      json::array({0, 1, 5})));
   add(with_default(field("numerics.checkpoint_interval_s", T::number, "s", gt(0),
                          "wall-clock seconds between checkpoints"),
                    60.0));

@@ -11,14 +11,14 @@
 namespace shearlab::runner {
 
 enum class FieldType {
-  number,          // a JSON number, stored as double
-  integer,         // a JSON integer
-  string,          // free text matching `pattern` when given
-  choice,          // one of `choices`
-  number_array,    // array of numbers, each within `range`
-  integer_array,   // array of integers, each within `range`
-  number_or_null,  // null means "automatic"
-  number_or_choice // a number within `range`, or one of `choices`
+  number,           // a JSON number, stored as double
+  integer,          // a JSON integer
+  string,           // free text matching `pattern` when given
+  choice,           // one of `choices`
+  number_array,     // array of numbers, each within `range`
+  integer_array,    // array of integers, each within `range`
+  number_or_null,   // null means "automatic"
+  number_or_choice  // a number within `range`, or one of `choices`
 };
 
 struct Bound {
@@ -47,8 +47,8 @@ struct SpecField {
   std::string unit;  // "kPa", "mm", "s", "-" (the unit is also in the name)
   Range range;
   std::vector<std::string> choices;
-  bool required = false;             // required where it applies
-  nlohmann::json default_value;      // used where it applies and is absent (null: none)
+  bool required = false;         // required where it applies
+  nlohmann::json default_value;  // used where it applies and is absent (null: none)
   bool has_default = false;
   std::optional<Condition> when;
   std::string pattern;  // ECMAScript regex for strings, anchored

@@ -16,7 +16,8 @@ extern "C" void on_stop_signal(int sig) {
 }  // namespace
 
 const std::atomic<bool>& install_stop_signal_handlers() {
-  static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+  static_assert(std::atomic<bool>::is_always_lock_free,
+                "the signal handler needs a lock-free flag");
   struct sigaction sa {};
   sa.sa_handler = on_stop_signal;
   sigemptyset(&sa.sa_mask);

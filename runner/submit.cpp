@@ -24,8 +24,8 @@ db::SubmitReport submit_campaign(db::Database& database, const Campaign& campaig
     n.max_attempts = campaign.max_attempts;
     jobs.push_back(std::move(n));
   }
-  db::CampaignRecord record{campaign.name, campaign.description, campaign.source.string(), campaign.document.dump(),
-                            campaign.campaign_hash};
+  db::CampaignRecord record{campaign.name, campaign.description, campaign.source.string(),
+                            campaign.document.dump(), campaign.campaign_hash};
   return db::submit_campaign(database, record, jobs, db::unix_now());
 }
 

@@ -36,7 +36,8 @@ std::string joined(const std::vector<std::string>& v, const char* sep) {
 
 class Resolver {
  public:
-  Resolver(const ResolveOptions& options, std::vector<SpecIssue>& issues) : opt_(options), issues_(issues) {}
+  Resolver(const ResolveOptions& options, std::vector<SpecIssue>& issues)
+      : opt_(options), issues_(issues) {}
 
   json run(const json& partial) {
     if (!partial.is_object()) {
@@ -78,11 +79,14 @@ class Resolver {
   bool applies(const SpecField& f, const json& out, std::string* why) const {
     if (!f.when) return true;
     const json* v = lookup(out, f.when->path);
-    const std::string actual = v && v->is_string() ? v->get<std::string>() : (v ? v->dump() : "unset");
+    const std::string actual =
+        v && v->is_string() ? v->get<std::string>() : (v ? v->dump() : "unset");
     for (const auto& allowed : f.when->values) {
       if (actual == allowed) return true;
     }
-    if (why) *why = "only allowed when " + f.when->path + " is " + joined(f.when->values, " or ") + " (it is " + actual + ")";
+    if (why)
+      *why = "only allowed when " + f.when->path + " is " + joined(f.when->values, " or ") +
+             " (it is " + actual + ")";
     return false;
   }
 
@@ -92,8 +96,9 @@ class Resolver {
       const auto ptr = pointer(f.path);
       // A parent that is not an object was reported by check_unknown already.
       const auto dot = f.path.find('.');
-      const bool parent_ok = dot == std::string::npos || (partial.contains(f.path.substr(0, dot)) &&
-                                                           partial.at(f.path.substr(0, dot)).is_object());
+      const bool parent_ok =
+          dot == std::string::npos || (partial.contains(f.path.substr(0, dot)) &&
+                                       partial.at(f.path.substr(0, dot)).is_object());
       if (parent_ok && partial.contains(ptr)) given = &partial.at(ptr);
     }
     std::string why;
@@ -129,8 +134,9 @@ class Resolver {
   }
 
   bool check_integer(const SpecField& f, const json& v, const std::string& path, json& value) {
-    const bool integral = v.is_number_integer() || (v.is_number_float() && std::isfinite(v.get<double>()) &&
-                                                     std::floor(v.get<double>()) == v.get<double>());
+    const bool integral =
+        v.is_number_integer() || (v.is_number_float() && std::isfinite(v.get<double>()) &&
+                                  std::floor(v.get<double>()) == v.get<double>());
     if (!integral) {
       issue(path, "expected an integer, got " + v.dump());
       return false;
@@ -163,7 +169,8 @@ class Resolver {
         }
         const auto s = v.get<std::string>();
         if (s.empty() || (!f.pattern.empty() && !std::regex_match(s, std::regex(f.pattern)))) {
-          issue(path, v.dump() + " must match " + (f.pattern.empty() ? std::string(".+") : f.pattern));
+          issue(path,
+                v.dump() + " must match " + (f.pattern.empty() ? std::string(".+") : f.pattern));
           return false;
         }
         value = s;
@@ -171,7 +178,8 @@ class Resolver {
       }
       case FieldType::choice:
       case FieldType::number_or_choice: {
-        if (f.type == FieldType::number_or_choice && v.is_number()) return check_number(f, v, path, value);
+        if (f.type == FieldType::number_or_choice && v.is_number())
+          return check_number(f, v, path, value);
         if (v.is_string()) {
           for (const auto& c : f.choices) {
             if (v.get<std::string>() == c) {
@@ -180,8 +188,9 @@ class Resolver {
             }
           }
         }
-        issue(path, v.dump() + " is not one of " + joined(f.choices, " | ") +
-                        (f.type == FieldType::number_or_choice ? " or a number " + f.range.text() : ""));
+        issue(path,
+              v.dump() + " is not one of " + joined(f.choices, " | ") +
+                  (f.type == FieldType::number_or_choice ? " or a number " + f.range.text() : ""));
         return false;
       }
       case FieldType::number_array:
@@ -195,8 +204,9 @@ class Resolver {
         for (std::size_t i = 0; i < v.size(); ++i) {
           json item;
           const auto item_path = path + "[" + std::to_string(i) + "]";
-          const bool good = f.type == FieldType::number_array ? check_number(f, v[i], item_path, item)
-                                                              : check_integer(f, v[i], item_path, item);
+          const bool good = f.type == FieldType::number_array
+                                ? check_number(f, v[i], item_path, item)
+                                : check_integer(f, v[i], item_path, item);
           ok = ok && good;
           value.push_back(item);
         }
@@ -212,7 +222,8 @@ class Resolver {
     const json* xs = lookup(out, xs_path);
     const json* fr = lookup(out, fs_path);
     if (!xs || !fr) return;
-    if (xs->size() < 2) issue(xs_path, "needs at least 2 entries, has " + std::to_string(xs->size()));
+    if (xs->size() < 2)
+      issue(xs_path, "needs at least 2 entries, has " + std::to_string(xs->size()));
     if (xs->size() != fr->size()) {
       issue(fs_path, "has " + std::to_string(fr->size()) + " entries but " + xs_path + " has " +
                          std::to_string(xs->size()));
@@ -220,14 +231,17 @@ class Resolver {
     }
     for (std::size_t i = 1; i < xs->size(); ++i) {
       if ((*xs)[i].get<double>() <= (*xs)[i - 1].get<double>()) {
-        issue(xs_path + "[" + std::to_string(i) + "]", (*xs)[i].dump() + " must be greater than the entry before");
+        issue(xs_path + "[" + std::to_string(i) + "]",
+              (*xs)[i].dump() + " must be greater than the entry before");
       }
       if ((*fr)[i].get<double>() < (*fr)[i - 1].get<double>()) {
-        issue(fs_path + "[" + std::to_string(i) + "]", (*fr)[i].dump() + " must not be below the entry before");
+        issue(fs_path + "[" + std::to_string(i) + "]",
+              (*fr)[i].dump() + " must not be below the entry before");
       }
     }
     if (!fr->empty() && fr->back().get<double>() != 1.0) {
-      issue(fs_path + "[" + std::to_string(fr->size() - 1) + "]", fr->back().dump() + " must be 1 (the last entry)");
+      issue(fs_path + "[" + std::to_string(fr->size() - 1) + "]",
+            fr->back().dump() + " must be 1 (the last entry)");
     }
   }
 
@@ -243,7 +257,8 @@ class Resolver {
     const json* p = lookup(out, path_field);
     if (!p) return;
     fs::path file(p->get<std::string>());
-    if (file.is_relative()) file = (opt_.base_dir.empty() ? fs::current_path() : opt_.base_dir) / file;
+    if (file.is_relative())
+      file = (opt_.base_dir.empty() ? fs::current_path() : opt_.base_dir) / file;
     file = fs::weakly_canonical(file);
     if (!opt_.allowed_roots.empty()) {
       bool inside = false;
@@ -254,8 +269,8 @@ class Resolver {
       if (!inside) {
         std::vector<std::string> roots;
         for (const auto& r : opt_.allowed_roots) roots.push_back(fs::weakly_canonical(r).string());
-        issue(path_field, p->dump() + " resolves to " + file.string() + ", outside the allowed folders (" +
-                              joined(roots, ", ") + ")");
+        issue(path_field, p->dump() + " resolves to " + file.string() +
+                              ", outside the allowed folders (" + joined(roots, ", ") + ")");
         return;
       }
     }
@@ -316,7 +331,9 @@ std::string spec_hash(const nlohmann::json& resolved_spec, std::string_view vers
   return sha256_hex(canonical_json(resolved_spec) + "\n" + std::string(version));
 }
 
-std::string spec_hash(const nlohmann::json& resolved_spec) { return spec_hash(resolved_spec, engine_version()); }
+std::string spec_hash(const nlohmann::json& resolved_spec) {
+  return spec_hash(resolved_spec, engine_version());
+}
 
 nlohmann::json merge_partial(nlohmann::json base, const nlohmann::json& overlay) {
   if (!base.is_object() || !overlay.is_object()) return overlay;

@@ -15,6 +15,7 @@ struct ArtifactProblem {
 };
 
 // Every artifact of every done job (of `campaign`, or all).
-std::vector<ArtifactProblem> verify_artifacts(db::Database& database, const std::optional<std::string>& campaign);
+std::vector<ArtifactProblem> verify_artifacts(db::Database& database,
+                                              const std::optional<std::string>& campaign);
 
 }  // namespace shearlab::runner

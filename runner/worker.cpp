@@ -57,7 +57,8 @@ std::vector<db::Artifact> collect_artifacts(const fs::path& dir, std::string& su
         if (required) throw RuntimeError("the job exited 0 but wrote no " + name);
         continue;
       }
-      out.push_back({name, fs::absolute(p).string(), static_cast<std::int64_t>(fs::file_size(p)), sha256_file_hex(p)});
+      out.push_back({name, fs::absolute(p).string(), static_cast<std::int64_t>(fs::file_size(p)),
+                     sha256_file_hex(p)});
     }
   }
   std::ifstream in(dir / "summary.json", std::ios::binary);
@@ -92,7 +93,8 @@ std::string default_owner(int index) {
   return std::string(host) + ":" + std::to_string(::getpid()) + ":" + std::to_string(index);
 }
 
-WorkerStats run_worker(const WorkerOptions& options, const std::atomic<bool>& stop, ProgressBoard* board) {
+WorkerStats run_worker(const WorkerOptions& options, const std::atomic<bool>& stop,
+                       ProgressBoard* board) {
   WorkerStats stats;
   db::Database database(options.db_path);
   const std::string owner = options.owner.empty() ? default_owner(options.index) : options.owner;
@@ -115,7 +117,8 @@ WorkerStats run_worker(const WorkerOptions& options, const std::atomic<bool>& st
       running.state = "running";
       if (db::list_jobs(database, running).empty()) break;
       const auto until = Clock::now() + std::chrono::duration<double>(options.idle_poll_s);
-      while (!stop.load() && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      while (!stop.load() && Clock::now() < until)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
       continue;
     }
     ++claims;
@@ -125,13 +128,13 @@ WorkerStats run_worker(const WorkerOptions& options, const std::atomic<bool>& st
       fs::create_directories(dir);
       // Same spec, same dir on every attempt: a restarted job resumes from checkpoint.h5.
       write_file_atomically(dir / "spec.json", job->spec_json);
-      child = std::make_unique<ChildProcess>(job_argv(command, (dir / "spec.json").string(), dir.string()),
-                                             dir / "job.log", dir);
+      child = std::make_unique<ChildProcess>(
+          job_argv(command, (dir / "spec.json").string(), dir.string()), dir / "job.log", dir);
     } catch (const std::exception& e) {
       // A full disk or a missing program: this job fails (and is retried); the worker goes on.
       std::string state;
-      if (db::fail_job(database, job->job_hash, owner, std::string("could not start: ") + e.what(), false,
-                       db::unix_now(), &state)) {
+      if (db::fail_job(database, job->job_hash, owner, std::string("could not start: ") + e.what(),
+                       false, db::unix_now(), &state)) {
         ++(state == "failed" ? stats.failed : stats.retried);
       }
       say("could not start " + job->test_id + ": " + e.what());

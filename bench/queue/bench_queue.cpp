@@ -31,7 +31,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 void submit_empty_jobs(const fs::path& db_path, int n) {
   db::Database d(db_path);
@@ -41,7 +43,8 @@ void submit_empty_jobs(const fs::path& db_path, int n) {
     j.job_hash = "bench-" + std::to_string(i);
     j.test_id = "bench-" + std::to_string(i);
     j.protocol = "drained_monotonic";
-    j.spec_json = R"({"test_id":"bench-)" + std::to_string(i) + R"(","protocol":"drained_monotonic"})";
+    j.spec_json =
+        R"({"test_id":"bench-)" + std::to_string(i) + R"(","protocol":"drained_monotonic"})";
     j.engine_version = "bench";
     jobs.push_back(std::move(j));
   }
@@ -54,8 +57,8 @@ int done_jobs(const fs::path& db_path) {
 }
 
 void report(const char* what, int n, int workers, double seconds) {
-  std::printf("%-44s %8.2f s  %9.0f jobs/s  %7.3f ms per job per worker\n", what, seconds, n / seconds,
-              1e3 * seconds * workers / n);
+  std::printf("%-44s %8.2f s  %9.0f jobs/s  %7.3f ms per job per worker\n", what, seconds,
+              n / seconds, 1e3 * seconds * workers / n);
 }
 
 }  // namespace
@@ -81,7 +84,8 @@ int main(int argc, char** argv) {
     for (int w = 0; w < workers; ++w) {
       threads.emplace_back([&, w] {
         db::Database d(db_path);
-        const db::ClaimOptions o{"bench:" + std::to_string(w), 60, (dir / "jobs-a").string(), std::nullopt};
+        const db::ClaimOptions o{"bench:" + std::to_string(w), 60, (dir / "jobs-a").string(),
+                                 std::nullopt};
         while (auto job = db::claim_job(d, o, db::unix_now())) {
           if (!db::complete_job(d, job->job_hash, o.owner, "{}", {}, db::unix_now())) std::abort();
         }
@@ -113,8 +117,8 @@ int main(int argc, char** argv) {
           const auto out = dir / ("jobs-c-" + std::to_string(w));
           fs::create_directories(out);
           while (next.fetch_add(1) < chunk) {
-            runner::ChildProcess child(runner::job_argv({FIXTURE_JOB}, spec.string(), out.string()), out / "job.log",
-                                       out);
+            runner::ChildProcess child(runner::job_argv({FIXTURE_JOB}, spec.string(), out.string()),
+                                       out / "job.log", out);
             while (!child.wait_for(1.0)) {
             }
           }

@@ -31,7 +31,9 @@ std::vector<NewJob> jobs_named(std::initializer_list<const char*> ids) {
 
 CampaignRecord campaign(const std::string& name) { return {name, "d", "c.json", "{}", "h"}; }
 
-ClaimOptions worker(const std::string& owner, double lease = 10) { return {owner, lease, "/jobs", std::nullopt}; }
+ClaimOptions worker(const std::string& owner, double lease = 10) {
+  return {owner, lease, "/jobs", std::nullopt};
+}
 
 }  // namespace
 
@@ -126,7 +128,8 @@ TEST(Queue, transitions_are_guarded_by_owner_and_state) {
   EXPECT_FALSE(heartbeat_job(db, j->job_hash, "intruder", 10, 3.0));
   EXPECT_FALSE(complete_job(db, j->job_hash, "intruder", "{}", {}, 3.0));
   EXPECT_TRUE(heartbeat_job(db, j->job_hash, "w1", 10, 3.0));
-  EXPECT_TRUE(complete_job(db, j->job_hash, "w1", R"({"e0":0.7})", {{"test.h5", "/x/test.h5", 3, "abc"}}, 4.0));
+  EXPECT_TRUE(complete_job(db, j->job_hash, "w1", R"({"e0":0.7})",
+                           {{"test.h5", "/x/test.h5", 3, "abc"}}, 4.0));
   EXPECT_FALSE(complete_job(db, j->job_hash, "w1", "{}", {}, 5.0));  // already done
   EXPECT_FALSE(fail_job(db, j->job_hash, "w1", "late", false, 5.0));
   auto results = campaign_results(db, "c");
@@ -203,7 +206,8 @@ TEST(Results, generated_columns_expose_summary_scalars_to_sql) {
   ensure_result_columns(db, {{"final_e", "summary", "$.final.e", "REAL"}});  // idempotent
   submit_campaign(db, campaign("c"), jobs_named({"a"}), 1.0);
   auto j = claim_job(db, worker("w"), 2.0);
-  ASSERT_TRUE(complete_job(db, j->job_hash, "w", R"({"final":{"e":0.71},"n_liq":{"gamma_da_7.5":12}})", {}, 3.0));
+  ASSERT_TRUE(complete_job(db, j->job_hash, "w",
+                           R"({"final":{"e":0.71},"n_liq":{"gamma_da_7.5":12}})", {}, 3.0));
   Statement s(db, "SELECT final_e, n_liq_gamma_da_7_5, spec_csr FROM results WHERE final_e > 0.7");
   ASSERT_TRUE(s.step());
   EXPECT_DOUBLE_EQ(s.column_double(0), 0.71);

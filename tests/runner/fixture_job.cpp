@@ -60,7 +60,8 @@ int main(int argc, char** argv) {
   }
   const std::string id = spec.value("test_id", "");
   append_line(out / "runs.log", std::to_string(::getpid()));
-  if (const char* log = std::getenv("FIXTURE_RUN_LOG")) append_line(log, id + " " + std::to_string(::getpid()));
+  if (const char* log = std::getenv("FIXTURE_RUN_LOG"))
+    append_line(log, id + " " + std::to_string(::getpid()));
   const bool resumed = fs::exists(out / "checkpoint.h5");
 
   if (id.find("bad-spec") != std::string::npos) {
@@ -73,16 +74,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fixture_job: simulated crash\n");
     return 1;
   }
-  write_atomically(out / "progress.json",
-                   R"({"phase":"consolidation","gamma":0,"cycle":0,"fraction":0.1,"eta_s":1,"updated_unix":0})");
+  write_atomically(
+      out / "progress.json",
+      R"({"phase":"consolidation","gamma":0,"cycle":0,"fraction":0.1,"eta_s":1,"updated_unix":0})");
   if (const char* ms = std::getenv("FIXTURE_SLEEP_MS")) {
     write_atomically(out / "checkpoint.h5", "checkpoint of " + id);
     const int n = std::atoi(ms);
     for (int i = 0; i < 10; ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(n / 10));
-      write_atomically(out / "progress.json", R"({"phase":"shear","gamma":)" + std::to_string(0.025 * i) +
-                                                  R"(,"cycle":0,"fraction":)" + std::to_string(0.1 * (i + 1)) +
-                                                  R"(,"eta_s":)" + std::to_string((10 - i) * n / 10000.0) + "}");
+      write_atomically(out / "progress.json",
+                       R"({"phase":"shear","gamma":)" + std::to_string(0.025 * i) +
+                           R"(,"cycle":0,"fraction":)" + std::to_string(0.1 * (i + 1)) +
+                           R"(,"eta_s":)" + std::to_string((10 - i) * n / 10000.0) + "}");
     }
   }
   // test.h5 stands in for the HDF5 file: a few kB determined by the spec.
@@ -109,10 +112,21 @@ int main(int argc, char** argv) {
       {"max_inertial_number", 1e-5},
       {"inertial_limit_exceeded", false},
       {"resumed", resumed},
-      {"final", {{"gamma", 0.1}, {"e", 0.7}, {"tau_kPa", 50.0}, {"sigma_z_kPa", 100.0}, {"stress_ratio", 0.5}, {"r_u", 0.0}}},
+      {"final",
+       {{"gamma", 0.1},
+        {"e", 0.7},
+        {"tau_kPa", 50.0},
+        {"sigma_z_kPa", 100.0},
+        {"stress_ratio", 0.5},
+        {"r_u", 0.0}}},
       {"peak", {{"stress_ratio", 0.6}, {"gamma", 0.05}}},
-      {"critical", {{"reached", false}, {"stress_ratio", nullptr}, {"e", nullptr}, {"sigma_z_kPa", nullptr}}},
-      {"n_liq", {{"gamma_da_7.5", nullptr}, {"gamma_sa_3.75", nullptr}, {"ru_0.95", nullptr}, {"failure_line", nullptr}}}};
+      {"critical",
+       {{"reached", false}, {"stress_ratio", nullptr}, {"e", nullptr}, {"sigma_z_kPa", nullptr}}},
+      {"n_liq",
+       {{"gamma_da_7.5", nullptr},
+        {"gamma_sa_3.75", nullptr},
+        {"ru_0.95", nullptr},
+        {"failure_line", nullptr}}}};
   write_atomically(out / "summary.json", summary.dump(2));
   write_atomically(out / "progress.json", R"({"phase":"done","fraction":1,"eta_s":0})");
   fs::remove(out / "checkpoint.h5");

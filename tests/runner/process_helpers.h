@@ -39,17 +39,18 @@ inline int wait_exit(pid_t pid) {
 }
 
 // A campaign of n fixture jobs with ids <prefix>-<seed>; written to `file`.
-inline void write_fixture_campaign(const std::filesystem::path& file, const std::string& name, int n,
-                                   int max_attempts = 3, const std::string& prefix = "job") {
+inline void write_fixture_campaign(const std::filesystem::path& file, const std::string& name,
+                                   int n, int max_attempts = 3, const std::string& prefix = "job") {
   nlohmann::json seeds = nlohmann::json::array();
   for (int i = 0; i < n; ++i) seeds.push_back(i);
-  nlohmann::json c = {{"name", name},
-                      {"max_attempts", max_attempts},
-                      {"defaults", {{"specimen", {{"e0", 0.7}}}, {"consolidation", {{"sigma_z0_kPa", 100}}}}},
-                      {"matrix",
-                       {{{"id", prefix + "-{seed}"},
-                         {"test", {{"protocol", "drained_monotonic"}}},
-                         {"axes", {{"seed", seeds}}}}}}};
+  nlohmann::json c = {
+      {"name", name},
+      {"max_attempts", max_attempts},
+      {"defaults", {{"specimen", {{"e0", 0.7}}}, {"consolidation", {{"sigma_z0_kPa", 100}}}}},
+      {"matrix",
+       {{{"id", prefix + "-{seed}"},
+         {"test", {{"protocol", "drained_monotonic"}}},
+         {"axes", {{"seed", seeds}}}}}}};
   std::ofstream(file) << c.dump(1);
 }
 

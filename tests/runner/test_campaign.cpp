@@ -27,7 +27,8 @@ std::vector<SpecIssue> issues_of(const json& doc, const fs::path& source = "/tmp
 }
 
 json base_campaign() {
-  return json::parse(R"({"name": "t", "defaults": {"specimen": {"e0": 0.7}, "consolidation": {"sigma_z0_kPa": 100}},
+  return json::parse(
+      R"({"name": "t", "defaults": {"specimen": {"e0": 0.7}, "consolidation": {"sigma_z0_kPa": 100}},
                          "tests": [{"test_id": "a", "protocol": "drained_monotonic"}]})");
 }
 
@@ -43,9 +44,10 @@ std::string slurp(const fs::path& p) {
 TEST(Campaign, paper_table3_has_the_ten_dem_tests_with_the_papers_ids_and_values) {
   const auto c = load_campaign(kCampaigns / "paper-table3.json");
   ASSERT_EQ(c.jobs.size(), 10u);
-  const char* ids[] = {"DEM-SS-D-100",      "DEM-SS-D-200",      "DEM-SS-U-100",     "DEM-SS-U-200",
-                       "DEM-CSS-U-100-01",  "DEM-CSS-U-100-012", "DEM-CSS-U-100-014", "DEM-CSS-U-200-01",
-                       "DEM-CSS-U-200-012", "DEM-CSS-U-200-014"};
+  const char* ids[] = {"DEM-SS-D-100",      "DEM-SS-D-200",     "DEM-SS-U-100",
+                       "DEM-SS-U-200",      "DEM-CSS-U-100-01", "DEM-CSS-U-100-012",
+                       "DEM-CSS-U-100-014", "DEM-CSS-U-200-01", "DEM-CSS-U-200-012",
+                       "DEM-CSS-U-200-014"};
   for (std::size_t i = 0; i < 10; ++i) EXPECT_EQ(c.jobs[i].test_id, ids[i]);
   const auto& last = c.jobs[9].spec;
   EXPECT_EQ(last["protocol"], "undrained_cyclic");
@@ -62,7 +64,8 @@ TEST(Campaign, paper_table1_twins_match_the_lab_state_parameter_on_the_dem_csl) 
   EXPECT_NEAR(c.jobs[0].spec["specimen"]["e0"].get<double>(), 0.7542, 1e-9);
   EXPECT_EQ((*c.jobs[0].reference)["test_id"], "Exp-SS-D-100");
   // 200 kPa: e_cs = 0.805 - 0.0108 * 2^0.7 = 0.787456..., psi0 -0.05
-  EXPECT_NEAR(c.jobs[6].spec["specimen"]["e0"].get<double>(), 0.805 - 0.0108 * std::pow(2.0, 0.7) - 0.05, 1e-6);
+  EXPECT_NEAR(c.jobs[6].spec["specimen"]["e0"].get<double>(),
+              0.805 - 0.0108 * std::pow(2.0, 0.7) - 0.05, 1e-6);
 }
 
 TEST(Campaign, demo_is_small_and_covers_every_protocol_it_needs) {
@@ -150,7 +153,8 @@ TEST(Campaign, malformed_json_is_an_input_error_naming_the_file) {
 }
 
 TEST(CampaignSchema, published_file_equals_the_generated_schema) {
-  const auto published = json::parse(slurp(fs::path(SHEARLAB_SOURCE_DIR) / "docs" / "campaign.schema.json"));
+  const auto published =
+      json::parse(slurp(fs::path(SHEARLAB_SOURCE_DIR) / "docs" / "campaign.schema.json"));
   EXPECT_EQ(published, campaign_json_schema())
       << "regenerate with: shearlab campaign schema > docs/campaign.schema.json";
 }
@@ -161,13 +165,16 @@ TEST(CampaignSchema, lists_every_field_the_parser_accepts_and_nothing_else) {
   std::size_t leaves = 0;
   for (const auto& f : test_spec_fields()) {
     const auto dot = f.path.find('.');
-    const auto& node = dot == std::string::npos ? entry[f.path] : entry[f.path.substr(0, dot)]["properties"][f.path.substr(dot + 1)];
+    const auto& node = dot == std::string::npos
+                           ? entry[f.path]
+                           : entry[f.path.substr(0, dot)]["properties"][f.path.substr(dot + 1)];
     ASSERT_FALSE(node.is_null()) << f.path;
     if (f.type == FieldType::choice) {
       EXPECT_EQ(node["enum"], json(f.choices)) << f.path;
     }
     if (f.type == FieldType::number && f.range.lo) {
-      EXPECT_EQ(node[f.range.lo->inclusive ? "minimum" : "exclusiveMinimum"], f.range.lo->value) << f.path;
+      EXPECT_EQ(node[f.range.lo->inclusive ? "minimum" : "exclusiveMinimum"], f.range.lo->value)
+          << f.path;
     }
     ++leaves;
   }
@@ -188,7 +195,8 @@ TEST(CampaignSchema, lists_every_field_the_parser_accepts_and_nothing_else) {
 TEST(CampaignCli, bad_campaigns_exit_2_with_the_json_path_and_leave_the_database_unchanged) {
   shearlab::test::TempDir dir;
   const auto db = (dir / "q.db").string();
-  auto r = shearlab::test::run_shearlab("--db '" + db + "' campaign submit '" + (kCampaigns / "demo.json").string() + "'");
+  auto r = shearlab::test::run_shearlab("--db '" + db + "' campaign submit '" +
+                                        (kCampaigns / "demo.json").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto before = sha256_file_hex(db);
   struct Case {
@@ -217,7 +225,8 @@ TEST(CampaignCli, bad_campaigns_exit_2_with_the_json_path_and_leave_the_database
   for (const auto& c : cases) {
     std::ofstream(dir / "c" / "bad.json") << c.text;
     for (const char* verb : {"validate", "submit"}) {
-      r = shearlab::test::run_shearlab("--db '" + db + "' campaign " + verb + " '" + (dir / "c" / "bad.json").string() + "'");
+      r = shearlab::test::run_shearlab("--db '" + db + "' campaign " + verb + " '" +
+                                       (dir / "c" / "bad.json").string() + "'");
       EXPECT_EQ(r.exit_code, 2) << verb << ": " << r.output;
       EXPECT_NE(r.output.find(c.expect), std::string::npos) << verb << ": " << r.output;
     }
@@ -230,7 +239,8 @@ TEST(CampaignCli, resubmission_is_idempotent_and_a_changed_parameter_adds_only_t
   const auto db = "--db '" + (dir / "q.db").string() + "' ";
   auto doc = json::parse(slurp(kCampaigns / "demo.json"));
   std::ofstream(dir / "demo.json") << doc.dump();
-  auto r = shearlab::test::run_shearlab(db + "campaign submit '" + (dir / "demo.json").string() + "'");
+  auto r =
+      shearlab::test::run_shearlab(db + "campaign submit '" + (dir / "demo.json").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("5 new jobs"), std::string::npos) << r.output;
   r = shearlab::test::run_shearlab(db + "campaign submit '" + (dir / "demo.json").string() + "'");
@@ -238,7 +248,8 @@ TEST(CampaignCli, resubmission_is_idempotent_and_a_changed_parameter_adds_only_t
   doc["tests"][0]["consolidation"]["sigma_z0_kPa"] = 150;
   std::ofstream(dir / "demo.json") << doc.dump();
   r = shearlab::test::run_shearlab(db + "campaign submit '" + (dir / "demo.json").string() + "'");
-  EXPECT_NE(r.output.find("1 new jobs, 4 already known, 1 superseded"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1 new jobs, 4 already known, 1 superseded"), std::string::npos)
+      << r.output;
 }
 
 TEST(CampaignSchema, field_table_in_the_docs_equals_the_schema_table) {

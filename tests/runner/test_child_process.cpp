@@ -18,7 +18,8 @@ TEST(JobCommand, appends_spec_and_out_unless_placeholders_are_given) {
 }
 
 TEST(JobCommand, split_honours_quotes) {
-  EXPECT_EQ(split_command("a 'b c' \"d e\"  f ''"), (std::vector<std::string>{"a", "b c", "d e", "f", ""}));
+  EXPECT_EQ(split_command("a 'b c' \"d e\"  f ''"),
+            (std::vector<std::string>{"a", "b c", "d e", "f", ""}));
   EXPECT_TRUE(split_command("").empty());
 }
 
@@ -56,9 +57,11 @@ TEST(ResultColumns, names_are_unique_sql_identifiers) {
   std::set<std::string> names = {"job_hash", "test_id", "protocol", "spec", "summary", "recorded"};
   for (const auto& c : result_columns()) {
     EXPECT_TRUE(names.insert(c.name).second) << c.name;
-    EXPECT_EQ(c.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_"),
-              std::string::npos)
+    EXPECT_EQ(
+        c.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_"),
+        std::string::npos)
         << c.name;
   }
-  EXPECT_TRUE(names.count("final_e") && names.count("n_liq_gamma_da_7_5") && names.count("spec_shear_csr"));
+  EXPECT_TRUE(names.count("final_e") && names.count("n_liq_gamma_da_7_5") &&
+              names.count("spec_shear_csr"));
 }

@@ -22,7 +22,8 @@ const fs::path kScripts = fs::path(SHEARLAB_SOURCE_DIR) / "tests" / "runner" / "
 
 std::string missing_slurm_binaries() {
   std::string missing;
-  for (const char* b : {"slurmctld", "slurmd", "sbatch", "squeue", "scontrol", "sinfo", "munged", "munge"}) {
+  for (const char* b :
+       {"slurmctld", "slurmd", "sbatch", "squeue", "scontrol", "sinfo", "munged", "munge"}) {
     const auto r = test::run_command(std::string("PATH=\"$PATH:/usr/sbin\" command -v ") + b);
     if (r.exit_code != 0) {
       if (!missing.empty()) missing += ", ";
@@ -61,12 +62,14 @@ TEST(Slurm, demo_campaign_runs_as_a_job_array_through_the_same_queue) {
 
   const auto db = dir / "q.db";
   const std::string pre = "--db " + quoted(db) + " ";
-  r = test::run_shearlab(pre + "campaign submit " + quoted(fs::path(SHEARLAB_SOURCE_DIR) / "campaigns" / "demo.json"));
+  r = test::run_shearlab(pre + "campaign submit " +
+                         quoted(fs::path(SHEARLAB_SOURCE_DIR) / "campaigns" / "demo.json"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // SHEARLAB_SLURM_TEST_REAL_SIM=1 runs the demo's real simulations (`shearlab sim`)
   // instead of the fixture job program.
   const bool real_sim = std::getenv("SHEARLAB_SLURM_TEST_REAL_SIM") != nullptr;
-  r = test::run_shearlab(pre + "run --backend slurm --workers 2 --wait --jobs-dir " + quoted(dir / "jobs") +
+  r = test::run_shearlab(pre + "run --backend slurm --workers 2 --wait --jobs-dir " +
+                         quoted(dir / "jobs") +
                          (real_sim ? std::string() : " --job-command " + quoted(FIXTURE_JOB)));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("submitted Slurm array"), std::string::npos) << r.output;

@@ -85,8 +85,9 @@ TEST(TestSpec, reports_every_problem_not_only_the_first) {
   const auto issues = issues_of(partial);
   std::set<std::string> paths;
   for (const auto& i : issues) paths.insert(i.path);
-  EXPECT_EQ(paths, (std::set<std::string>{"shear.csr", "material.friction", "materia", "numerics.output_points",
-                                          "numerics.snapshot_gammas[1]", "consolidation.sigma_z0_kPa"}));
+  EXPECT_EQ(paths, (std::set<std::string>{"shear.csr", "material.friction", "materia",
+                                          "numerics.output_points", "numerics.snapshot_gammas[1]",
+                                          "consolidation.sigma_z0_kPa"}));
 }
 
 TEST(TestSpec, unknown_fields_are_errors_at_every_level) {
@@ -127,7 +128,8 @@ TEST(TestSpec, file_paths_resolve_relative_to_the_source_and_must_exist) {
   auto partial = minimal_cyclic();
   partial["psd"] = {{"kind", "file"}, {"path", "grains/psd.csv"}};
   const auto spec = resolve_test_spec(partial, (dir / "c.json").string());
-  EXPECT_EQ(spec["psd"]["path"], std::filesystem::weakly_canonical(dir / "grains" / "psd.csv").string());
+  EXPECT_EQ(spec["psd"]["path"],
+            std::filesystem::weakly_canonical(dir / "grains" / "psd.csv").string());
   partial["psd"]["path"] = "grains/missing.csv";
   EXPECT_THROW(resolve_test_spec(partial, (dir / "c.json").string()), shearlab::InputError);
 }
@@ -145,7 +147,8 @@ TEST(TestSpec, file_outside_the_allowed_folders_is_an_error) {
   resolve_test_spec(partial, options, issues);
   ASSERT_EQ(issues.size(), 1u);
   EXPECT_EQ(issues[0].path, "psd.path");
-  EXPECT_NE(issues[0].message.find("outside the allowed folders"), std::string::npos) << issues[0].message;
+  EXPECT_NE(issues[0].message.find("outside the allowed folders"), std::string::npos)
+      << issues[0].message;
 }
 
 TEST(TestSpec, hash_ignores_key_order_and_integer_spelling_but_not_values_or_version) {

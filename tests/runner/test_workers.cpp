@@ -23,7 +23,8 @@ const std::string kShearlab = SHEARLAB_BIN;
 const std::string kFixture = FIXTURE_JOB;
 
 std::vector<std::string> run_args(const fs::path& db, const std::vector<std::string>& extra) {
-  std::vector<std::string> a = {kShearlab, "--db", db.string(), "run", "--job-command", kFixture, "--progress", "plain"};
+  std::vector<std::string> a = {kShearlab,       "--db",   db.string(),  "run",
+                                "--job-command", kFixture, "--progress", "plain"};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }
@@ -43,7 +44,8 @@ std::string integrity(db::Database& d) {
 }
 
 void submit(const fs::path& db, const fs::path& campaign) {
-  const auto r = test::run_shearlab("--db '" + db.string() + "' campaign submit '" + campaign.string() + "'");
+  const auto r =
+      test::run_shearlab("--db '" + db.string() + "' campaign submit '" + campaign.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
 }
 
@@ -57,7 +59,8 @@ TEST(Workers, eight_workers_on_500_jobs_never_run_a_job_twice_and_finish_all) {
   const std::string run_log = (dir / "runs.log").string();
   std::vector<pid_t> pids;
   for (int i = 0; i < 8; ++i) {
-    pids.push_back(test::spawn(run_args(db, {"--workers", "1", "--lease-s", "30"}), {"FIXTURE_RUN_LOG=" + run_log},
+    pids.push_back(test::spawn(run_args(db, {"--workers", "1", "--lease-s", "30"}),
+                               {"FIXTURE_RUN_LOG=" + run_log},
                                (dir / ("worker" + std::to_string(i) + ".log")).string()));
   }
   for (auto pid : pids) EXPECT_EQ(test::wait_exit(pid), 0);
@@ -141,12 +144,19 @@ TEST(Workers, crashes_are_retried_in_the_same_folder_and_bad_specs_fail_at_once)
   const auto db = dir / "q.db";
   nlohmann::json c = {{"name", "faults"},
                       {"max_attempts", 3},
-                      {"defaults", {{"specimen", {{"e0", 0.7}}}, {"consolidation", {{"sigma_z0_kPa", 100}}}, {"protocol", "drained_monotonic"}}},
+                      {"defaults",
+                       {{"specimen", {{"e0", 0.7}}},
+                        {"consolidation", {{"sigma_z0_kPa", 100}}},
+                        {"protocol", "drained_monotonic"}}},
                       {"tests",
-                       {{{"test_id", "t-crash-once"}}, {{"test_id", "t-bad-spec"}}, {{"test_id", "t-always-crash"}}, {{"test_id", "t-ok"}}}}};
+                       {{{"test_id", "t-crash-once"}},
+                        {{"test_id", "t-bad-spec"}},
+                        {{"test_id", "t-always-crash"}},
+                        {{"test_id", "t-ok"}}}}};
   std::ofstream(dir / "c.json") << c.dump();
   submit(db, dir / "c.json");
-  const int rc = test::wait_exit(test::spawn(run_args(db, {"--workers", "2"}), {}, (dir / "run.log").string()));
+  const int rc = test::wait_exit(
+      test::spawn(run_args(db, {"--workers", "2"}), {}, (dir / "run.log").string()));
   EXPECT_EQ(rc, 1);  // some jobs failed
   db::Database d(db, db::Database::Mode::read_only);
   std::map<std::string, db::JobRow> by_id;
@@ -154,13 +164,16 @@ TEST(Workers, crashes_are_retried_in_the_same_folder_and_bad_specs_fail_at_once)
   EXPECT_EQ(by_id["t-ok"].state, "done");
   EXPECT_EQ(by_id["t-crash-once"].state, "done");
   EXPECT_EQ(by_id["t-crash-once"].attempts, 2);
-  EXPECT_EQ(test::count_lines(fs::path(*by_id["t-crash-once"].out_dir) / "runs.log"), 2);  // same folder
+  EXPECT_EQ(test::count_lines(fs::path(*by_id["t-crash-once"].out_dir) / "runs.log"),
+            2);  // same folder
   EXPECT_EQ(by_id["t-bad-spec"].state, "failed");
   EXPECT_EQ(by_id["t-bad-spec"].attempts, 1);
-  EXPECT_NE(by_id["t-bad-spec"].error->find("bad test spec"), std::string::npos) << *by_id["t-bad-spec"].error;
+  EXPECT_NE(by_id["t-bad-spec"].error->find("bad test spec"), std::string::npos)
+      << *by_id["t-bad-spec"].error;
   EXPECT_EQ(by_id["t-always-crash"].state, "failed");
   EXPECT_EQ(by_id["t-always-crash"].attempts, 3);
-  EXPECT_NE(by_id["t-always-crash"].error->find("signal"), std::string::npos) << *by_id["t-always-crash"].error;
+  EXPECT_NE(by_id["t-always-crash"].error->find("signal"), std::string::npos)
+      << *by_id["t-always-crash"].error;
   const auto status = test::run_shearlab("--db '" + db.string() + "' status");
   EXPECT_NE(status.output.find("t-always-crash (3 attempts)"), std::string::npos) << status.output;
 }
@@ -170,7 +183,8 @@ TEST(Workers, sigterm_stops_cleanly_and_the_next_run_resumes) {
   const auto db = dir / "q.db";
   test::write_fixture_campaign(dir / "c.json", "stop", 2);
   submit(db, dir / "c.json");
-  const pid_t pid = test::spawn(run_args(db, {"--workers", "2"}), {"FIXTURE_SLEEP_MS=20000"}, (dir / "run.log").string());
+  const pid_t pid = test::spawn(run_args(db, {"--workers", "2"}), {"FIXTURE_SLEEP_MS=20000"},
+                                (dir / "run.log").string());
   // wait until both jobs run
   for (int i = 0; i < 200; ++i) {
     db::Database d(db, db::Database::Mode::read_only);
@@ -188,7 +202,9 @@ TEST(Workers, sigterm_stops_cleanly_and_the_next_run_resumes) {
       EXPECT_TRUE(fs::exists(fs::path(*j.out_dir) / "checkpoint.h5")) << "the job can resume";
     }
   }
-  EXPECT_EQ(test::wait_exit(test::spawn(run_args(db, {"--workers", "2"}), {}, (dir / "run.log").string())), 0);
+  EXPECT_EQ(test::wait_exit(
+                test::spawn(run_args(db, {"--workers", "2"}), {}, (dir / "run.log").string())),
+            0);
   db::Database d(db, db::Database::Mode::read_only);
   EXPECT_EQ(db::state_counts(d)[0].done, 2);
   for (const auto& r : db::campaign_results(d, "stop")) {
@@ -203,9 +219,11 @@ TEST(Workers, heartbeat_keeps_a_long_job_from_being_reclaimed) {
   submit(db, dir / "c.json");
   // the job takes 3 s; the lease is 1 s; a second worker waits to grab it if it expires
   const std::vector<std::string> env = {"FIXTURE_SLEEP_MS=3000"};
-  const pid_t a = test::spawn(run_args(db, {"--workers", "1", "--lease-s", "1"}), env, (dir / "a.log").string());
+  const pid_t a = test::spawn(run_args(db, {"--workers", "1", "--lease-s", "1"}), env,
+                              (dir / "a.log").string());
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const pid_t b = test::spawn(run_args(db, {"--workers", "1", "--lease-s", "1"}), env, (dir / "b.log").string());
+  const pid_t b = test::spawn(run_args(db, {"--workers", "1", "--lease-s", "1"}), env,
+                              (dir / "b.log").string());
   EXPECT_EQ(test::wait_exit(a), 0);
   EXPECT_EQ(test::wait_exit(b), 0);
   db::Database d(db, db::Database::Mode::read_only);
@@ -221,7 +239,9 @@ TEST(Workers, corrupted_or_missing_artifacts_are_detected) {
   const auto db = dir / "q.db";
   test::write_fixture_campaign(dir / "c.json", "art", 3);
   submit(db, dir / "c.json");
-  ASSERT_EQ(test::wait_exit(test::spawn(run_args(db, {"--workers", "2"}), {}, (dir / "run.log").string())), 0);
+  ASSERT_EQ(test::wait_exit(
+                test::spawn(run_args(db, {"--workers", "2"}), {}, (dir / "run.log").string())),
+            0);
   auto r = test::run_shearlab("--db '" + db.string() + "' status --verify");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   std::vector<db::CampaignResult> results;
@@ -232,17 +252,21 @@ TEST(Workers, corrupted_or_missing_artifacts_are_detected) {
   ASSERT_EQ(results.size(), 3u);
   {
     // same size, one byte changed
-    std::fstream f(results[0].artifact_path("test.h5"), std::ios::in | std::ios::out | std::ios::binary);
+    std::fstream f(results[0].artifact_path("test.h5"),
+                   std::ios::in | std::ios::out | std::ios::binary);
     f.seekp(10);
     f.put('#');
   }
   fs::remove(results[1].artifact_path("summary.json"));
   r = test::run_shearlab("--db '" + db.string() + "' status --verify");
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find(results[0].test_id + ": " + results[0].artifact_path("test.h5") + ": sha256 differs"),
+  EXPECT_NE(r.output.find(results[0].test_id + ": " + results[0].artifact_path("test.h5") +
+                          ": sha256 differs"),
             std::string::npos)
       << r.output;
-  EXPECT_NE(r.output.find(results[1].artifact_path("summary.json") + ": missing"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(results[1].artifact_path("summary.json") + ": missing"),
+            std::string::npos)
+      << r.output;
   EXPECT_EQ(r.output.find(results[2].test_id + ":"), std::string::npos) << r.output;
 }
 
@@ -251,7 +275,9 @@ TEST(Workers, export_and_query_read_the_results) {
   const auto db = dir / "q.db";
   test::write_fixture_campaign(dir / "c.json", "exp", 3);
   submit(db, dir / "c.json");
-  ASSERT_EQ(test::wait_exit(test::spawn(run_args(db, {"--workers", "1"}), {}, (dir / "run.log").string())), 0);
+  ASSERT_EQ(test::wait_exit(
+                test::spawn(run_args(db, {"--workers", "1"}), {}, (dir / "run.log").string())),
+            0);
   const std::string pre = "--db '" + db.string() + "' ";
   auto r = test::run_shearlab(pre + "export --csv --campaign exp");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -262,7 +288,8 @@ TEST(Workers, export_and_query_read_the_results) {
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[0]["summary"]["final"]["e"], 0.7);
   EXPECT_EQ(rows[0]["artifacts"].size(), 2u);
-  r = test::run_shearlab(pre + "query --sql \"SELECT COUNT(*) AS n FROM results WHERE spec_seed >= 1\"");
+  r = test::run_shearlab(pre +
+                         "query --sql \"SELECT COUNT(*) AS n FROM results WHERE spec_seed >= 1\"");
   EXPECT_EQ(r.output, "n\n2\n");
   r = test::run_shearlab(pre + "query --sql \"UPDATE jobs SET state = 'pending'\"");
   EXPECT_EQ(r.exit_code, 2) << r.output;
