@@ -261,3 +261,48 @@ TEST(CampaignSchema, field_table_in_the_docs_equals_the_schema_table) {
   EXPECT_EQ(doc.substr(b + begin.size(), e - b - begin.size()), spec_fields_markdown())
       << "regenerate the block with: shearlab campaign schema --markdown";
 }
+
+// The published schema and the parser agree on every bound: a value just inside each
+// bound the schema states is accepted by the parser, a value just outside is rejected.
+TEST(CampaignSchema, every_numeric_bound_in_the_schema_is_the_parsers_bound) {
+  const auto entry = campaign_json_schema()["$defs"]["entry"]["properties"];
+  auto base =
+      json::parse(R"({"test_id": "x", "protocol": "undrained_cyclic", "specimen": {"e0": 0.7},
+                              "consolidation": {"sigma_z0_kPa": 100}, "shear": {"csr": 0.1}})");
+  int checked = 0;
+  for (const auto& f : test_spec_fields()) {
+    if (f.when && f.path != "shear.csr") continue;  // needs another kind; covered elsewhere
+    const auto dot = f.path.find('.');
+    json node = dot == std::string::npos
+                    ? entry[f.path]
+                    : entry[f.path.substr(0, dot)]["properties"][f.path.substr(dot + 1)];
+    if (node.contains("oneOf")) node = node["oneOf"][0];
+    if (node.contains("items")) continue;  // arrays: element bounds tested in TestSpec
+    const bool integer = node.value("type", "") == "integer";
+    const double step = integer ? 1.0 : 1e-9;
+    std::vector<std::pair<double, bool>> probes;  // value, expected accepted
+    for (const auto& [key, ok_offset, bad_offset] :
+         {std::tuple{"minimum", 0.0, -step}, std::tuple{"exclusiveMinimum", step, 0.0},
+          std::tuple{"maximum", 0.0, step}, std::tuple{"exclusiveMaximum", -step, 0.0}}) {
+      if (!node.contains(key)) continue;
+      const double bound = node[key].get<double>();
+      const double scale = std::max(1.0, std::abs(bound));
+      const double ok = bound + ok_offset * (integer ? 1.0 : scale);
+      const double bad = bound + bad_offset * (integer ? 1.0 : scale);
+      probes.emplace_back(ok, true);
+      probes.emplace_back(bad, false);
+    }
+    for (const auto& [value, accepted] : probes) {
+      auto partial = base;
+      partial[json::json_pointer("/" + (dot == std::string::npos ? f.path
+                                                                 : f.path.substr(0, dot) + "/" +
+                                                                       f.path.substr(dot + 1)))] =
+          integer ? json(static_cast<std::int64_t>(value)) : json(value);
+      std::vector<SpecIssue> issues;
+      resolve_test_spec(partial, ResolveOptions{}, issues);
+      EXPECT_EQ(issues.empty(), accepted) << f.path << " = " << value;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 40);
+}
