@@ -125,6 +125,13 @@ std::vector<SpecField> build_table() {
   add(when(required(field("psd.path", T::string, "-", any(),
                           "CSV d_mm,passing, relative to the campaign file")),
            "psd.kind", {"file"}));
+  {
+    auto f = when(field("psd.file_sha256", T::string, "-", any(),
+                        "SHA-256 of the file; filled in when resolved, checked when given"),
+                  "psd.kind", {"file"});
+    f.pattern = "[0-9a-f]{64}";
+    add(f);
+  }
 
   // sphericity distribution
   add(with_default(
@@ -146,6 +153,13 @@ std::vector<SpecField> build_table() {
   add(when(required(field("sphericity.path", T::string, "-", any(),
                           "CSV s,cdf, relative to the campaign file")),
            "sphericity.kind", {"file"}));
+  {
+    auto f = when(field("sphericity.file_sha256", T::string, "-", any(),
+                        "SHA-256 of the file; filled in when resolved, checked when given"),
+                  "sphericity.kind", {"file"});
+    f.pattern = "[0-9a-f]{64}";
+    add(f);
+  }
 
   // specimen
   add(with_default(field("specimen.length_mm", T::number, "mm", oc(0, 1e4), "specimen length (x)"),

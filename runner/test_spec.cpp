@@ -280,6 +280,16 @@ class Resolver {
       return;
     }
     out[pointer(path_field)] = file.string();  // the job runs elsewhere: pass an absolute path
+    // The file's content is part of the job's identity, and a job must not run with a
+    // file that changed after its spec was made.
+    const std::string sha_field = path_field.substr(0, path_field.find('.')) + ".file_sha256";
+    const std::string actual = sha256_file_hex(file);
+    if (const json* given = lookup(out, sha_field); given && given->get<std::string>() != actual) {
+      issue(sha_field, "the file " + file.string() +
+                           " has changed since the spec was made (its SHA-256 is " + actual + ")");
+      return;
+    }
+    out[pointer(sha_field)] = actual;
   }
 
   void check_relations(json& out) {

@@ -130,6 +130,13 @@ TEST(TestSpec, file_paths_resolve_relative_to_the_source_and_must_exist) {
   const auto spec = resolve_test_spec(partial, (dir / "c.json").string());
   EXPECT_EQ(spec["psd"]["path"],
             std::filesystem::weakly_canonical(dir / "grains" / "psd.csv").string());
+  EXPECT_EQ(spec["psd"]["file_sha256"], sha256_file_hex(dir / "grains" / "psd.csv"));
+  // a resolved spec carries the file's checksum: a changed file is caught, and changes
+  // the job's identity
+  EXPECT_EQ(resolve_test_spec(spec, (dir / "c.json").string()), spec);
+  std::ofstream(dir / "grains" / "psd.csv") << "d_mm,passing\n1,0\n3,1\n";
+  EXPECT_THROW(resolve_test_spec(spec, (dir / "c.json").string()), shearlab::InputError);
+  EXPECT_NE(spec_hash(resolve_test_spec(partial, (dir / "c.json").string())), spec_hash(spec));
   partial["psd"]["path"] = "grains/missing.csv";
   EXPECT_THROW(resolve_test_spec(partial, (dir / "c.json").string()), shearlab::InputError);
 }
