@@ -1,1 +1,4 @@
 # Tests of grains/ (see tests/CMakeLists.txt for shearlab_add_test).
+shearlab_add_test(NAME test_grains LABELS unit
+  SOURCES test_shape_accuracy.cpp test_touching_grains.cpp
+  LIBS shearlab::grains)

@@ -1,0 +1,36 @@
+#pragma once
+// True (Wadell) sphericity S from the perimeter sphericity S_P of a grain's projection.
+// Rorato et al. (2019) give such a correlation, but its coefficients are not available to
+// this project; the default is fitted here on synthetic 3D grains (docs/grains.md,
+// "Correlation"). Correlations are rows of a table: adding one is adding a row.
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace shearlab::grains {
+
+struct SphericityCorrelation {
+  std::string_view name;
+  std::string_view description;
+  double (*true_sphericity)(double s_p);  // defined for s_p in (0, 1]; 1 above
+};
+
+const std::vector<SphericityCorrelation>& sphericity_correlations();
+
+// The named correlation; throws InputError naming `field` and the known names otherwise.
+const SphericityCorrelation& find_sphericity_correlation(std::string_view name,
+                                                         const std::string& field);
+
+inline constexpr std::string_view kDefaultSphericityCorrelation = "synthetic_convex_v1";
+
+// The default's functional form, S = 1 - alpha (1 - S_P)^beta, with its fitted
+// coefficients (correlation_fit.h reproduces them from the seeded synthetic grains).
+struct PowerGapFit {
+  double alpha = 0;
+  double beta = 0;
+  double operator()(double s_p) const;
+};
+inline constexpr double kSyntheticConvexAlpha = 1.0;
+inline constexpr double kSyntheticConvexBeta = 1.0;
+
+}  // namespace shearlab::grains
