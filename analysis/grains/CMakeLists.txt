@@ -7,6 +7,9 @@ add_library(shearlab_grains STATIC
   segmentation.cpp
   sphericity_correlation.cpp
   grain_analysis.cpp
+  distributions.cpp
+  scan_outputs.cpp
+  grains_commands.cpp
   synthetic_scan.cpp)
 add_library(shearlab::grains ALIAS shearlab_grains)
 target_include_directories(shearlab_grains PUBLIC ${CMAKE_SOURCE_DIR})

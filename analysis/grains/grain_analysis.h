@@ -5,26 +5,13 @@
 #include <string>
 #include <vector>
 
+#include "analysis/grains/analysis_options.h"
 #include "analysis/grains/polygon.h"
 #include "analysis/grains/saturation_field.h"
 #include "analysis/grains/segmentation.h"
 #include "analysis/grains/sphericity_correlation.h"
 
 namespace shearlab::grains {
-
-struct AnalysisOptions {
-  double dpi = 0;                             // scan resolution, (0, 100000]
-  std::optional<double> saturation_threshold;  // (0, 1); Otsu's when empty
-  double blur_sigma_px = 1.0;                 // [0, 10]
-  int opening_radius_px = 1;                  // [0, 20]
-  double min_diameter_px = 10;                // smaller grains are excluded and counted
-  double min_contrast = 0.08;  // least saturation gap between grains and paper, (0, 1)
-  MarkerOptions markers;
-  std::string correlation{kDefaultSphericityCorrelation};
-};
-
-// Checks every option once, at the edge; throws InputError naming the option.
-void validate(const AnalysisOptions& options);
 
 enum class GrainStatus { measured, touches_border, too_small };
 const char* to_string(GrainStatus s);

@@ -21,8 +21,6 @@ const std::vector<SphericityCorrelation>& sphericity_correlations();
 const SphericityCorrelation& find_sphericity_correlation(std::string_view name,
                                                          const std::string& field);
 
-inline constexpr std::string_view kDefaultSphericityCorrelation = "synthetic_convex_v1";
-
 // The default's functional form, S = 1 - alpha (1 - S_P)^beta, with its fitted
 // coefficients (correlation_fit.h reproduces them from the seeded synthetic grains).
 struct PowerGapFit {

@@ -23,6 +23,12 @@ Polygon scaled_about_centroid(Polygon p, double f) {
   return p;
 }
 
+// The outline scaled about its centroid so that its minimum width grows by 2 * by_px.
+Polygon grown(const Polygon& p, double by_px) {
+  const double w = feret_diameters(convex_hull(p)).min;
+  return scaled_about_centroid(p, 1 + 2 * by_px / w);
+}
+
 // Two bounds per axis: [min, max] of the projections of p on (ux, uy).
 std::pair<double, double> project(const Polygon& p, double ux, double uy) {
   double lo = 1e300, hi = -1e300;
@@ -251,8 +257,11 @@ SynthScan synthesize_scan(const SynthOptions& o) {
       g = place_in_contact(anchor, g, rng.uniform(0, 2 * kPi), depth);
       // A point-like contact: the overlap stays narrow against the smaller grain, or the
       // pair would look like one grain to anybody, so no watershed could split it.
-      const Polygon neck = convex_intersection(convex_hull(anchor), convex_hull(g));
-      if (neck.size() >= 3 && feret_diameters(convex_hull(neck)).max > feret_small / 3) continue;
+      // Measured on outlines grown by 0.75 px: blur and anti-aliasing join near-parallel
+      // edges that a pixel-wide gap still separates.
+      const Polygon neck =
+          convex_intersection(grown(convex_hull(anchor), 0.75), grown(convex_hull(g), 0.75));
+      if (neck.size() >= 3 && feret_diameters(convex_hull(neck)).max > feret_small / 2) continue;
       bool clear = true;
       for (const auto& m : members)
         if (&m != &anchor && convex_overlap(scaled_about_centroid(m, 1.15), g)) clear = false;

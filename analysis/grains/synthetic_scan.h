@@ -10,6 +10,7 @@
 
 #include "analysis/grains/polygon.h"
 #include "analysis/grains/rng.h"
+#include "analysis/grains/synth_options.h"
 
 namespace shearlab::grains {
 
@@ -46,22 +47,6 @@ struct ScanStyle {
 cv::Mat3b render_scan(cv::Size size, const std::vector<SceneGrain>& grains, const ScanStyle& style);
 
 // --- whole synthetic scans ---
-struct SynthOptions {
-  int width_px = 1600;
-  int height_px = 1200;
-  int n_grains = 120;           // aimed at; fewer when they do not fit
-  double dpi = 600;
-  double d_min_mm = 1.0;        // equivalent diameters, uniform in [d_min, d_max]
-  double d_max_mm = 2.0;
-  double cluster_fraction = 0.4;  // share of grains placed in contact clusters
-  int max_cluster = 5;            // grains in a cluster, 2..5
-  double ellipse_fraction = 0.2;  // the rest are angular polygons
-  int border_grains = 4;          // grains cut by the image border (to be excluded)
-  double min_gap_px = 6;          // between clusters
-  std::uint64_t seed = 1;
-  double noise_sigma = 2.0;
-};
-void validate(const SynthOptions& options);
 
 struct SynthGrainTruth {
   int id = 0;

@@ -5,16 +5,9 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-namespace shearlab::grains {
+#include "analysis/grains/analysis_options.h"
 
-struct MarkerOptions {
-  // A maximum of the distance transform marks its own grain only if it rises above the
-  // saddle to a higher one by at least max(h_px, h_relative * its height): a convex grain's
-  // distance transform has a single maximum up to pixel noise, two grains in contact
-  // meet at a neck much narrower than either.
-  double h_px = 1.5;
-  double h_relative = 0.25;
-};
+namespace shearlab::grains {
 
 // Significant maxima (their dynamics, computed with a union-find flooding in decreasing
 // distance) of `dist` over the pixels where `mask` is set, as row-major pixel indices,

@@ -2,3 +2,6 @@
 shearlab_add_test(NAME test_grains LABELS unit
   SOURCES test_shape_accuracy.cpp test_touching_grains.cpp
   LIBS shearlab::grains)
+shearlab_add_test(NAME test_grains_cli LABELS integration
+  SOURCES test_grains_cli.cpp
+  LIBS shearlab::grains nlohmann_json::nlohmann_json)

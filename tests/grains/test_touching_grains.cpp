@@ -15,7 +15,7 @@ namespace {
 // one from a fresh direction, kept only when it does not overlap the others.
 std::vector<Polygon> cluster(Rng& rng, int n, bool angular) {
   std::vector<Polygon> members;
-  Point2 centre{250, 250};
+  Point2 centre{300, 300};
   auto make = [&] {
     const double r = rng.uniform(22, 40);
     return angular ? angular_outline(rng, centre, r, rng.uniform(1, 1.6), rng.integer(5, 9))
@@ -24,11 +24,24 @@ std::vector<Polygon> cluster(Rng& rng, int n, bool angular) {
   members.push_back(make());
   while (static_cast<int>(members.size()) < n) {
     Polygon g = place_in_contact(members.back(), make(), rng.uniform(0, 2 * kPi), 1.0);
-    const Polygon neck = convex_intersection(convex_hull(members.back()), convex_hull(g));
-    if (neck.size() >= 3 && feret_diameters(convex_hull(neck)).max > 12) continue;
+    const double small = std::min(feret_diameters(convex_hull(g)).min,
+                                  feret_diameters(convex_hull(members.back())).min);
+    // Outlines grown by 0.75 px: blur and anti-aliasing also join edges a pixel apart; the
+    // neck stays under half the smaller grain's width (as synthesize_scan does).
+    auto grown = [](const Polygon& p) {
+      const Point2 c = polygon_centroid(p);
+      const double f = 1 + 1.5 / feret_diameters(convex_hull(p)).min;
+      Polygon out;
+      for (const auto& v : p) out.push_back({c.x + f * (v.x - c.x), c.y + f * (v.y - c.y)});
+      return out;
+    };
+    const Polygon neck = convex_intersection(grown(convex_hull(members.back())), grown(convex_hull(g)));
+    if (neck.size() >= 3 && feret_diameters(convex_hull(neck)).max > small / 2) continue;
     bool clear = true;
+    for (const auto& v : g)  // well inside the 600 x 600 scan
+      if (v.x < 20 || v.y < 20 || v.x > 580 || v.y > 580) clear = false;
     for (std::size_t k = 0; k + 1 < members.size(); ++k)
-      if (convex_overlap(members[k], g)) clear = false;
+      if (convex_overlap(grown(members[k]), grown(g))) clear = false;  // apart from the others
     if (clear) members.push_back(std::move(g));
   }
   return members;
@@ -60,7 +73,7 @@ TEST(TouchingGrains, counts_are_exact_for_clusters_of_two_to_five_grains) {
     for (bool angular : {false, true}) {
       for (int rep = 0; rep < 3; ++rep) {
         const auto members = cluster(rng, n, angular);
-        const auto a = analyze_scan(scan_of(members, {500, 500}, 100 * n + rep), options_at(600),
+        const auto a = analyze_scan(scan_of(members, {600, 600}, 100 * n + rep), options_at(600),
                                     "cluster");
         EXPECT_EQ(static_cast<int>(measured(a).size()), n)
             << n << (angular ? " angular" : " elliptic") << " grains, repetition " << rep;
