@@ -87,6 +87,33 @@ void register_synth(CLI::App& grains) {
   });
 }
 
+void register_fit_correlation(CLI::App& grains) {
+  auto r = std::make_shared<grains::FitCorrelationRequest>();
+  auto* cmd = grains.add_subcommand(
+      "fit-correlation",
+      "Derive the S = f(S_P) correlation from seeded synthetic 3D grains (docs/grains.md)");
+  cmd->add_option("--out", r->out_dir, "Output folder")->capture_default_str();
+  cmd->add_option("--seed", r->seed, "Random seed")->capture_default_str();
+  cmd->add_option("--ellipsoids", r->ellipsoids, "Synthetic ellipsoids")->capture_default_str();
+  cmd->add_option("--polyhedra", r->polyhedra, "Synthetic convex polyhedra")->capture_default_str();
+  cmd->add_option("--projections", r->projections, "Random projections per grain")
+      ->capture_default_str();
+  cmd->callback([r] {
+    const auto rep = grains::fit_correlation(*r);
+    std::cout.precision(10);
+    std::cout << "S = 1 - alpha (1 - S_P)^beta: alpha = " << rep.alpha << ", beta = " << rep.beta
+              << "\n" << rep.n << " samples, rms residual " << rep.rms << ", R^2 " << rep.r_squared
+              << "\nplots: " << rep.plots << "\n";
+    for (const auto& f : rep.files) std::cout << "wrote " << f.string() << "\n";
+  });
+}
+
+void register_perimeter_check(CLI::App& grains) {
+  auto* cmd = grains.add_subcommand(
+      "perimeter-check", "Print the perimeter error against analytic shapes (Markdown table)");
+  cmd->callback([] { std::cout << grains::perimeter_check_table(); });
+}
+
 }  // namespace
 
 void register_grains(CLI::App& app, Context&) {
@@ -94,6 +121,8 @@ void register_grains(CLI::App& app, Context&) {
   cmd->require_subcommand(1);
   register_analyze(*cmd);
   register_synth(*cmd);
+  register_fit_correlation(*cmd);
+  register_perimeter_check(*cmd);
 }
 
 }  // namespace shearlab::cli

@@ -10,6 +10,10 @@ add_library(shearlab_grains STATIC
   distributions.cpp
   scan_outputs.cpp
   grains_commands.cpp
+  grain_shapes_3d.cpp
+  correlation_fit.cpp
+  perimeter_check.cpp
+  correlation_outputs.cpp
   synthetic_scan.cpp)
 add_library(shearlab::grains ALIAS shearlab_grains)
 target_include_directories(shearlab_grains PUBLIC ${CMAKE_SOURCE_DIR})

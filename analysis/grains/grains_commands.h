@@ -39,3 +39,27 @@ int write_synthetic_scan(const SynthOptions& options, const std::filesystem::pat
                          const std::filesystem::path& truth_csv);
 
 }  // namespace shearlab::grains
+
+namespace shearlab::grains {
+
+struct FitCorrelationRequest {
+  std::filesystem::path out_dir = "correlation";
+  std::uint64_t seed = 1;
+  int ellipsoids = 1500;
+  int polyhedra = 1500;
+  int projections = 8;
+};
+struct FitCorrelationReport {
+  double alpha = 0, beta = 0, rms = 0, r_squared = 0;
+  int n = 0;
+  std::string plots;
+  std::vector<std::filesystem::path> files;
+};
+// Derives S = 1 - alpha (1 - S_P)^beta from seeded synthetic 3D grains; writes
+// samples.csv, bins.csv, fit.json and correlation.png into out_dir.
+FitCorrelationReport fit_correlation(const FitCorrelationRequest& request);
+
+// The perimeter error table (Markdown) of docs/grains.md.
+std::string perimeter_check_table();
+
+}  // namespace shearlab::grains

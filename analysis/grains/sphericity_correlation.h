@@ -28,7 +28,9 @@ struct PowerGapFit {
   double beta = 0;
   double operator()(double s_p) const;
 };
-inline constexpr double kSyntheticConvexAlpha = 1.0;
-inline constexpr double kSyntheticConvexBeta = 1.0;
+// From `shearlab grains fit-correlation` with its defaults (seed 1, 1500 ellipsoids, 1500
+// polyhedra, 8 projections each): rms residual 0.056 in S over 24000 projections.
+inline constexpr double kSyntheticConvexAlpha = 0.5651053335100262;
+inline constexpr double kSyntheticConvexBeta = 0.5130839733775526;
 
 }  // namespace shearlab::grains
