@@ -1,6 +1,7 @@
 #include "analysis/grains/synthetic_scan.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -38,6 +39,17 @@ std::pair<double, double> project(const Polygon& p, double ux, double uy) {
     hi = std::max(hi, s);
   }
   return {lo, hi};
+}
+
+bool boxes_apart(const Polygon& a, const Polygon& b) {
+  auto box = [](const Polygon& p) {
+    std::array<double, 4> r{1e300, -1e300, 1e300, -1e300};
+    for (const auto& v : p)
+      r = {std::min(r[0], v.x), std::max(r[1], v.x), std::min(r[2], v.y), std::max(r[3], v.y)};
+    return r;
+  };
+  const auto ba = box(a), bb = box(b);
+  return bb[1] <= ba[0] || ba[1] <= bb[0] || bb[3] <= ba[2] || ba[3] <= bb[2];
 }
 
 cv::Scalar random_dye(Rng& rng) {
@@ -98,6 +110,7 @@ Polygon translated(Polygon p, double dx, double dy) {
 }
 
 bool convex_overlap(const Polygon& a, const Polygon& b) {
+  if (boxes_apart(a, b)) return false;  // most pairs are far apart
   for (const Polygon* p : {&a, &b}) {
     for (std::size_t i = 0, n = p->size(); i < n; ++i) {
       const Point2& u = (*p)[i];
@@ -139,7 +152,7 @@ Polygon place_in_contact(const Polygon& fixed, const Polygon& mover, double dir,
   auto at = [&](double s) { return translated(m0, s * ux, s * uy); };
   double lo = 0, hi = 1;
   while (convex_overlap(fixed, at(hi))) hi *= 2;
-  for (int it = 0; it < 60; ++it) {
+  for (int it = 0; it < 40; ++it) {  // to 1e-12 of the first bracket
     const double mid = (lo + hi) / 2;
     (convex_overlap(fixed, at(mid)) ? lo : hi) = mid;
   }
@@ -220,7 +233,7 @@ SynthScan synthesize_scan(const SynthOptions& o) {
     if (rng.uniform() < o.ellipse_fraction) {
       shape = "ellipse";
       const double e = rng.uniform(1.0, 2.0);
-      return ellipse_outline({0, 0}, r * std::sqrt(e), r / std::sqrt(e), rng.uniform(0, kPi), 180);
+      return ellipse_outline({0, 0}, r * std::sqrt(e), r / std::sqrt(e), rng.uniform(0, kPi), 96);
     }
     shape = "angular";
     return angular_outline(rng, {0, 0}, r, rng.uniform(1.0, 1.8), rng.integer(5, 10));
@@ -237,8 +250,8 @@ SynthScan synthesize_scan(const SynthOptions& o) {
       if (std::hypot(p.c.x - c.x, p.c.y - c.y) < p.radius + radius + gap) return false;
     return true;
   };
-  int made = 0;
-  for (int attempt = 0; made < o.n_grains && attempt < 20 * o.n_grains; ++attempt) {
+  int made = 0, misses = 0;  // placements in a row that found no room: the scan is full
+  for (int attempt = 0; made < o.n_grains && attempt < 20 * o.n_grains && misses < 100; ++attempt) {
     int size = 1;
     if (rng.uniform() < o.cluster_fraction) size = rng.integer(2, o.max_cluster);
     size = std::min(size, o.n_grains - made);
@@ -279,7 +292,11 @@ SynthScan synthesize_scan(const SynthOptions& o) {
       c = {rng.uniform(radius + 2, o.width_px - radius - 3), rng.uniform(radius + 2, o.height_px - radius - 3)};
       ok = fits(c, radius, o.min_gap_px);
     }
-    if (!ok) continue;
+    if (!ok) {
+      ++misses;
+      continue;
+    }
+    misses = 0;
     placed.push_back({c, radius});
     ++cluster_id;
     for (std::size_t k = 0; k < members.size(); ++k) {
