@@ -29,6 +29,9 @@ void register_analyze(CLI::App& grains) {
       ->capture_default_str();
   cmd->add_option("--blur", req->options.blur_sigma_px, "Gaussian smoothing sigma (px)")
       ->capture_default_str();
+  cmd->add_option("--outline-blur", req->options.outline_blur_sigma_px,
+                  "Gaussian smoothing sigma (px) of the colour contrast the outlines follow")
+      ->capture_default_str();
   cmd->add_option("--opening", req->options.opening_radius_px,
                   "Radius of the morphological opening (px)")
       ->capture_default_str();

@@ -16,9 +16,25 @@ void check_range(double v, double lo, double hi, bool lo_open, const std::string
   if (!ok) throw InputError("command line", field, "must be in " + range + ", got " + std::to_string(v));
 }
 
-// The subpixel outline of region `r`: the iso-line of the saturation field at the threshold,
-// with every other grain's pixels turned to paper so that touching grains part along the
-// watershed line.
+// The grain's own contrast to the paper: the mean over its interior (2.5 px and more from
+// the mask's edge, or its deepest half when it is thinner), where no pixel is part paper.
+float grain_contrast(const cv::Mat1f& contrast, const Segmentation& seg, const Region& r) {
+  float deepest = 0;
+  for (int i = r.box.y; i < r.box.br().y; ++i)
+    for (int j = r.box.x; j < r.box.br().x; ++j)
+      if (seg.labels(i, j) == r.label) deepest = std::max(deepest, seg.distance(i, j));
+  const float depth = std::min(2.5f, deepest / 2);
+  double sum = 0;
+  long n = 0;
+  for (int i = r.box.y; i < r.box.br().y; ++i)
+    for (int j = r.box.x; j < r.box.br().x; ++j)
+      if (seg.labels(i, j) == r.label && seg.distance(i, j) >= depth) sum += contrast(i, j), ++n;
+  return n > 0 ? float(sum / n) : 0.0f;
+}
+
+// The subpixel outline of region `r`: the iso-line of the contrast field at half the grain's
+// own contrast (the edge, where the pixel is half covered), with every other grain's pixels
+// turned to paper so that touching grains part along the watershed line.
 Polygon region_outline(const cv::Mat1f& field, const cv::Mat1i& labels, const Region& r,
                        float level, int pad) {
   const cv::Rect padded(r.box.x - pad, r.box.y - pad, r.box.width + 2 * pad,
@@ -48,6 +64,7 @@ void validate(const AnalysisOptions& o) {
   if (o.saturation_threshold && *o.saturation_threshold >= 1)
     throw InputError("command line", "--threshold", "must be in (0, 1)");
   check_range(o.blur_sigma_px, 0, 10, false, "--blur", "[0, 10] px");
+  check_range(o.outline_blur_sigma_px, 0, 10, false, "--outline-blur", "[0, 10] px");
   check_range(o.opening_radius_px, 0, 20, false, "--opening", "[0, 20] px");
   check_range(o.min_diameter_px, 2, 1e5, false, "--min-diameter", "[2, 100000] px");
   check_range(o.min_contrast, 0, 1, true, "--min-contrast", "(0, 1)");
@@ -125,12 +142,17 @@ GrainAnalysis analyze_scan(const cv::Mat3b& bgr, const AnalysisOptions& o,
                      "no grains: no pixel is above the saturation threshold " +
                          std::to_string(a.threshold.level));
 
-  const int pad = 2 + static_cast<int>(std::ceil(3 * o.blur_sigma_px));
+  // Outlines follow the colour contrast to the paper, which (unlike the saturation) is
+  // linear in the covered fraction of an edge pixel, whatever the grain's dye.
+  const cv::Mat1f contrast =
+      paper_contrast_field(bgr, seg.mask == 0, o.outline_blur_sigma_px);
+  const int pad = 2 + static_cast<int>(std::ceil(3 * std::max(o.blur_sigma_px, o.outline_blur_sigma_px)));
   const double min_area = std::numbers::pi / 4 * o.min_diameter_px * o.min_diameter_px;
   for (const Region& r : seg.regions) {
     GrainMeasurement g;
     if (r.area_px >= min_area / 2) {
-      g = measure_outline(region_outline(field, seg.labels, r, float(a.threshold.level), pad));
+      const float level = grain_contrast(contrast, seg, r) / 2;
+      g = measure_outline(region_outline(contrast, seg.labels, r, level, pad));
     }
     g.id = r.label;
     if (r.touches_border)

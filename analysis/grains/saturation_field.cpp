@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 namespace shearlab::grains {
@@ -16,6 +17,24 @@ cv::Mat1f saturation_field(const cv::Mat3b& bgr, double blur_sigma_px) {
   if (blur_sigma_px > 0) {
     cv::GaussianBlur(f, f, cv::Size(0, 0), blur_sigma_px, blur_sigma_px, cv::BORDER_REPLICATE);
   }
+  return f;
+}
+
+cv::Mat1f paper_contrast_field(const cv::Mat3b& bgr, const cv::Mat1b& background,
+                               double blur_sigma_px) {
+  const cv::Scalar paper = cv::countNonZero(background) > 0 ? cv::mean(bgr, background)
+                                                            : cv::Scalar(255, 255, 255);
+  cv::Mat3f diff;
+  bgr.convertTo(diff, CV_32F);
+  diff -= cv::Scalar(paper[0], paper[1], paper[2]);
+  cv::Mat1f f(bgr.size());
+  for (int i = 0; i < f.rows; ++i) {
+    const cv::Vec3f* d = diff.ptr<cv::Vec3f>(i);
+    float* out = f.ptr<float>(i);
+    for (int j = 0; j < f.cols; ++j) out[j] = std::sqrt(d[j].dot(d[j]));
+  }
+  if (blur_sigma_px > 0)
+    cv::GaussianBlur(f, f, cv::Size(0, 0), blur_sigma_px, blur_sigma_px, cv::BORDER_REPLICATE);
   return f;
 }
 

@@ -10,6 +10,14 @@ namespace shearlab::grains {
 // the subpixel outlines.
 cv::Mat1f saturation_field(const cv::Mat3b& bgr, double blur_sigma_px);
 
+// The colour contrast to the paper, |BGR - paper| (Euclidean, 8-bit levels), smoothed by
+// `blur_sigma_px`. An edge pixel showing a fraction a of a grain of colour G on paper P has
+// colour (1 - a) P + a G, so its contrast is a |G - P|: linear in the covered fraction, and
+// the grain's edge (a = 1/2) is where the contrast is half the grain's own. `paper` is the
+// mean colour of the pixels where `background` is set.
+cv::Mat1f paper_contrast_field(const cv::Mat3b& bgr, const cv::Mat1b& background,
+                               double blur_sigma_px);
+
 struct Threshold {
   double level = 0;            // saturation in [0, 1]; pixels above it are grain
   double background_mean = 0;  // mean saturation of the two classes Otsu separates

@@ -41,6 +41,8 @@ Segmentation segment_grains(const cv::Mat1f& saturation, const SegmentationOptio
   const int n = cv::connectedComponentsWithStats(mask, components, stats, centroids, 8, CV_32S);
 
   Segmentation s;
+  s.mask = mask;
+  s.distance = dist;
   s.labels = cv::Mat1i(mask.size(), 0);
   for (int k = 1; k < n; ++k) {
     const cv::Rect box(stats(k, cv::CC_STAT_LEFT), stats(k, cv::CC_STAT_TOP),

@@ -23,6 +23,8 @@ struct Region {
 };
 
 struct Segmentation {
+  cv::Mat1b mask;               // the cleaned-up binary mask (255 grain)
+  cv::Mat1f distance;           // its Euclidean distance transform (px)
   cv::Mat1i labels;             // 0 background, 1..regions.size() grains
   std::vector<Region> regions;  // regions[k].label == k + 1
 };

@@ -1,6 +1,6 @@
 # Tests of grains/ (see tests/CMakeLists.txt for shearlab_add_test).
 shearlab_add_test(NAME test_grains LABELS unit
-  SOURCES test_shape_accuracy.cpp test_touching_grains.cpp test_correlation.cpp test_perimeter_check.cpp
+  SOURCES test_shape_accuracy.cpp test_touching_grains.cpp test_correlation.cpp test_perimeter_check.cpp test_synthetic_truth.cpp
   LIBS shearlab::grains)
 shearlab_add_test(NAME test_grains_cli LABELS integration
   SOURCES test_grains_cli.cpp
