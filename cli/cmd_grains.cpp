@@ -69,8 +69,10 @@ void register_synth(CLI::App& grains) {
   cmd->add_option("--grains", o->n_grains, "Grains to place (fewer if they do not fit)")
       ->capture_default_str();
   cmd->add_option("--dpi", o->dpi, "Resolution of the synthetic scan")->capture_default_str();
-  cmd->add_option("--d-min", o->d_min_mm, "Smallest equivalent diameter (mm)")->capture_default_str();
-  cmd->add_option("--d-max", o->d_max_mm, "Largest equivalent diameter (mm)")->capture_default_str();
+  cmd->add_option("--d-min", o->d_min_mm, "Smallest equivalent diameter (mm)")
+      ->capture_default_str();
+  cmd->add_option("--d-max", o->d_max_mm, "Largest equivalent diameter (mm)")
+      ->capture_default_str();
   cmd->add_option("--cluster-fraction", o->cluster_fraction,
                   "Chance that a placement is a cluster of touching grains")
       ->capture_default_str();
@@ -79,11 +81,13 @@ void register_synth(CLI::App& grains) {
       ->capture_default_str();
   cmd->add_option("--border-grains", o->border_grains, "Grains cut by the image border")
       ->capture_default_str();
-  cmd->add_option("--noise", o->noise_sigma, "Sensor noise sigma (8-bit levels)")->capture_default_str();
+  cmd->add_option("--noise", o->noise_sigma, "Sensor noise sigma (8-bit levels)")
+      ->capture_default_str();
   cmd->add_option("--seed", o->seed, "Random seed")->capture_default_str();
   cmd->callback([o, image, truth] {
-    std::filesystem::path csv = truth->empty() ? std::filesystem::path(*image).replace_extension(".csv")
-                                               : std::filesystem::path(*truth);
+    std::filesystem::path csv = truth->empty()
+                                    ? std::filesystem::path(*image).replace_extension(".csv")
+                                    : std::filesystem::path(*truth);
     const int n = grains::write_synthetic_scan(*o, *image, csv);
     std::cout << "wrote " << *image << " (" << n << " grains, " << o->dpi << " dpi) and "
               << csv.string() << "\n";
@@ -105,7 +109,8 @@ void register_fit_correlation(CLI::App& grains) {
     const auto rep = grains::fit_correlation(*r);
     std::cout.precision(10);
     std::cout << "S = 1 - alpha (1 - S_P)^beta: alpha = " << rep.alpha << ", beta = " << rep.beta
-              << "\n" << rep.n << " samples, rms residual " << rep.rms << ", R^2 " << rep.r_squared
+              << "\n"
+              << rep.n << " samples, rms residual " << rep.rms << ", R^2 " << rep.r_squared
               << "\nplots: " << rep.plots << "\n";
     for (const auto& f : rep.files) std::cout << "wrote " << f.string() << "\n";
   });

@@ -21,8 +21,8 @@ struct MarkerOptions {
 struct AnalysisOptions {
   double dpi = 0;                              // scan resolution, (0, 100000]
   std::optional<double> saturation_threshold;  // (0, 1); Otsu's when empty
-  double blur_sigma_px = 1.0;          // smoothing of the saturation field, [0, 10] px
-  double outline_blur_sigma_px = 0.5;  // smoothing of the contrast field outlines follow
+  double blur_sigma_px = 1.0;                  // smoothing of the saturation field, [0, 10] px
+  double outline_blur_sigma_px = 0.5;          // smoothing of the contrast field outlines follow
   int opening_radius_px = 1;                   // [0, 20]
   double min_diameter_px = 10;                 // smaller grains are excluded and counted
   double min_contrast = 0.08;  // least saturation gap between grains and paper, (0, 1)

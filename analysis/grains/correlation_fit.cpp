@@ -73,7 +73,9 @@ CorrelationFit fit_power_gap(const std::vector<CorrelationSample>& samples) {
   auto sse = [&](double la_, double b_) {
     double s = 0;
     for (const auto& c : samples) {
-      const double res = c.sphericity - (1 - std::exp(la_) * std::pow(1 - std::min(c.perimeter_sphericity, 1.0), b_));
+      const double res =
+          c.sphericity -
+          (1 - std::exp(la_) * std::pow(1 - std::min(c.perimeter_sphericity, 1.0), b_));
       s += res * res;
     }
     return s;

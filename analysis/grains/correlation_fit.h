@@ -33,7 +33,7 @@ std::vector<CorrelationSample> correlation_samples(const CorrelationSampleOption
 struct CorrelationFit {
   PowerGapFit fit;
   int n = 0;
-  double rms = 0;            // of S - f(S_P)
+  double rms = 0;  // of S - f(S_P)
   double max_abs_residual = 0;
   double r_squared = 0;
   double s_p_min = 1, s_p_max = 0;

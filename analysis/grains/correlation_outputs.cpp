@@ -52,12 +52,13 @@ FitCorrelationReport fit_correlation(const FitCorrelationRequest& r) {
       double m = 0, m2 = 0;
       int n = 0;
       for (const auto& c : samples)
-        if (c.perimeter_sphericity >= lo && (c.perimeter_sphericity < hi || (b == 24 && c.perimeter_sphericity <= hi)))
+        if (c.perimeter_sphericity >= lo &&
+            (c.perimeter_sphericity < hi || (b == 24 && c.perimeter_sphericity <= hi)))
           m += c.sphericity, m2 += c.sphericity * c.sphericity, ++n;
       if (n == 0) continue;
       m /= n;
-      out << lo << ',' << hi << ',' << n << ',' << m << ',' << std::sqrt(std::max(0.0, m2 / n - m * m))
-          << ',' << fit.fit((lo + hi) / 2) << '\n';
+      out << lo << ',' << hi << ',' << n << ',' << m << ','
+          << std::sqrt(std::max(0.0, m2 / n - m * m)) << ',' << fit.fit((lo + hi) / 2) << '\n';
     }
   }
   {
@@ -86,14 +87,17 @@ FitCorrelationReport fit_correlation(const FitCorrelationRequest& r) {
         << "f(x) = 1 - " << fit.fit.alpha << " * (1 - x)**" << fit.fit.beta << "\n"
         << "plot '" << (r.out_dir / "samples.csv").string()
         << "' every ::1 using (strcol(1) eq 'ellipsoid' ? $6 : NaN):5 with dots lc rgb '#4060c0' "
-           "title 'ellipsoids', '' every ::1 using (strcol(1) eq 'polyhedron' ? $6 : NaN):5 with dots "
+           "title 'ellipsoids', '' every ::1 using (strcol(1) eq 'polyhedron' ? $6 : NaN):5 with "
+           "dots "
            "lc rgb '#c06040' title 'convex polyhedra', '"
         << (r.out_dir / "bins.csv").string()
-        << "' every ::1 using (($1+$2)/2):4:5 with yerrorbars lc rgb 'black' pt 7 title 'bin mean +- sd', "
+        << "' every ::1 using (($1+$2)/2):4:5 with yerrorbars lc rgb 'black' pt 7 title 'bin mean "
+           "+- sd', "
            "f(x) lw 2 lc rgb '#008000' title 'fit'\n";
   }
   rep.plots = "skipped: gnuplot failed or is missing";
-  const std::string cmd = "gnuplot '" + (r.out_dir / "correlation.gp").string() + "' > /dev/null 2>&1";
+  const std::string cmd =
+      "gnuplot '" + (r.out_dir / "correlation.gp").string() + "' > /dev/null 2>&1";
   if (std::system(cmd.c_str()) == 0) {
     rep.plots = "written";
     rep.files.push_back(r.out_dir / "correlation.png");

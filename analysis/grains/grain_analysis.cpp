@@ -13,7 +13,8 @@ namespace {
 void check_range(double v, double lo, double hi, bool lo_open, const std::string& field,
                  const std::string& range) {
   const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
-  if (!ok) throw InputError("command line", field, "must be in " + range + ", got " + std::to_string(v));
+  if (!ok)
+    throw InputError("command line", field, "must be in " + range + ", got " + std::to_string(v));
 }
 
 // The grain's own contrast to the paper: the mean over its interior (2.5 px and more from
@@ -75,9 +76,12 @@ void validate(const AnalysisOptions& o) {
 
 const char* to_string(GrainStatus s) {
   switch (s) {
-    case GrainStatus::measured: return "measured";
-    case GrainStatus::touches_border: return "touches_border";
-    case GrainStatus::too_small: return "too_small";
+    case GrainStatus::measured:
+      return "measured";
+    case GrainStatus::touches_border:
+      return "touches_border";
+    case GrainStatus::too_small:
+      return "too_small";
   }
   return "?";
 }
@@ -144,9 +148,9 @@ GrainAnalysis analyze_scan(const cv::Mat3b& bgr, const AnalysisOptions& o,
 
   // Outlines follow the colour contrast to the paper, which (unlike the saturation) is
   // linear in the covered fraction of an edge pixel, whatever the grain's dye.
-  const cv::Mat1f contrast =
-      paper_contrast_field(bgr, seg.mask == 0, o.outline_blur_sigma_px);
-  const int pad = 2 + static_cast<int>(std::ceil(3 * std::max(o.blur_sigma_px, o.outline_blur_sigma_px)));
+  const cv::Mat1f contrast = paper_contrast_field(bgr, seg.mask == 0, o.outline_blur_sigma_px);
+  const int pad =
+      2 + static_cast<int>(std::ceil(3 * std::max(o.blur_sigma_px, o.outline_blur_sigma_px)));
   const double min_area = std::numbers::pi / 4 * o.min_diameter_px * o.min_diameter_px;
   for (const Region& r : seg.regions) {
     GrainMeasurement g;
@@ -164,10 +168,11 @@ GrainAnalysis analyze_scan(const cv::Mat3b& bgr, const AnalysisOptions& o,
     a.grains.push_back(std::move(g));
   }
   if (a.count(GrainStatus::measured) == 0)
-    throw InputError(source, "",
-                     "no measurable grains: " + std::to_string(a.count(GrainStatus::touches_border)) +
-                         " touch the border and " + std::to_string(a.count(GrainStatus::too_small)) +
-                         " are below --min-diameter " + std::to_string(o.min_diameter_px) + " px");
+    throw InputError(
+        source, "",
+        "no measurable grains: " + std::to_string(a.count(GrainStatus::touches_border)) +
+            " touch the border and " + std::to_string(a.count(GrainStatus::too_small)) +
+            " are below --min-diameter " + std::to_string(o.min_diameter_px) + " px");
   return a;
 }
 

@@ -19,15 +19,15 @@ const char* to_string(GrainStatus s);
 struct GrainMeasurement {
   int id = 0;  // the region's label
   GrainStatus status = GrainStatus::measured;
-  Point2 centroid;                 // px
-  double area_px = 0;              // inside the subpixel outline
-  double perimeter_px = 0;         // of the subpixel outline
+  Point2 centroid;                    // px
+  double area_px = 0;                 // inside the subpixel outline
+  double perimeter_px = 0;            // of the subpixel outline
   double equivalent_diameter_px = 0;  // of the circle of equal area
   double feret_min_px = 0;
   double feret_max_px = 0;
-  double aspect_ratio = 0;  // feret_min / feret_max
-  double convexity = 0;     // convex hull perimeter / perimeter (ISO 9276-6)
-  double solidity = 0;      // area / convex hull area
+  double aspect_ratio = 0;          // feret_min / feret_max
+  double convexity = 0;             // convex hull perimeter / perimeter (ISO 9276-6)
+  double solidity = 0;              // area / convex hull area
   double perimeter_sphericity = 0;  // S_P
   double sphericity = 0;            // S = correlation(S_P)
   Polygon outline;

@@ -101,7 +101,7 @@ ConvexPolyhedron convex_hull_3d(const std::vector<Vec3>& pts) {
       }
     }
     if (kept.size() == h.faces.size()) continue;  // inside
-    for (const auto& [e, unused] : edges)  // horizon: an edge whose twin is not visible
+    for (const auto& [e, unused] : edges)         // horizon: an edge whose twin is not visible
       if (!edges.count({e.second, e.first})) kept.push_back({e.first, e.second, int(k)});
     h.faces = std::move(kept);
   }
@@ -118,7 +118,8 @@ double volume(const ConvexPolyhedron& p) {
 double surface_area(const ConvexPolyhedron& p) {
   double s = 0;
   for (const auto& f : p.faces)
-    s += norm(cross(sub(p.vertices[f[1]], p.vertices[f[0]]), sub(p.vertices[f[2]], p.vertices[f[0]])));
+    s += norm(
+        cross(sub(p.vertices[f[1]], p.vertices[f[0]]), sub(p.vertices[f[2]], p.vertices[f[0]])));
   return s / 2;
 }
 

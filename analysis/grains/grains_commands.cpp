@@ -17,14 +17,16 @@ cv::Mat3b read_scan(const fs::path& path) {
   const std::string name = path.string();
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(name, "", "cannot read the image: no such file");
-  if (!fs::is_regular_file(path, ec)) throw InputError(name, "", "cannot read the image: not a file");
+  if (!fs::is_regular_file(path, ec))
+    throw InputError(name, "", "cannot read the image: not a file");
   if (fs::file_size(path, ec) == 0) throw InputError(name, "", "the image file is empty (0 bytes)");
   cv::Mat img = cv::imread(name, cv::IMREAD_COLOR);
   if (img.empty())
     throw InputError(name, "", "cannot read the image: not a readable PNG, JPEG, TIFF or BMP file");
   if (img.cols < 3 || img.rows < 3)
-    throw InputError(name, "", "the image is empty (" + std::to_string(img.cols) + " x " +
-                                   std::to_string(img.rows) + " px)");
+    throw InputError(name, "",
+                     "the image is empty (" + std::to_string(img.cols) + " x " +
+                         std::to_string(img.rows) + " px)");
   return img;
 }
 }  // namespace

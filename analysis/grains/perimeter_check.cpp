@@ -42,8 +42,8 @@ std::vector<PerimeterCheckRow> perimeter_check() {
   std::vector<PerimeterCheckRow> rows;
   const Point2 c{210.3, 209.6};
   for (double d : {20.0, 50.0, 100.0, 200.0})
-    rows.push_back(check("disc D=" + std::to_string(int(d)) + " px", ellipse_outline(c, d / 2, d / 2, 0),
-                         kPi * d, kPi * d * d / 4));
+    rows.push_back(check("disc D=" + std::to_string(int(d)) + " px",
+                         ellipse_outline(c, d / 2, d / 2, 0), kPi * d, kPi * d * d / 4));
   for (double deg : {0.0, 22.5, 45.0}) {
     char name[64];
     std::snprintf(name, sizeof name, "square 80 px at %.1f deg", deg);
@@ -52,14 +52,16 @@ std::vector<PerimeterCheckRow> perimeter_check() {
   for (auto [a, b] : {std::pair{60.0, 30.0}, {80.0, 20.0}}) {
     char name[64];
     std::snprintf(name, sizeof name, "ellipse %gx%g px at 0.4 rad", 2 * a, 2 * b);
-    rows.push_back(check(name, ellipse_outline(c, a, b, 0.4), ellipse_perimeter(a, b), kPi * a * b));
+    rows.push_back(
+        check(name, ellipse_outline(c, a, b, 0.4), ellipse_perimeter(a, b), kPi * a * b));
   }
   return rows;
 }
 
 std::string to_markdown(const std::vector<PerimeterCheckRow>& rows) {
   std::string out =
-      "| shape | analytic P (px) | subpixel error | 8-connected error | S_P analytic | S_P measured |\n"
+      "| shape | analytic P (px) | subpixel error | 8-connected error | S_P analytic | S_P "
+      "measured |\n"
       "|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     char line[256];

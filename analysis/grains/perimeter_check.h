@@ -7,10 +7,10 @@
 namespace shearlab::grains {
 
 struct PerimeterCheckRow {
-  std::string shape;        // e.g. "disc D=50 px"
+  std::string shape;  // e.g. "disc D=50 px"
   double analytic_px = 0;
-  double subpixel_px = 0;   // iso-line of the saturation field (what analyze reports)
-  double chain_px = 0;      // 8-connected boundary of the binary mask (cv::arcLength)
+  double subpixel_px = 0;  // iso-line of the saturation field (what analyze reports)
+  double chain_px = 0;     // 8-connected boundary of the binary mask (cv::arcLength)
   double s_p_analytic = 0;
   double s_p_subpixel = 0;
 };

@@ -45,8 +45,9 @@ Point2 polygon_centroid(const Polygon& p) {
 }
 
 Polygon convex_hull(Polygon pts) {
-  std::sort(pts.begin(), pts.end(),
-            [](const Point2& a, const Point2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  std::sort(pts.begin(), pts.end(), [](const Point2& a, const Point2& b) {
+    return a.x < b.x || (a.x == b.x && a.y < b.y);
+  });
   pts.erase(std::unique(pts.begin(), pts.end(),
                         [](const Point2& a, const Point2& b) { return a.x == b.x && a.y == b.y; }),
             pts.end());

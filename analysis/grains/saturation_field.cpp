@@ -22,8 +22,8 @@ cv::Mat1f saturation_field(const cv::Mat3b& bgr, double blur_sigma_px) {
 
 cv::Mat1f paper_contrast_field(const cv::Mat3b& bgr, const cv::Mat1b& background,
                                double blur_sigma_px) {
-  const cv::Scalar paper = cv::countNonZero(background) > 0 ? cv::mean(bgr, background)
-                                                            : cv::Scalar(255, 255, 255);
+  const cv::Scalar paper =
+      cv::countNonZero(background) > 0 ? cv::mean(bgr, background) : cv::Scalar(255, 255, 255);
   cv::Mat3f diff;
   bgr.convertTo(diff, CV_32F);
   diff -= cv::Scalar(paper[0], paper[1], paper[2]);

@@ -6,8 +6,7 @@
 namespace shearlab::grains {
 
 // Saturation in [0, 1] (OpenCV's 8-bit HSV S / 255) of a BGR scan, smoothed by a Gaussian of
-// `blur_sigma_px` (0: none) so that sensor noise neither speckles the mask nor roughens
-// the subpixel outlines.
+// `blur_sigma_px` (0: none) so that sensor noise does not speckle the mask.
 cv::Mat1f saturation_field(const cv::Mat3b& bgr, double blur_sigma_px);
 
 // The colour contrast to the paper, |BGR - paper| (Euclidean, 8-bit levels), smoothed by

@@ -113,15 +113,17 @@ void write_overlay_png(const cv::Mat3b& scan, const GrainAnalysis& a, const fs::
     if (g.outline.size() < 3) continue;
     std::vector<cv::Point> pts;
     for (const auto& v : g.outline)
-      pts.emplace_back(int(std::lround(v.x * (1 << kShift))), int(std::lround(v.y * (1 << kShift))));
+      pts.emplace_back(int(std::lround(v.x * (1 << kShift))),
+                       int(std::lround(v.y * (1 << kShift))));
     const cv::Scalar colour = g.status == GrainStatus::measured         ? cv::Scalar(0, 200, 0)
                               : g.status == GrainStatus::touches_border ? cv::Scalar(0, 0, 255)
                                                                         : cv::Scalar(255, 0, 0);
     cv::polylines(img, std::vector<std::vector<cv::Point>>{pts}, true, colour, thickness,
                   cv::LINE_AA, kShift);
     if (g.status == GrainStatus::measured)
-      cv::putText(img, std::to_string(g.id), cv::Point(int(g.centroid.x) - 6, int(g.centroid.y) + 4),
-                  cv::FONT_HERSHEY_SIMPLEX, font, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+      cv::putText(img, std::to_string(g.id),
+                  cv::Point(int(g.centroid.x) - 6, int(g.centroid.y) + 4), cv::FONT_HERSHEY_SIMPLEX,
+                  font, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
   if (!cv::imwrite(path.string(), img)) throw RuntimeError("cannot write " + path.string());
 }
@@ -159,8 +161,8 @@ std::string write_plots(const fs::path& dir, const GrainAnalysis& a, PsdDiameter
   const fs::path script = dir / "plots.gp";
   {
     auto out = open_for_writing(script);
-    const std::string size_label = d == PsdDiameter::feret_min ? "minimum Feret diameter"
-                                                               : "equivalent diameter";
+    const std::string size_label =
+        d == PsdDiameter::feret_min ? "minimum Feret diameter" : "equivalent diameter";
     out << "# Plots of the grain image analysis; run: gnuplot plots.gp\n"
         << "set terminal pngcairo size 900,600 noenhanced font 'sans,11'\n"
         << "set datafile separator ','\n"
@@ -183,10 +185,9 @@ std::string write_plots(const fs::path& dir, const GrainAnalysis& a, PsdDiameter
            "with linespoints lw 2 title 'perimeter sphericity S_P'\n";
   }
   if (!on_path("gnuplot")) return "skipped: gnuplot is not on PATH (run gnuplot plots.gp later)";
-  const std::string cmd = "gnuplot " + shell_quoted(script) + " > " +
-                          shell_quoted(dir / "plots.log") + " 2>&1";
-  if (std::system(cmd.c_str()) != 0)
-    return "failed: gnuplot returned an error (see plots.log)";
+  const std::string cmd =
+      "gnuplot " + shell_quoted(script) + " > " + shell_quoted(dir / "plots.log") + " 2>&1";
+  if (std::system(cmd.c_str()) != 0) return "failed: gnuplot returned an error (see plots.log)";
   return "written";
 }
 
@@ -240,7 +241,8 @@ nlohmann::json summary_json(const std::string& image, const GrainAnalysis& a,
         {"min", s_min},
         {"max", s_max},
         {"perimeter_sphericity_mean", sp_sum / n}}},
-      {"rolling_friction", {{"formula", "mu_r = 0.1963 S^-8.982 (paper eq. 3)"}, {"mean", mu_sum / n}}},
+      {"rolling_friction",
+       {{"formula", "mu_r = 0.1963 S^-8.982 (paper eq. 3)"}, {"mean", mu_sum / n}}},
   };
 }
 

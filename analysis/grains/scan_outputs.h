@@ -26,8 +26,8 @@ struct ScanDistributions {
 ScanDistributions scan_distributions(const GrainAnalysis& a, PsdDiameter d);
 
 void write_grains_csv(const GrainAnalysis& a, const std::filesystem::path& path);
-void write_curve_csv(const CumulativeCurve& c, const std::string& x_name,
-                     const std::string& y_name, const std::filesystem::path& path);
+void write_curve_csv(const CumulativeCurve& c, const std::string& x_name, const std::string& y_name,
+                     const std::filesystem::path& path);
 // The scan with every outline drawn on it: measured grains in green with their id, grains
 // touching the border in red, grains too small in blue.
 void write_overlay_png(const cv::Mat3b& scan, const GrainAnalysis& a,

@@ -61,8 +61,8 @@ Segmentation segment_grains(const cv::Mat1f& saturation, const SegmentationOptio
     for (std::size_t m = 0; m < std::max<std::size_t>(markers.size(), 1); ++m)
       s.regions.push_back(Region{first + static_cast<int>(m), {}, 0, false});
     // Place the local labels and collect each region's box, area and border contact.
-    std::vector<int> x0(markers.size() + 1, box.width), y0(x0.size(), box.height), x1(x0.size(), -1),
-        y1(x0.size(), -1);
+    std::vector<int> x0(markers.size() + 1, box.width), y0(x0.size(), box.height),
+        x1(x0.size(), -1), y1(x0.size(), -1);
     for (int i = 0; i < box.height; ++i) {
       const int* row = local.ptr<int>(i);
       int* out = s.labels.ptr<int>(box.y + i) + box.x;
@@ -81,8 +81,8 @@ Segmentation segment_grains(const cv::Mat1f& saturation, const SegmentationOptio
     for (std::size_t m = 0; m < std::max<std::size_t>(markers.size(), 1); ++m) {
       Region& r = s.regions[first + m - 1];
       r.box = cv::Rect(box.x + x0[m], box.y + y0[m], x1[m] - x0[m] + 1, y1[m] - y0[m] + 1);
-      r.touches_border = r.box.x == 0 || r.box.y == 0 || r.box.br().x == mask.cols ||
-                         r.box.br().y == mask.rows;
+      r.touches_border =
+          r.box.x == 0 || r.box.y == 0 || r.box.br().x == mask.cols || r.box.br().y == mask.rows;
     }
   }
   return s;

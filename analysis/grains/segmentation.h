@@ -9,16 +9,16 @@
 namespace shearlab::grains {
 
 struct SegmentationOptions {
-  double level = 0.5;           // saturation threshold in [0, 1]
-  int opening_radius_px = 1;    // morphological opening: removes specks and 1-px bridges
-  double max_hole_area_px = 64; // enclosed background up to this size is filled
+  double level = 0.5;            // saturation threshold in [0, 1]
+  int opening_radius_px = 1;     // morphological opening: removes specks and 1-px bridges
+  double max_hole_area_px = 64;  // enclosed background up to this size is filled
   MarkerOptions markers;
 };
 
 struct Region {
-  int label = 0;           // value in Segmentation::labels
-  cv::Rect box;            // bounding box in the image
-  int area_px = 0;         // pixel count
+  int label = 0;    // value in Segmentation::labels
+  cv::Rect box;     // bounding box in the image
+  int area_px = 0;  // pixel count
   bool touches_border = false;
 };
 

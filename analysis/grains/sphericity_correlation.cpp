@@ -38,9 +38,9 @@ const SphericityCorrelation& find_sphericity_correlation(std::string_view name,
     if (c.name == name) return c;
     known += (known.empty() ? "" : ", ") + std::string(c.name);
   }
-  throw InputError("command line", field,
-                   "unknown sphericity correlation '" + std::string(name) + "' (known: " + known +
-                       ")");
+  throw InputError(
+      "command line", field,
+      "unknown sphericity correlation '" + std::string(name) + "' (known: " + known + ")");
 }
 
 }  // namespace shearlab::grains

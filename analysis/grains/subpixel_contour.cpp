@@ -43,18 +43,28 @@ std::vector<Polygon> iso_contours(const cv::Mat1f& f, float level, Point2 origin
   auto in = [&](int i, int j) { return f(i, j) > level; };
   auto edge_id = [&](int i, int j, int side) -> int {
     switch (side) {
-      case kTop: return 2 * (i * w + j);
-      case kBottom: return 2 * ((i + 1) * w + j);
-      case kLeft: return 2 * (i * w + j) + 1;
-      default: return 2 * (i * w + j + 1) + 1;
+      case kTop:
+        return 2 * (i * w + j);
+      case kBottom:
+        return 2 * ((i + 1) * w + j);
+      case kLeft:
+        return 2 * (i * w + j) + 1;
+      default:
+        return 2 * (i * w + j + 1) + 1;
     }
   };
   auto crossing = [&](int i, int j, int side) {
     int i0 = i, j0 = j, i1 = i, j1 = j;
     if (side == kTop) j1 = j + 1;
-    if (side == kBottom) { i0 = i1 = i + 1; j1 = j + 1; }
+    if (side == kBottom) {
+      i0 = i1 = i + 1;
+      j1 = j + 1;
+    }
     if (side == kLeft) i1 = i + 1;
-    if (side == kRight) { j0 = j1 = j + 1; i1 = i + 1; }
+    if (side == kRight) {
+      j0 = j1 = j + 1;
+      i1 = i + 1;
+    }
     const double v0 = f(i0, j0), v1 = f(i1, j1);
     const double t = (level - v0) / (v1 - v0);
     return Point2{origin.x + j0 + t * (j1 - j0), origin.y + i0 + t * (i1 - i0)};

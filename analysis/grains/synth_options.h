@@ -7,9 +7,9 @@ namespace shearlab::grains {
 struct SynthOptions {
   int width_px = 1600;
   int height_px = 1200;
-  int n_grains = 120;           // aimed at; fewer when they do not fit
+  int n_grains = 120;  // aimed at; fewer when they do not fit
   double dpi = 600;
-  double d_min_mm = 1.0;        // equivalent diameters, uniform in [d_min, d_max]
+  double d_min_mm = 1.0;  // equivalent diameters, uniform in [d_min, d_max]
   double d_max_mm = 2.0;
   double cluster_fraction = 0.4;  // chance that a placement is a cluster of 2..max_cluster
   int max_cluster = 5;            // grains in a cluster, 2..5

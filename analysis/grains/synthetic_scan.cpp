@@ -57,12 +57,18 @@ cv::Scalar random_dye(Rng& rng) {
   const double h = rng.uniform(0, 360), s = rng.uniform(0.55, 0.9), v = rng.uniform(0.45, 0.85);
   const double c = v * s, x = c * (1 - std::abs(std::fmod(h / 60, 2) - 1)), m = v - c;
   double r = 0, g = 0, b = 0;
-  if (h < 60) r = c, g = x;
-  else if (h < 120) r = x, g = c;
-  else if (h < 180) g = c, b = x;
-  else if (h < 240) g = x, b = c;
-  else if (h < 300) r = x, b = c;
-  else r = c, b = x;
+  if (h < 60)
+    r = c, g = x;
+  else if (h < 120)
+    r = x, g = c;
+  else if (h < 180)
+    g = c, b = x;
+  else if (h < 240)
+    g = x, b = c;
+  else if (h < 300)
+    r = x, b = c;
+  else
+    r = c, b = x;
   return cv::Scalar(255 * (b + m), 255 * (g + m), 255 * (r + m));
 }
 }  // namespace
@@ -160,17 +166,20 @@ Polygon place_in_contact(const Polygon& fixed, const Polygon& mover, double dir,
 }
 
 cv::Mat3b render_scan(cv::Size size, const std::vector<SceneGrain>& grains, const ScanStyle& st) {
-  cv::Mat3f img(size, cv::Vec3f(float(st.paper_bgr[0]), float(st.paper_bgr[1]), float(st.paper_bgr[2])));
+  cv::Mat3f img(size,
+                cv::Vec3f(float(st.paper_bgr[0]), float(st.paper_bgr[1]), float(st.paper_bgr[2])));
   cv::RNG noise(st.seed);
   const int F = st.supersampling;
   constexpr int kShift = 4;
   for (const auto& g : grains) {
     double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
     for (const auto& v : g.outline) {
-      x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
+      x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x),
+      y1 = std::max(y1, v.y);
     }
     const cv::Rect box(int(std::floor(x0)) - 1, int(std::floor(y0)) - 1,
-                       int(std::ceil(x1) - std::floor(x0)) + 3, int(std::ceil(y1) - std::floor(y0)) + 3);
+                       int(std::ceil(x1) - std::floor(x0)) + 3,
+                       int(std::ceil(y1) - std::floor(y0)) + 3);
     const cv::Rect clip = box & cv::Rect(0, 0, size.width, size.height);
     if (clip.empty()) continue;
     cv::Mat1b fine(box.height * F, box.width * F, uchar(0));
@@ -180,7 +189,8 @@ cv::Mat3b render_scan(cv::Size size, const std::vector<SceneGrain>& grains, cons
       const double X = (v.x - box.x) * F + (F - 1) / 2.0, Y = (v.y - box.y) * F + (F - 1) / 2.0;
       pts.emplace_back(int(std::lround(X * (1 << kShift))), int(std::lround(Y * (1 << kShift))));
     }
-    cv::fillPoly(fine, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(255), cv::LINE_8, kShift);
+    cv::fillPoly(fine, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(255), cv::LINE_8,
+                 kShift);
     cv::Mat1f fine_f;
     fine.convertTo(fine_f, CV_32F, 1.0 / 255);
     cv::Mat1f coverage;
@@ -241,7 +251,10 @@ SynthScan synthesize_scan(const SynthOptions& o) {
 
   SynthScan scan;
   scan.dpi = o.dpi;
-  struct Placed { Point2 c; double radius; };
+  struct Placed {
+    Point2 c;
+    double radius;
+  };
   std::vector<Placed> placed;
   std::vector<SceneGrain> scene;
   int cluster_id = 0;
@@ -264,8 +277,8 @@ SynthScan synthesize_scan(const SynthOptions& o) {
     for (int k = 1, tries = 0; k < size && tries < 50; ++tries) {
       Polygon g = new_grain(shape);
       const Polygon& anchor = members[rng.integer(0, int(members.size()) - 1)];
-      const double feret_small = std::min(feret_diameters(convex_hull(g)).min,
-                                          feret_diameters(convex_hull(anchor)).min);
+      const double feret_small =
+          std::min(feret_diameters(convex_hull(g)).min, feret_diameters(convex_hull(anchor)).min);
       const double depth = std::max(0.75, 0.02 * feret_small);
       g = place_in_contact(anchor, g, rng.uniform(0, 2 * kPi), depth);
       // A point-like contact: the overlap stays narrow against the smaller grain, or the
@@ -289,7 +302,8 @@ SynthScan synthesize_scan(const SynthOptions& o) {
       for (const auto& v : m) radius = std::max(radius, std::hypot(v.x, v.y));
     bool ok = false;
     for (int t = 0; t < 100 && !ok; ++t) {
-      c = {rng.uniform(radius + 2, o.width_px - radius - 3), rng.uniform(radius + 2, o.height_px - radius - 3)};
+      c = {rng.uniform(radius + 2, o.width_px - radius - 3),
+           rng.uniform(radius + 2, o.height_px - radius - 3)};
       ok = fits(c, radius, o.min_gap_px);
     }
     if (!ok) {

@@ -39,9 +39,9 @@ struct SceneGrain {
 };
 struct ScanStyle {
   cv::Scalar paper_bgr{222, 229, 233};
-  double noise_sigma = 2.0;     // sensor noise, 8-bit levels
-  double texture_sigma = 6.0;   // grain surface mottling, 8-bit levels
-  int supersampling = 8;        // per axis, for the area coverage of edge pixels
+  double noise_sigma = 2.0;    // sensor noise, 8-bit levels
+  double texture_sigma = 6.0;  // grain surface mottling, 8-bit levels
+  int supersampling = 8;       // per axis, for the area coverage of edge pixels
   std::uint64_t seed = 1;
 };
 cv::Mat3b render_scan(cv::Size size, const std::vector<SceneGrain>& grains, const ScanStyle& style);
@@ -50,7 +50,7 @@ cv::Mat3b render_scan(cv::Size size, const std::vector<SceneGrain>& grains, cons
 
 struct SynthGrainTruth {
   int id = 0;
-  int cluster = 0;  // grains of one cluster touch each other
+  int cluster = 0;    // grains of one cluster touch each other
   std::string shape;  // ellipse | angular
   Polygon outline;
   bool touches_border = false;

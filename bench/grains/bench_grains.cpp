@@ -68,7 +68,7 @@ BENCHMARK(BM_ReadPng)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 int main(int argc, char** argv) {
   cv::setNumThreads(1);  // one core, as the issue asks
-  scan();                 // synthesise the scan before any timing
+  scan();                // synthesise the scan before any timing
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

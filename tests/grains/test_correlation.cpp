@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "analysis/grains/correlation_fit.h"
 #include "analysis/grains/analysis_options.h"
+#include "analysis/grains/correlation_fit.h"
 #include "analysis/grains/grain_shapes_3d.h"
 #include "analysis/grains/sphericity_correlation.h"
 #include "core/errors.h"
@@ -23,7 +23,8 @@ TEST(Shapes3d, a_sphere_has_true_and_perimeter_sphericity_1) {
 TEST(Shapes3d, ellipsoid_surface_matches_the_closed_form_of_spheroids) {
   // Prolate a > b = c: A = 2 pi b^2 (1 + a / (b e) asin e), e^2 = 1 - b^2 / a^2.
   const double a = 2, b = 1, e = std::sqrt(1 - b * b / (a * a));
-  EXPECT_NEAR(surface_area(Ellipsoid{a, b, b}), 2 * kPi * b * b * (1 + a / (b * e) * std::asin(e)), 1e-9);
+  EXPECT_NEAR(surface_area(Ellipsoid{a, b, b}), 2 * kPi * b * b * (1 + a / (b * e) * std::asin(e)),
+              1e-9);
   // Oblate a = b > c: A = 2 pi a^2 (1 + (1 - e^2) / e atanh e), e^2 = 1 - c^2 / a^2.
   const double c = 0.5, eo = std::sqrt(1 - c * c / (b * b));
   EXPECT_NEAR(surface_area(Ellipsoid{b, b, c}),
@@ -32,11 +33,13 @@ TEST(Shapes3d, ellipsoid_surface_matches_the_closed_form_of_spheroids) {
 
 TEST(Shapes3d, hull_of_a_cube_has_the_cube_sphericity_and_square_shadows) {
   std::vector<Vec3> corners;
-  for (int i = 0; i < 8; ++i) corners.push_back({double(i & 1), double((i >> 1) & 1), double((i >> 2) & 1)});
+  for (int i = 0; i < 8; ++i)
+    corners.push_back({double(i & 1), double((i >> 1) & 1), double((i >> 2) & 1)});
   const auto cube = convex_hull_3d(corners);
   EXPECT_NEAR(volume(cube), 1.0, 1e-12);
   EXPECT_NEAR(surface_area(cube), 6.0, 1e-12);
-  EXPECT_NEAR(wadell_sphericity(volume(cube), surface_area(cube)), std::cbrt(kPi / 6), 1e-12);  // 0.806
+  EXPECT_NEAR(wadell_sphericity(volume(cube), surface_area(cube)), std::cbrt(kPi / 6),
+              1e-12);  // 0.806
   EXPECT_NEAR(projected_perimeter_sphericity(cube, {0, 0, 1}), std::sqrt(kPi) / 2, 1e-12);
 }
 

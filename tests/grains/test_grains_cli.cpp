@@ -88,7 +88,8 @@ TEST(GrainsCli, an_unreadable_or_empty_image_exits_2) {
   std::ofstream(dir / "empty.png").close();
   std::ofstream(dir / "text.png") << "this is not an image\n";
   for (auto [file, words] : {std::pair{"empty.png", "empty"}, {"text.png", "not a readable"}}) {
-    const auto r = run_shearlab("grains analyze " + q(dir / file) + " --dpi 600 --out " + q(dir / "o"));
+    const auto r =
+        run_shearlab("grains analyze " + q(dir / file) + " --dpi 600 --out " + q(dir / "o"));
     EXPECT_EQ(r.exit_code, 2) << file << ": " << r.output;
     EXPECT_NE(r.output.find(words), std::string::npos) << r.output;
   }
@@ -102,7 +103,8 @@ TEST(GrainsCli, an_all_background_scan_exits_2_saying_so) {
   noisy += paper;
   for (auto [name, img] : {std::pair{"plain.png", paper}, {"noisy.png", noisy}}) {
     ASSERT_TRUE(cv::imwrite((dir / name).string(), img));
-    const auto r = run_shearlab("grains analyze " + q(dir / name) + " --dpi 600 --out " + q(dir / "o"));
+    const auto r =
+        run_shearlab("grains analyze " + q(dir / name) + " --dpi 600 --out " + q(dir / "o"));
     EXPECT_EQ(r.exit_code, 2) << name << ": " << r.output;
     EXPECT_NE(r.output.find("all background"), std::string::npos) << r.output;
   }
@@ -110,7 +112,8 @@ TEST(GrainsCli, an_all_background_scan_exits_2_saying_so) {
 
 TEST(GrainsCli, a_wrong_dpi_exits_2_naming_the_option) {
   TempDir dir;
-  ASSERT_EQ(run_shearlab("grains synth --image " + q(dir / "s.png") + " --width 400 --height 300 --grains 5")
+  ASSERT_EQ(run_shearlab("grains synth --image " + q(dir / "s.png") +
+                         " --width 400 --height 300 --grains 5")
                 .exit_code,
             0);
   for (const char* dpi : {"0", "-300", "1e9", "abc", "nan"}) {
@@ -125,7 +128,8 @@ TEST(GrainsCli, a_wrong_dpi_exits_2_naming_the_option) {
 
 TEST(GrainsCli, an_unknown_correlation_exits_2_listing_the_known_ones) {
   TempDir dir;
-  ASSERT_EQ(run_shearlab("grains synth --image " + q(dir / "s.png") + " --width 400 --height 300 --grains 5")
+  ASSERT_EQ(run_shearlab("grains synth --image " + q(dir / "s.png") +
+                         " --width 400 --height 300 --grains 5")
                 .exit_code,
             0);
   const auto r = run_shearlab("grains analyze " + q(dir / "s.png") +

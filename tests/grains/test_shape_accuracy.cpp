@@ -23,9 +23,9 @@ TEST(ShapeAccuracy, discs_of_50_px_and_more_have_perimeter_sphericity_within_1_p
 TEST(ShapeAccuracy, squares_have_perimeter_sphericity_0_886_within_2_percent) {
   const double expected = std::sqrt(kPi) / 2;  // 0.886
   for (double angle_deg : {0.0, 10.0, 22.5, 45.0, 63.0}) {
-    const auto a = analyze_scan(
-        scan_of({rectangle_outline({200.2, 200.7}, 80, 80, angle_deg * kPi / 180)}),
-        options_at(600), "square");
+    const auto a =
+        analyze_scan(scan_of({rectangle_outline({200.2, 200.7}, 80, 80, angle_deg * kPi / 180)}),
+                     options_at(600), "square");
     const auto g = measured(a);
     ASSERT_EQ(g.size(), 1u) << angle_deg;
     EXPECT_NEAR(g[0].perimeter_sphericity / expected, 1.0, 0.02) << angle_deg << " deg";
@@ -50,10 +50,10 @@ TEST(ShapeAccuracy, equivalent_diameters_within_2_percent_in_mm_through_the_dpi)
     const double d_mm = 3.0;
     const double r_px = d_mm / 25.4 * dpi / 2;
     const cv::Size size(int(6 * r_px) + 20, int(6 * r_px) + 20);
-    const auto a = analyze_scan(
-        scan_of({ellipse_outline({size.width / 2.0, size.height / 2.0}, r_px * 1.3, r_px / 1.3, 0.2)},
-                size),
-        options_at(dpi), "ellipse");
+    const auto a = analyze_scan(scan_of({ellipse_outline({size.width / 2.0, size.height / 2.0},
+                                                         r_px * 1.3, r_px / 1.3, 0.2)},
+                                        size),
+                                options_at(dpi), "ellipse");
     const auto g = measured(a);
     ASSERT_EQ(g.size(), 1u);
     EXPECT_NEAR(g[0].equivalent_diameter_px * a.mm_per_px / d_mm, 1.0, 0.02) << dpi << " dpi";
@@ -79,7 +79,8 @@ TEST(ShapeAccuracy, measures_do_not_change_with_grain_rotation_beyond_2_percent)
     const double t = k * kPi / 7.3;
     Polygon p;
     for (const auto& v : base)
-      p.push_back({200.4 + std::cos(t) * v.x - std::sin(t) * v.y, 199.8 + std::sin(t) * v.x + std::cos(t) * v.y});
+      p.push_back({200.4 + std::cos(t) * v.x - std::sin(t) * v.y,
+                   199.8 + std::sin(t) * v.x + std::cos(t) * v.y});
     const auto g = measured(analyze_scan(scan_of({p}, {400, 400}, k + 1), options_at(600), "rot"));
     ASSERT_EQ(g.size(), 1u);
     if (k == 0) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <opencv2/core/utility.hpp>
 
 #include "tests/grains/scene.h"
@@ -35,8 +36,10 @@ TEST(SyntheticTruth, isolated_grains_match_their_drawn_outlines_within_2_percent
     ASSERT_NE(match, nullptr) << "grain " << t.id << " not found";
     const double area = polygon_area(t.outline), perimeter = polygon_perimeter(t.outline);
     const Feret f = feret_diameters(convex_hull(t.outline));
-    EXPECT_NEAR(match->equivalent_diameter_px / (2 * std::sqrt(area / M_PI)), 1, 0.02) << t.id;
-    EXPECT_NEAR(match->perimeter_sphericity / perimeter_sphericity(area, perimeter), 1, 0.02) << t.id;
+    EXPECT_NEAR(match->equivalent_diameter_px / (2 * std::sqrt(area / std::numbers::pi)), 1, 0.02)
+        << t.id;
+    EXPECT_NEAR(match->perimeter_sphericity / perimeter_sphericity(area, perimeter), 1, 0.02)
+        << t.id;
     EXPECT_NEAR(match->feret_min_px / f.min, 1, 0.03) << t.id;
     EXPECT_NEAR(match->feret_max_px / f.max, 1, 0.03) << t.id;
     ++compared;

@@ -35,7 +35,8 @@ std::vector<Polygon> cluster(Rng& rng, int n, bool angular) {
       for (const auto& v : p) out.push_back({c.x + f * (v.x - c.x), c.y + f * (v.y - c.y)});
       return out;
     };
-    const Polygon neck = convex_intersection(grown(convex_hull(members.back())), grown(convex_hull(g)));
+    const Polygon neck =
+        convex_intersection(grown(convex_hull(members.back())), grown(convex_hull(g)));
     if (neck.size() >= 3 && feret_diameters(convex_hull(neck)).max > small / 2) continue;
     bool clear = true;
     for (const auto& v : g)  // well inside the 600 x 600 scan
@@ -73,8 +74,8 @@ TEST(TouchingGrains, counts_are_exact_for_clusters_of_two_to_five_grains) {
     for (bool angular : {false, true}) {
       for (int rep = 0; rep < 3; ++rep) {
         const auto members = cluster(rng, n, angular);
-        const auto a = analyze_scan(scan_of(members, {600, 600}, 100 * n + rep), options_at(600),
-                                    "cluster");
+        const auto a =
+            analyze_scan(scan_of(members, {600, 600}, 100 * n + rep), options_at(600), "cluster");
         EXPECT_EQ(static_cast<int>(measured(a).size()), n)
             << n << (angular ? " angular" : " elliptic") << " grains, repetition " << rep;
         EXPECT_EQ(a.grains.size(), measured(a).size()) << "nothing excluded";
