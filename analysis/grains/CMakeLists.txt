@@ -9,6 +9,7 @@ add_library(shearlab_grains STATIC
   grain_analysis.cpp
   distributions.cpp
   scan_outputs.cpp
+  gnuplot.cpp
   grains_commands.cpp
   grain_shapes_3d.cpp
   correlation_fit.cpp

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/grains/correlation_fit.h"
+#include "analysis/grains/gnuplot.h"
 #include "analysis/grains/grains_commands.h"
 #include "analysis/grains/perimeter_check.h"
 #include "core/errors.h"
@@ -80,28 +81,23 @@ FitCorrelationReport fit_correlation(const FitCorrelationRequest& r) {
   {
     auto out = open("correlation.gp");
     out << "set terminal pngcairo size 900,700 noenhanced font 'sans,11'\n"
-        << "set output '" << (r.out_dir / "correlation.png").string() << "'\n"
+        << "set output " << gnuplot_quoted(r.out_dir / "correlation.png") << "\n"
         << "set datafile separator ','\nset grid\nset key top left\n"
         << "set xlabel 'perimeter sphericity S_P of a random projection'\n"
         << "set ylabel 'true sphericity S (Wadell)'\nset xrange [0.5:1]\nset yrange [0.5:1]\n"
         << "f(x) = 1 - " << fit.fit.alpha << " * (1 - x)**" << fit.fit.beta << "\n"
-        << "plot '" << (r.out_dir / "samples.csv").string()
-        << "' every ::1 using (strcol(1) eq 'ellipsoid' ? $6 : NaN):5 with dots lc rgb '#4060c0' "
+        << "plot " << gnuplot_quoted(r.out_dir / "samples.csv")
+        << " every ::1 using (strcol(1) eq 'ellipsoid' ? $6 : NaN):5 with dots lc rgb '#4060c0' "
            "title 'ellipsoids', '' every ::1 using (strcol(1) eq 'polyhedron' ? $6 : NaN):5 with "
            "dots "
-           "lc rgb '#c06040' title 'convex polyhedra', '"
-        << (r.out_dir / "bins.csv").string()
-        << "' every ::1 using (($1+$2)/2):4:5 with yerrorbars lc rgb 'black' pt 7 title 'bin mean "
+           "lc rgb '#c06040' title 'convex polyhedra', "
+        << gnuplot_quoted(r.out_dir / "bins.csv")
+        << " every ::1 using (($1+$2)/2):4:5 with yerrorbars lc rgb 'black' pt 7 title 'bin mean "
            "+- sd', "
            "f(x) lw 2 lc rgb '#008000' title 'fit'\n";
   }
-  rep.plots = "skipped: gnuplot failed or is missing";
-  const std::string cmd =
-      "gnuplot '" + (r.out_dir / "correlation.gp").string() + "' > /dev/null 2>&1";
-  if (std::system(cmd.c_str()) == 0) {
-    rep.plots = "written";
-    rep.files.push_back(r.out_dir / "correlation.png");
-  }
+  rep.plots = run_gnuplot(r.out_dir / "correlation.gp", r.out_dir / "correlation.log");
+  if (rep.plots == "written") rep.files.push_back(r.out_dir / "correlation.png");
   rep.alpha = fit.fit.alpha;
   rep.beta = fit.fit.beta;
   rep.rms = fit.rms;

@@ -159,6 +159,8 @@ GrainAnalysis analyze_scan(const cv::Mat3b& bgr, const AnalysisOptions& o,
       g = measure_outline(region_outline(contrast, seg.labels, r, level, pad));
     }
     g.id = r.label;
+    if (g.outline.empty())  // too small to outline: place it by its box for the CSV
+      g.centroid = {r.box.x + (r.box.width - 1) / 2.0, r.box.y + (r.box.height - 1) / 2.0};
     if (r.touches_border)
       g.status = GrainStatus::touches_border;
     else if (g.equivalent_diameter_px < o.min_diameter_px)

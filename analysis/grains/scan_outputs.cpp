@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "analysis/grains/gnuplot.h"
 #include "core/errors.h"
 
 namespace shearlab::grains {
@@ -25,31 +25,6 @@ double psd_size_px(const GrainMeasurement& g, PsdDiameter d) {
   return d == PsdDiameter::feret_min ? g.feret_min_px : g.equivalent_diameter_px;
 }
 
-std::string quoted_for_gnuplot(const fs::path& p) {
-  std::string s;
-  for (char c : p.string()) s += c == '\'' ? std::string("''") : std::string(1, c);
-  return "'" + s + "'";
-}
-
-std::string shell_quoted(const fs::path& p) {
-  std::string s = "'";
-  for (char c : p.string()) s += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return s + "'";
-}
-
-bool on_path(const std::string& program) {
-  const char* path = std::getenv("PATH");
-  if (!path) return false;
-  std::string all(path);
-  for (std::size_t start = 0; start <= all.size();) {
-    const std::size_t end = std::min(all.find(':', start), all.size());
-    const fs::path candidate = fs::path(all.substr(start, end - start)) / program;
-    std::error_code ec;
-    if (fs::is_regular_file(candidate, ec)) return true;
-    start = end + 1;
-  }
-  return false;
-}
 }  // namespace
 
 PsdDiameter parse_psd_diameter(const std::string& name) {
@@ -167,28 +142,24 @@ std::string write_plots(const fs::path& dir, const GrainAnalysis& a, PsdDiameter
         << "set terminal pngcairo size 900,600 noenhanced font 'sans,11'\n"
         << "set datafile separator ','\n"
         << "set grid\nset key top left\n"
-        << "set output " << quoted_for_gnuplot(dir / "psd.png") << "\n"
+        << "set output " << gnuplot_quoted(dir / "psd.png") << "\n"
         << "set logscale x\nset autoscale xfix\nset xlabel 'size (mm, " << size_label << ")'\n"
         << "set ylabel 'passing by mass'\nset yrange [0:1]\n"
-        << "plot " << quoted_for_gnuplot(dir / "psd.csv")
+        << "plot " << gnuplot_quoted(dir / "psd.csv")
         << " using 1:2 every ::1 with linespoints title 'image analysis'\n"
         << "unset logscale x\nset yrange [0:*]\nset key top right\n"
         << "set style fill solid 0.6 border -1\nset boxwidth 0.9 relative\n"
-        << "set output " << quoted_for_gnuplot(dir / "size_histogram.png") << "\n"
+        << "set output " << gnuplot_quoted(dir / "size_histogram.png") << "\n"
         << "set ylabel 'grains'\n"
-        << "plot " << quoted_for_gnuplot(dir / "size_histogram.csv")
+        << "plot " << gnuplot_quoted(dir / "size_histogram.csv")
         << " using 1:2 every ::1 with boxes title 'measured grains'\n"
-        << "set output " << quoted_for_gnuplot(dir / "sphericity_histogram.png") << "\n"
+        << "set output " << gnuplot_quoted(dir / "sphericity_histogram.png") << "\n"
         << "set xlabel 'sphericity (S by correlation " << a.correlation << ")'\n"
-        << "plot " << quoted_for_gnuplot(dir / "sphericity_histogram.csv")
+        << "plot " << gnuplot_quoted(dir / "sphericity_histogram.csv")
         << " using 1:2 every ::1 with boxes title 'true sphericity S', '' using 1:3 every ::1 "
            "with linespoints lw 2 title 'perimeter sphericity S_P'\n";
   }
-  if (!on_path("gnuplot")) return "skipped: gnuplot is not on PATH (run gnuplot plots.gp later)";
-  const std::string cmd =
-      "gnuplot " + shell_quoted(script) + " > " + shell_quoted(dir / "plots.log") + " 2>&1";
-  if (std::system(cmd.c_str()) != 0) return "failed: gnuplot returned an error (see plots.log)";
-  return "written";
+  return run_gnuplot(script, dir / "plots.log");
 }
 
 nlohmann::json summary_json(const std::string& image, const GrainAnalysis& a,

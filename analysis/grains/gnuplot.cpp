@@ -1,0 +1,45 @@
+#include "analysis/grains/gnuplot.h"
+
+#include <cstdlib>
+
+namespace shearlab::grains {
+
+namespace fs = std::filesystem;
+
+namespace {
+std::string shell_quoted(const fs::path& p) {
+  std::string s = "'";
+  for (char c : p.string()) s += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return s + "'";
+}
+
+bool on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  if (!path) return false;
+  const std::string all(path);
+  for (std::size_t start = 0; start <= all.size();) {
+    const std::size_t end = std::min(all.find(':', start), all.size());
+    std::error_code ec;
+    if (fs::is_regular_file(fs::path(all.substr(start, end - start)) / program, ec)) return true;
+    start = end + 1;
+  }
+  return false;
+}
+}  // namespace
+
+std::string gnuplot_quoted(const fs::path& p) {
+  std::string s = "'";
+  for (char c : p.string()) s += c == '\'' ? std::string("''") : std::string(1, c);
+  return s + "'";
+}
+
+std::string run_gnuplot(const fs::path& script, const fs::path& log) {
+  if (!on_path("gnuplot"))
+    return "skipped: gnuplot is not on PATH (run gnuplot " + script.filename().string() + " later)";
+  const std::string cmd = "gnuplot " + shell_quoted(script) + " > " + shell_quoted(log) + " 2>&1";
+  if (std::system(cmd.c_str()) != 0)
+    return "failed: gnuplot returned an error (see " + log.filename().string() + ")";
+  return "written";
+}
+
+}  // namespace shearlab::grains
