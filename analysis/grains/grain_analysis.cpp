@@ -17,44 +17,47 @@ void check_range(double v, double lo, double hi, bool lo_open, const std::string
     throw InputError("command line", field, "must be in " + range + ", got " + std::to_string(v));
 }
 
-// The grain's own contrast to the paper: the mean over its interior (2.5 px and more from
-// the mask's edge, or its deepest half when it is thinner), where no pixel is part paper.
-float grain_contrast(const cv::Mat1f& contrast, const Segmentation& seg, const Region& r) {
+// The subpixel outline of region `r`. The field is the colour contrast to the paper in the
+// region's padded box, the paper being the mean colour of the box's background pixels (so
+// that slow changes of illumination across a scan do not move edges); other grains' pixels
+// and the frame count as paper, so touching grains part along the watershed line and every
+// iso-line closes. The level is half the grain's own contrast, its mean over the interior
+// (2.5 px and more from the mask's edge, or its deepest half when thinner): the edge, where
+// a pixel is half covered.
+Polygon region_outline(const cv::Mat3b& bgr, const Segmentation& seg, const Region& r, int pad,
+                       double blur_sigma_px) {
+  const cv::Rect padded(r.box.x - pad, r.box.y - pad, r.box.width + 2 * pad,
+                        r.box.height + 2 * pad);
+  const cv::Rect inside = padded & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  const cv::Rect local(inside.x - padded.x, inside.y - padded.y, inside.width, inside.height);
+  cv::Mat1f f(padded.size(), 0.0f);
+  paper_contrast_field(bgr(inside), seg.mask(inside) == 0, blur_sigma_px).copyTo(f(local));
+
   float deepest = 0;
-  for (int i = r.box.y; i < r.box.br().y; ++i)
-    for (int j = r.box.x; j < r.box.br().x; ++j)
-      if (seg.labels(i, j) == r.label) deepest = std::max(deepest, seg.distance(i, j));
+  for (int i = 0; i < inside.height; ++i) {
+    const int* lab = seg.labels.ptr<int>(inside.y + i) + inside.x;
+    const float* d = seg.distance.ptr<float>(inside.y + i) + inside.x;
+    for (int j = 0; j < inside.width; ++j)
+      if (lab[j] == r.label) deepest = std::max(deepest, d[j]);
+  }
   const float depth = std::min(2.5f, deepest / 2);
   double sum = 0;
   long n = 0;
-  for (int i = r.box.y; i < r.box.br().y; ++i)
-    for (int j = r.box.x; j < r.box.br().x; ++j)
-      if (seg.labels(i, j) == r.label && seg.distance(i, j) >= depth) sum += contrast(i, j), ++n;
-  return n > 0 ? float(sum / n) : 0.0f;
-}
-
-// The subpixel outline of region `r`: the iso-line of the contrast field at half the grain's
-// own contrast (the edge, where the pixel is half covered), with every other grain's pixels
-// turned to paper so that touching grains part along the watershed line.
-Polygon region_outline(const cv::Mat1f& field, const cv::Mat1i& labels, const Region& r,
-                       float level, int pad) {
-  const cv::Rect padded(r.box.x - pad, r.box.y - pad, r.box.width + 2 * pad,
-                        r.box.height + 2 * pad);
-  const cv::Rect inside = padded & cv::Rect(0, 0, field.cols, field.rows);
-  cv::Mat1f f(padded.size(), 0.0f);
-  const cv::Rect local(inside.x - padded.x, inside.y - padded.y, inside.width, inside.height);
-  field(inside).copyTo(f(local));
   for (int i = 0; i < inside.height; ++i) {
-    const int* lab = labels.ptr<int>(inside.y + i) + inside.x;
+    const int* lab = seg.labels.ptr<int>(inside.y + i) + inside.x;
+    const float* d = seg.distance.ptr<float>(inside.y + i) + inside.x;
     float* out = f.ptr<float>(local.y + i) + local.x;
-    for (int j = 0; j < inside.width; ++j)
+    for (int j = 0; j < inside.width; ++j) {
+      if (lab[j] == r.label && d[j] >= depth) sum += out[j], ++n;
       if (lab[j] != 0 && lab[j] != r.label) out[j] = 0;
+    }
   }
-  f.row(0).setTo(0);  // the frame is paper, so every iso-line closes
+  if (n == 0) return {};
+  f.row(0).setTo(0);
   f.row(f.rows - 1).setTo(0);
   f.col(0).setTo(0);
   f.col(f.cols - 1).setTo(0);
-  return largest_iso_contour(f, level, Point2{double(padded.x), double(padded.y)});
+  return largest_iso_contour(f, float(sum / n / 2), Point2{double(padded.x), double(padded.y)});
 }
 }  // namespace
 
@@ -148,15 +151,13 @@ GrainAnalysis analyze_scan(const cv::Mat3b& bgr, const AnalysisOptions& o,
 
   // Outlines follow the colour contrast to the paper, which (unlike the saturation) is
   // linear in the covered fraction of an edge pixel, whatever the grain's dye.
-  const cv::Mat1f contrast = paper_contrast_field(bgr, seg.mask == 0, o.outline_blur_sigma_px);
   const int pad =
       2 + static_cast<int>(std::ceil(3 * std::max(o.blur_sigma_px, o.outline_blur_sigma_px)));
   const double min_area = std::numbers::pi / 4 * o.min_diameter_px * o.min_diameter_px;
   for (const Region& r : seg.regions) {
     GrainMeasurement g;
     if (r.area_px >= min_area / 2) {
-      const float level = grain_contrast(contrast, seg, r) / 2;
-      g = measure_outline(region_outline(contrast, seg.labels, r, level, pad));
+      g = measure_outline(region_outline(bgr, seg, r, pad, o.outline_blur_sigma_px));
     }
     g.id = r.label;
     if (g.outline.empty())  // too small to outline: place it by its box for the CSV

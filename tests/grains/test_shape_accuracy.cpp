@@ -96,3 +96,20 @@ TEST(ShapeAccuracy, measures_do_not_change_with_grain_rotation_beyond_2_percent)
     }
   }
 }
+
+TEST(ShapeAccuracy, uneven_illumination_across_the_scan_does_not_move_the_edges) {
+  std::vector<Polygon> discs;
+  for (int k = 0; k < 5; ++k) discs.push_back(ellipse_outline({70.0 + 130 * k, 100.3}, 30, 30, 0));
+  cv::Mat3b scan = scan_of(discs, {660, 200});
+  for (int j = 0; j < scan.cols; ++j) {  // 40 % less light on the left than on the right
+    const double k = 0.6 + 0.4 * j / (scan.cols - 1);
+    for (int i = 0; i < scan.rows; ++i)
+      for (int c = 0; c < 3; ++c) scan(i, j)[c] = cv::saturate_cast<uchar>(scan(i, j)[c] * k);
+  }
+  const auto g = measured(analyze_scan(scan, options_at(600), "ramp"));
+  ASSERT_EQ(g.size(), 5u);
+  for (const auto& m : g) {
+    EXPECT_NEAR(m.equivalent_diameter_px / 60, 1.0, 0.01) << "at x = " << m.centroid.x;
+    EXPECT_NEAR(m.perimeter_sphericity, 1.0, 0.01) << "at x = " << m.centroid.x;
+  }
+}
