@@ -2,7 +2,10 @@
 #include <iostream>
 #include <memory>
 
+#include "analysis/fit_rows.h"
 #include "analysis/report.h"
+#include "db/database.h"
+#include "db/results.h"
 #include "cli/commands.h"
 #include "core/errors.h"
 
@@ -10,28 +13,35 @@ namespace shearlab::cli {
 
 namespace {
 
-// The campaign's results from the database. This is the only place `report` will touch
-// the database; when db/ lands the body becomes:
-//
-//   auto db = db::open(db_path);
-//   std::vector<analysis::TestRecord> records;
-//   for (const auto& row : db::campaign_results(db, campaign))
-//     records.push_back(analysis::make_test_record(row.test_id, row.protocol, row.spec_json,
-//                                                  row.summary_json, row.artifact_paths));
-//   return records;
+// The campaign's results from the database: the only place `report` touches it.
 std::vector<analysis::TestRecord> campaign_records(const std::string& db_path,
                                                    const std::string& campaign) {
-  (void)db_path;
-  throw NotAvailable(
-      "report --campaign " + campaign +
-      " needs the results database, which has not landed yet; use --from-dirs DIR... instead");
+  if (!std::filesystem::exists(db_path))
+    throw InputError(db_path, "--db", "no results database here (submit and run a campaign first)");
+  db::Database database(db_path, db::Database::Mode::read_only);
+  std::vector<analysis::TestRecord> records;
+  for (const auto& row : db::campaign_results(database, campaign)) {
+    std::vector<std::filesystem::path> artifacts;
+    for (const auto& a : row.artifacts) artifacts.emplace_back(a.path);
+    records.push_back(analysis::make_test_record(row.test_id, row.protocol, row.spec_json,
+                                                 row.summary_json, artifacts));
+  }
+  if (records.empty())
+    throw InputError(db_path, "--campaign", "campaign '" + campaign + "' has no finished jobs");
+  return records;
 }
 
-// Records the fits in the database's `fits` table; with db/ it becomes one
-// db::record_fit(db, campaign, row.kind, row.source, row.sigma_z0_kPa, row.params.dump()) per row.
+// Records the fits in the database's `fits` table, one row per fit.
 void store_fits(const std::string& db_path, const std::string& campaign,
                 const std::vector<analysis::FitRow>& fits) {
-  (void)db_path, (void)campaign, (void)fits;
+  db::Database database(db_path);
+  const double now = db::unix_now();
+  for (const auto& f : fits) {
+    nlohmann::json p = f.params;
+    p["source"] = f.source;
+    if (f.sigma_z0_kPa > 0) p["sigma_z0_kPa"] = f.sigma_z0_kPa;
+    db::record_fit(database, campaign, f.kind, p.dump(), now);
+  }
 }
 
 struct ReportArgs {

@@ -223,11 +223,13 @@ TEST_F(ReportOfSyntheticCampaign, chromium_check_catches_a_figure_without_its_sv
   EXPECT_NE(figure_tag(page.dom, "csl_dem").find("data-rendered=\"no\""), std::string::npos);
 }
 
-TEST(ReportCommand, campaign_without_the_database_says_not_available_and_exits_2) {
+TEST(ReportCommand, campaign_without_a_database_is_an_input_error_naming_it) {
   TempDir dir;
-  const auto r = run_shearlab(std::string("report --campaign demo --out ") + q(dir.path()));
+  const auto db = dir / "none.db";
+  const auto r = run_shearlab("--db " + q(db) + " report --campaign demo --out " + q(dir / "r"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("--from-dirs"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("none.db"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(db)) << "a report must not create a database";
 }
 
 TEST(ReportCommand, unknown_criterion_is_a_usage_error_listing_the_allowed) {
