@@ -1,0 +1,14 @@
+# The simple shear apparatus, its protocols, measurements and test output, built on the
+# engine core. One target for engine/{apparatus,protocols,measure} and engine/io/test_output,xdmf.
+add_library(shearlab_apparatus STATIC
+  csv_columns.cpp
+  grading_curve.cpp
+  sphericity.cpp
+  ../measure/liquefaction.cpp
+  ../io/test_output.cpp
+  ../io/xdmf.cpp)
+add_library(shearlab::apparatus ALIAS shearlab_apparatus)
+target_include_directories(shearlab_apparatus PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(shearlab_apparatus PUBLIC shearlab::engine shearlab::core Eigen3::Eigen
+  hdf5::hdf5_cpp hdf5::hdf5)
+shearlab_target_defaults(shearlab_apparatus)

@@ -1,0 +1,5 @@
+# Tests of the apparatus, protocols, measurements and test output.
+shearlab_add_test(NAME test_apparatus_unit LABELS unit
+  SOURCES test_grading_curve.cpp test_sphericity.cpp test_loading_rate.cpp
+          test_love_weber.cpp test_liquefaction.cpp test_test_output.cpp
+  LIBS shearlab::apparatus)
