@@ -12,10 +12,10 @@ struct ContactForce {
   Eigen::Vector3d branch;
 };
 
-// Love-Weber average stress, compression positive (physics reference section 3):
+// Love-Weber average stress over any list of contacts (a sub-volume, a test), compression positive (physics reference section 3):
 // sigma_ij = (1/V) sum_c f_i l_j. With the convention above a contact pushing its two
 // bodies apart contributes a positive normal stress.
-inline Eigen::Matrix3d love_weber_stress(std::span<const ContactForce> contacts, double volume) {
+inline Eigen::Matrix3d average_stress(std::span<const ContactForce> contacts, double volume) {
   Eigen::Matrix3d sigma = Eigen::Matrix3d::Zero();
   for (const auto& c : contacts) sigma.noalias() += c.force * c.branch.transpose();
   return sigma / volume;
