@@ -1,6 +1,13 @@
-# engine: see docs/architecture.md for what this folder may know.
-add_library(shearlab_engine INTERFACE)
+# engine: particles, contacts, walls, cells, integrator, HDF5 output and checkpoints.
+# Knows Eigen, HDF5 and OpenMP only (docs/architecture.md).
+add_library(shearlab_engine STATIC
+  cell.cpp
+  walls.cpp
+  neighbors.cpp
+  forces.cpp
+  integrator.cpp
+  simulation.cpp)
 add_library(shearlab::engine ALIAS shearlab_engine)
-target_include_directories(shearlab_engine INTERFACE ${CMAKE_SOURCE_DIR})
-target_link_libraries(shearlab_engine INTERFACE shearlab::core)
+target_include_directories(shearlab_engine PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(shearlab_engine PUBLIC shearlab::core Eigen3::Eigen OpenMP::OpenMP_CXX)
 shearlab_target_defaults(shearlab_engine)

@@ -1,1 +1,5 @@
 # Tests of engine/ (see tests/CMakeLists.txt for shearlab_add_test).
+shearlab_add_test(NAME test_engine_contact_law LABELS unit
+  SOURCES test_contact_law.cpp LIBS shearlab::engine)
+shearlab_add_test(NAME test_engine_impact LABELS unit
+  SOURCES test_impact.cpp LIBS shearlab::engine)

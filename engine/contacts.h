@@ -1,0 +1,71 @@
+#pragma once
+// Flat per-contact storage (style.md habit 4): ball-ball pairs from the Verlet list and
+// ball-wall candidates, with their history. Both lists are rebuilt together by the
+// neighbour search; the force loop fills force and flags each step.
+#include <cstdint>
+#include <vector>
+
+#include "engine/cell.h"
+#include "engine/contact/linear.h"
+#include "engine/vec.h"
+
+namespace shearlab::engine {
+
+// Bits of a contact's state after the last step.
+enum ContactFlag : std::uint8_t {
+  kTouching = 1,      // overlap > 0: the contact carries force
+  kSliding = 2,       // |Fs| reached mu Fn
+  kRollingSlip = 4,   // |M| reached mu_r Fn R_bar
+};
+
+// Half list: first < second; sorted by first, then by discovery order (deterministic).
+struct PairList {
+  std::vector<std::uint32_t> first, second;
+  std::vector<Image> image;  // which image of `second` interacts with `first`
+  std::vector<contact::History> history;
+  std::vector<std::uint8_t> state;
+  std::vector<Vec3> force;          // on `second` (first gets the opposite), N
+  std::vector<Vec3> torque_first;   // N m
+  std::vector<Vec3> torque_second;  // N m
+  std::vector<std::uint32_t> first_offset;  // pairs of particle i as first: [off[i], off[i+1])
+  // Per particle, its pairs in ascending pair order: entry = 2 * pair + (1 if it is second).
+  // Summing in this fixed order is what makes forces independent of the thread count.
+  std::vector<std::uint32_t> gather_offset;
+  std::vector<std::uint32_t> gather_entry;
+
+  std::size_t size() const { return first.size(); }
+  void resize(std::size_t n) {
+    first.resize(n);
+    second.resize(n);
+    image.resize(n);
+    history.resize(n);
+    state.resize(n);
+    force.resize(n);
+    torque_first.resize(n);
+    torque_second.resize(n);
+  }
+};
+
+// Ball-wall candidates, sorted by particle then wall.
+struct WallContactList {
+  std::vector<std::uint32_t> particle, wall;
+  std::vector<contact::History> history;
+  std::vector<std::uint8_t> state;
+  std::vector<Vec3> force;   // on the particle, N
+  std::vector<Vec3> torque;  // on the particle, N m
+  std::vector<Vec3> point;   // contact point on the wall plane, m
+  std::vector<std::uint32_t> particle_offset;  // candidates of particle i: [off[i], off[i+1])
+
+  std::size_t size() const { return particle.size(); }
+  void resize(std::size_t n) {
+    particle.resize(n);
+    wall.resize(n);
+    history.resize(n);
+    state.resize(n);
+    force.resize(n);
+    torque.resize(n);
+    point.resize(n);
+  }
+};
+
+}  // namespace shearlab::engine

@@ -1,0 +1,134 @@
+#include "engine/forces.h"
+
+#include <cmath>
+
+#include "engine/contact/law.h"
+
+namespace shearlab::engine {
+
+namespace {
+constexpr std::size_t kChunk = 512;  // fixed, so sums do not depend on the thread count
+}
+
+EnergyIncrement compute_pair_forces(const Particles& p, const PeriodicCell& cell, const ContactModel& model,
+                                    double dt, PairList& pairs, std::vector<EnergyIncrement>& chunks,
+                                    int threads) {
+  const std::size_t m = pairs.size();
+  const std::size_t nchunks = (m + kChunk - 1) / kChunk;
+  if (chunks.size() < nchunks) chunks.resize(nchunks);
+  const Vec3* __restrict x = p.position.data();
+  const Vec3* __restrict v = p.velocity.data();
+  const Vec3* __restrict w = p.angular_velocity.data();
+  const double* __restrict r = p.radius.data();
+  const double* __restrict mass = p.mass.data();
+  const double* __restrict mu_r = p.rolling_friction.data();
+
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t c = 0; c < nchunks; ++c) {
+    EnergyIncrement sum;
+    const std::size_t end = std::min(m, (c + 1) * kChunk);
+    for (std::size_t k = c * kChunk; k < end; ++k) {
+      const std::uint32_t i = pairs.first[k];
+      const std::uint32_t j = pairs.second[k];
+      const Image im = pairs.image[k];
+      const bool imaged = (im[0] | im[1] | im[2]) != 0;
+      const Vec3 shift = imaged ? cell.image_shift(im) : Vec3(Vec3::Zero());
+      const Vec3 d = x[j] + shift - x[i];
+      const double rsum = r[i] + r[j];
+      const double dist2 = d.squaredNorm();
+      if (dist2 >= rsum * rsum) {
+        // Apart: the contact (and its memory) ends, as in PFC and LAMMPS.
+        pairs.state[k] = 0;
+        pairs.history[k] = contact::History{};
+        pairs.force[k].setZero();
+        pairs.torque_first[k].setZero();
+        pairs.torque_second[k].setZero();
+        continue;
+      }
+      const double dist = std::sqrt(dist2);
+      contact::Kinematics kin;
+      kin.normal = d / dist;
+      kin.overlap = rsum - dist;
+      kin.dt = dt;
+      // Lever arms to the contact point at the middle of the overlap: keeps angular
+      // momentum exact (the two torques balance the couple of the pair forces).
+      const Vec3 arm_i = (r[i] - 0.5 * kin.overlap) * kin.normal;
+      const Vec3 arm_j = -(r[j] - 0.5 * kin.overlap) * kin.normal;
+      Vec3 vj = v[j] + w[j].cross(arm_j);
+      if (imaged) vj += cell.image_velocity(im);
+      kin.relative_velocity = vj - (v[i] + w[i].cross(arm_i));
+      kin.relative_spin = w[i] - w[j];
+      const contact::Params prm = ball_ball_params(model, r[i], r[j], mass[i], mass[j], mu_r[i], mu_r[j]);
+      const contact::Outcome o = contact::evaluate(prm, kin, pairs.history[k]);
+      pairs.history[k] = o.history;
+      pairs.force[k] = o.force;
+      pairs.torque_first[k] = arm_i.cross(-o.force) + o.rolling_moment;
+      pairs.torque_second[k] = arm_j.cross(o.force) - o.rolling_moment;
+      pairs.state[k] = static_cast<std::uint8_t>(kTouching | (o.sliding ? kSliding : 0) |
+                                                 (o.rolling_slip ? kRollingSlip : 0));
+      sum.friction += o.slip_dissipation;
+      sum.rolling += o.rolling_dissipation;
+      sum.dashpot += o.dashpot_dissipation;
+      // Work of the sheared boundary: the image moves with the shear velocity.
+      if (im[2] != 0) sum.boundary -= o.force.dot(cell.image_velocity(im)) * dt;
+    }
+    chunks[c] = sum;
+  }
+  EnergyIncrement total;
+  for (std::size_t c = 0; c < nchunks; ++c) total += chunks[c];
+  return total;
+}
+
+EnergyIncrement compute_wall_forces(const Particles& p, const std::vector<Wall>& walls, const ContactModel& model,
+                                    double dt, WallContactList& contacts, std::vector<WallLoad>& loads) {
+  EnergyIncrement sum;
+  for (auto& l : loads) l = WallLoad{};
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    const std::uint32_t i = contacts.particle[k];
+    const Wall& wall = walls[contacts.wall[k]];
+    const Vec3 rel = p.position[i] - wall.point;
+    const double h = rel.dot(wall.normal);
+    const double ri = p.radius[i];
+    const bool inside = std::abs(rel.dot(wall.axis_u)) <= wall.half_u &&
+                        std::abs(rel.dot(wall.axis_v())) <= wall.half_v;
+    if (h >= ri || h <= -ri || !inside) {
+      contacts.state[k] = 0;
+      contacts.history[k] = contact::History{};
+      contacts.force[k].setZero();
+      contacts.torque[k].setZero();
+      contacts.point[k] = p.position[i] - h * wall.normal;
+      continue;
+    }
+    // Body 1 = the particle, body 2 = the wall; the normal points from ball to wall.
+    contact::Kinematics kin;
+    kin.normal = -wall.normal;
+    kin.overlap = ri - h;
+    kin.dt = dt;
+    const Vec3 point = p.position[i] - h * wall.normal;
+    const Vec3 arm = point - p.position[i];
+    const Vec3 vwall = wall.velocity_at(point);
+    kin.relative_velocity = vwall - (p.velocity[i] + p.angular_velocity[i].cross(arm));
+    kin.relative_spin = p.angular_velocity[i] - wall.angular_velocity;
+    const contact::Params prm =
+        ball_wall_params(model, ri, p.mass[i], p.rolling_friction[i], wall.friction, wall.rolling_friction);
+    const contact::Outcome o = contact::evaluate(prm, kin, contacts.history[k]);
+    contacts.history[k] = o.history;
+    const Vec3 f_particle = -o.force;
+    contacts.force[k] = f_particle;
+    contacts.torque[k] = arm.cross(f_particle) + o.rolling_moment;
+    contacts.point[k] = point;
+    contacts.state[k] = static_cast<std::uint8_t>(kTouching | (o.sliding ? kSliding : 0) |
+                                                  (o.rolling_slip ? kRollingSlip : 0));
+    WallLoad& load = loads[contacts.wall[k]];
+    load.force += o.force;
+    load.torque += (point - wall.hinge).cross(o.force) - o.rolling_moment;
+    ++load.contacts;
+    sum.friction += o.slip_dissipation;
+    sum.rolling += o.rolling_dissipation;
+    sum.dashpot += o.dashpot_dissipation;
+    sum.boundary += (f_particle.dot(vwall) + o.rolling_moment.dot(wall.angular_velocity)) * dt;
+  }
+  return sum;
+}
+
+}  // namespace shearlab::engine

@@ -1,0 +1,42 @@
+#pragma once
+// The force loop: one pass over the Verlet pairs and one over the wall candidates, each
+// contact written to its own slot (no shared accumulation, so no race and no
+// thread-count-dependent rounding). Energies are summed in fixed-size chunks.
+#include <vector>
+
+#include "engine/cell.h"
+#include "engine/contact/model.h"
+#include "engine/contacts.h"
+#include "engine/energy.h"
+#include "engine/particles.h"
+#include "engine/walls.h"
+
+namespace shearlab::engine {
+
+// Per-step energy increments, J.
+struct EnergyIncrement {
+  double friction = 0.0;
+  double rolling = 0.0;
+  double dashpot = 0.0;
+  double boundary = 0.0;
+  EnergyIncrement& operator+=(const EnergyIncrement& o) {
+    friction += o.friction;
+    rolling += o.rolling;
+    dashpot += o.dashpot;
+    boundary += o.boundary;
+    return *this;
+  }
+};
+
+// Fills pairs.force/torque_*/state/history for every pair.
+// `chunks` is scratch (kept by the caller so that the step allocates nothing).
+EnergyIncrement compute_pair_forces(const Particles& p, const PeriodicCell& cell, const ContactModel& model,
+                                    double dt, PairList& pairs, std::vector<EnergyIncrement>& chunks,
+                                    int threads);
+
+// Fills the wall contact list and each wall's load (serial: walls touch few particles).
+EnergyIncrement compute_wall_forces(const Particles& p, const std::vector<Wall>& walls, const ContactModel& model,
+                                    double dt, WallContactList& contacts, std::vector<WallLoad>& loads);
+
+
+}  // namespace shearlab::engine

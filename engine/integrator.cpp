@@ -1,0 +1,116 @@
+#include "engine/integrator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "engine/contact/mixing.h"
+
+namespace shearlab::engine {
+
+namespace {
+constexpr std::size_t kChunk = 256;
+
+inline double sign(double x) { return (x > 0.0) - (x < 0.0); }
+
+// Local damping of one vector quantity (force or moment) against its rate.
+inline Vec3 local_damping(const Vec3& f, const Vec3& rate, double alpha) {
+  return {-alpha * std::abs(f.x()) * sign(rate.x()), -alpha * std::abs(f.y()) * sign(rate.y()),
+          -alpha * std::abs(f.z()) * sign(rate.z())};
+}
+}  // namespace
+
+MotionIncrement advance_particles(Particles& p, const PairList& pairs, const WallContactList& walls,
+                                  const MotionSettings& s, const std::vector<Vec3>& reference,
+                                  MotionScratch& scratch, int threads) {
+  const std::size_t n = p.size();
+  const std::size_t nchunks = (n + kChunk - 1) / kChunk;
+  if (scratch.chunks.size() < nchunks) scratch.chunks.resize(nchunks);
+  const double dt = s.dt;
+  const double alpha = s.local_damping;
+  const bool has_gravity = s.gravity.squaredNorm() > 0.0;
+  const std::uint32_t* __restrict goff = pairs.gather_offset.data();
+  const std::uint32_t* __restrict gent = pairs.gather_entry.data();
+  const Vec3* __restrict pf = pairs.force.data();
+  const Vec3* __restrict pt1 = pairs.torque_first.data();
+  const Vec3* __restrict pt2 = pairs.torque_second.data();
+
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t c = 0; c < nchunks; ++c) {
+    MotionScratch::Chunk sum;
+    const std::size_t end = std::min(n, (c + 1) * kChunk);
+    for (std::size_t i = c * kChunk; i < end; ++i) {
+      Vec3 f = Vec3::Zero();
+      Vec3 t = Vec3::Zero();
+      for (std::uint32_t e = goff[i]; e < goff[i + 1]; ++e) {
+        const std::uint32_t entry = gent[e];
+        const std::uint32_t k = entry >> 1;
+        if (entry & 1u) {
+          f += pf[k];
+          t += pt2[k];
+        } else {
+          f -= pf[k];
+          t += pt1[k];
+        }
+      }
+      for (std::uint32_t k = walls.particle_offset[i]; k < walls.particle_offset[i + 1]; ++k) {
+        f += walls.force[k];
+        t += walls.torque[k];
+      }
+      p.force[i] = f;
+      p.torque[i] = t;
+      const double m = p.mass[i];
+      if (has_gravity) f += m * s.gravity;
+      const Vec3 v0 = p.velocity[i];
+      const Vec3 w0 = p.angular_velocity[i];
+      Vec3 fd = Vec3::Zero();
+      Vec3 td = Vec3::Zero();
+      if (alpha > 0.0) {
+        fd = local_damping(f, v0, alpha);
+        td = local_damping(t, w0, alpha);
+      }
+      const Vec3 v1 = v0 + (dt * p.inv_mass[i]) * (f + fd);
+      const Vec3 w1 = w0 + (dt * p.inv_inertia[i]) * (t + td);
+      p.velocity[i] = v1;
+      p.angular_velocity[i] = w1;
+      p.position[i] += dt * v1;
+      p.rotation[i] += dt * w1;
+      // Work over the step at the mean velocity matches the leapfrog kinetic energy change.
+      if (alpha > 0.0) sum.damping -= 0.5 * dt * (fd.dot(v0 + v1) + td.dot(w0 + w1));
+      if (has_gravity) sum.body += 0.5 * dt * m * s.gravity.dot(v0 + v1);
+      sum.max_d2 = std::max(sum.max_d2, (p.position[i] - reference[i]).squaredNorm());
+    }
+    scratch.chunks[c] = sum;
+  }
+  MotionIncrement out;
+  double max_d2 = 0.0;
+  for (std::size_t c = 0; c < nchunks; ++c) {
+    out.damping_dissipated += scratch.chunks[c].damping;
+    out.body_work += scratch.chunks[c].body;
+    max_d2 = std::max(max_d2, scratch.chunks[c].max_d2);
+  }
+  out.max_displacement = std::sqrt(max_d2);
+  return out;
+}
+
+double stable_timestep(const Particles& p, const ContactModel& model, bool walls, double safety) {
+  double dt2 = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = p.radius[i];
+    double kn = 0.0, ks = 0.0;
+    if (model.stiffness_rule == StiffnessRule::deformability) {
+      // Ball-ball stiffness never exceeds pi R E* / 2; a wall gives pi R E*.
+      kn = walls ? normal_stiffness_ball_wall(model.e_star, r) : normal_stiffness_ball_ball(model.e_star, r, r);
+      ks = kn / model.kratio;
+    } else {
+      kn = model.kn;
+      ks = model.ks;
+    }
+    // Rotation: a shear spring at lever R on I = 2/5 m R^2 is 2.5 times stiffer.
+    const double k = std::max(kn, 2.5 * ks) + ks;
+    dt2 = std::min(dt2, p.mass[i] / k);
+  }
+  return safety * std::sqrt(dt2);
+}
+
+}  // namespace shearlab::engine

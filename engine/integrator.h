@@ -1,0 +1,43 @@
+#pragma once
+// Leapfrog (centred-difference) Newton-Euler integration of spheres with Cundall's local
+// non-viscous damping and a body force (physics.md section 2). Velocities live at half
+// steps: v(t + dt/2) = v(t - dt/2) + dt (F(t) + F_damp) / m; x(t + dt) = x(t) + dt v(t + dt/2).
+#include <vector>
+
+#include "engine/contact/model.h"
+#include "engine/contacts.h"
+#include "engine/particles.h"
+
+namespace shearlab::engine {
+
+struct MotionSettings {
+  double dt = 0.0;             // s
+  double local_damping = 0.0;  // alpha in [0, 1): F_d = -alpha |F| sign(v), per component
+  Vec3 gravity = Vec3::Zero(); // m/s^2
+};
+
+struct MotionIncrement {
+  double damping_dissipated = 0.0;  // J
+  double body_work = 0.0;           // J
+  double max_displacement = 0.0;    // m, largest |x - x_ref|
+};
+
+// Sums each particle's contact forces in its fixed gather order (pairs, then walls),
+// stores them in particles.force/torque, and advances velocities and positions.
+struct MotionScratch {
+  struct Chunk {
+    double damping = 0.0, body = 0.0, max_d2 = 0.0;
+  };
+  std::vector<Chunk> chunks;
+};
+
+MotionIncrement advance_particles(Particles& p, const PairList& pairs, const WallContactList& walls,
+                                  const MotionSettings& s, const std::vector<Vec3>& reference,
+                                  MotionScratch& scratch, int threads);
+
+// dt = safety * min over particles sqrt(m / (kn + ks)), with the stiffest contact a
+// particle of that size could have (a wall if there are walls). Density scaling enters
+// through the masses.
+double stable_timestep(const Particles& p, const ContactModel& model, bool walls, double safety);
+
+}  // namespace shearlab::engine

@@ -1,0 +1,271 @@
+#include "engine/neighbors.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/errors.h"
+
+namespace shearlab::engine {
+
+namespace {
+
+constexpr std::size_t kMaxCellsPerParticle = 8;
+
+int axis_cell(double coord, double lo, double inv_size) {
+  return static_cast<int>(std::floor((coord - lo) * inv_size));
+}
+
+}  // namespace
+
+void NeighborList::build(Particles& p, PeriodicCell& cell, const std::vector<Wall>& walls, double skin) {
+  const std::size_t n = p.size();
+  cell.reduce_offset();
+  if (cell.any_periodic())
+    for (std::size_t i = 0; i < n; ++i) cell.wrap(p.position[i], p.velocity[i]);
+
+  std::swap(pairs_, old_pairs_);
+  std::swap(walls_, old_walls_);
+  build_pairs(p, cell, skin);
+  build_wall_candidates(p, walls, skin);
+
+  reference_.assign(p.position.begin(), p.position.end());
+  reference_offset_ = cell.shear_offset;
+  wall_reference_point_.resize(walls.size());
+  wall_reference_normal_.resize(walls.size());
+  wall_reach_.resize(walls.size());
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 hi = -lo;
+  double rmax = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    lo = lo.cwiseMin(p.position[i]);
+    hi = hi.cwiseMax(p.position[i]);
+    rmax = std::max(rmax, p.radius[i]);
+  }
+  const double diagonal = n > 0 ? (hi - lo).norm() : 0.0;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    wall_reference_point_[w] = walls[w].point;
+    wall_reference_normal_[w] = walls[w].normal;
+    const double extent = std::min(std::hypot(walls[w].half_u, walls[w].half_v),
+                                   diagonal + (walls[w].point - lo).norm());
+    wall_reach_[w] = extent + 2.0 * rmax + skin;
+  }
+  ++builds_;
+  built_ = true;
+}
+
+bool NeighborList::stale(double max_displacement, const PeriodicCell& cell, const std::vector<Wall>& walls,
+                         double skin) const {
+  if (!built_) return true;
+  if (2.0 * max_displacement + std::abs(cell.shear_offset - reference_offset_) > skin) return true;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const double turn = (walls[w].normal - wall_reference_normal_[w]).norm();
+    const double travel = (walls[w].point - wall_reference_point_[w]).norm() + turn * wall_reach_[w];
+    if (max_displacement + travel > skin) return true;
+  }
+  return false;
+}
+
+void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, double skin) {
+  const std::size_t n = p.size();
+  PairList& out = pairs_;
+  const PairList& old = old_pairs_;
+  out.first.clear();
+  out.second.clear();
+  out.image.clear();
+  out.history.clear();
+  out.first_offset.assign(n + 1, 0);
+
+  double rmax = 0.0;
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 hi = -lo;
+  for (std::size_t i = 0; i < n; ++i) {
+    rmax = std::max(rmax, p.radius[i]);
+    lo = lo.cwiseMin(p.position[i]);
+    hi = hi.cwiseMax(p.position[i]);
+  }
+  const double cutoff = 2.0 * rmax + skin;
+  const Vec3 box = cell.length();
+  std::array<int, 3> nc{};
+  Vec3 grid_lo, size;
+  for (int a = 0; a < 3; ++a) {
+    if (cell.periodic[a]) {
+      if (box[a] < 2.0 * cutoff)
+        throw RuntimeError(std::string("periodic box too small along ") + "xyz"[a] +
+                           ": it must be at least twice the largest diameter plus the skin");
+      grid_lo[a] = cell.lo[a];
+      nc[a] = std::max(1, static_cast<int>(std::floor(box[a] / cutoff)));
+      size[a] = box[a] / nc[a];
+    } else {
+      grid_lo[a] = n > 0 ? lo[a] : 0.0;
+      const double extent = n > 0 ? hi[a] - lo[a] : 0.0;
+      nc[a] = std::max(1, static_cast<int>(std::floor(extent / cutoff)));
+      size[a] = std::max(extent / nc[a], cutoff);
+    }
+  }
+  // Scattered particles in an open box: coarsen so that the grid stays O(n).
+  while (static_cast<double>(nc[0]) * nc[1] * nc[2] > static_cast<double>(kMaxCellsPerParticle * n + 64)) {
+    const int a = static_cast<int>(std::max_element(nc.begin(), nc.end()) - nc.begin());
+    nc[a] = std::max(1, nc[a] / 2);
+    size[a] = cell.periodic[a] ? box[a] / nc[a] : size[a] * 2.0;
+  }
+  const Vec3 inv_size = size.cwiseInverse();
+  const std::size_t ncells = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
+  cell_head_.assign(ncells, -1);
+  cell_next_.resize(n);
+  auto clamp_cell = [&](int c, int a) { return std::min(std::max(c, 0), nc[a] - 1); };
+  // Insert in descending order so that each cell lists its particles in ascending order.
+  for (std::size_t k = n; k-- > 0;) {
+    std::array<int, 3> c{};
+    for (int a = 0; a < 3; ++a) c[a] = clamp_cell(axis_cell(p.position[k][a], grid_lo[a], inv_size[a]), a);
+    const std::size_t id = (static_cast<std::size_t>(c[2]) * nc[1] + c[1]) * nc[0] + c[0];
+    cell_next_[k] = cell_head_[id];
+    cell_head_[id] = static_cast<std::int32_t>(k);
+  }
+
+  // Range of cells (with their image index) covering [x - reach, x + reach] along axis a.
+  auto cell_range = [&](double x, double reach, int a, int& from, int& to) {
+    from = axis_cell(x - reach, grid_lo[a], inv_size[a]);
+    to = axis_cell(x + reach, grid_lo[a], inv_size[a]);
+    if (!cell.periodic[a]) {
+      from = clamp_cell(from, a);
+      to = clamp_cell(to, a);
+    }
+  };
+  auto split = [&](int c, int a, int& wrapped) {
+    const int m = nc[a];
+    const int q = (c >= 0) ? c / m : -((-c + m - 1) / m);
+    wrapped = c - q * m;
+    return q;  // image index
+  };
+
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 xi = p.position[i];
+    const double reach = p.radius[i] + rmax + skin;
+    int z0, z1;
+    cell_range(xi.z(), reach, 2, z0, z1);
+    for (int cz = z0; cz <= z1; ++cz) {
+      int wz = 0;
+      const int iz = cell.periodic[2] ? split(cz, 2, wz) : (wz = cz, 0);
+      // Across a sheared boundary the image row is displaced by iz * offset in x.
+      const double xshift = cell.sheared() ? iz * cell.shear_offset : 0.0;
+      int y0, y1;
+      cell_range(xi.y(), reach, 1, y0, y1);
+      for (int cy = y0; cy <= y1; ++cy) {
+        int wy = 0;
+        const int iy = cell.periodic[1] ? split(cy, 1, wy) : (wy = cy, 0);
+        int x0, x1;
+        cell_range(xi.x() - xshift, reach, 0, x0, x1);
+        for (int cx = x0; cx <= x1; ++cx) {
+          int wx = 0;
+          const int ix = cell.periodic[0] ? split(cx, 0, wx) : (wx = cx, 0);
+          const Image im{static_cast<std::int8_t>(ix), static_cast<std::int8_t>(iy), static_cast<std::int8_t>(iz)};
+          const Vec3 shift = cell.image_shift(im);
+          const std::size_t id = (static_cast<std::size_t>(wz) * nc[1] + wy) * nc[0] + wx;
+          for (std::int32_t j = cell_head_[id]; j >= 0; j = cell_next_[j]) {
+            if (static_cast<std::size_t>(j) <= i) continue;
+            const double cut = p.radius[i] + p.radius[j] + skin;
+            if ((p.position[j] + shift - xi).squaredNorm() >= cut * cut) continue;
+            out.first.push_back(static_cast<std::uint32_t>(i));
+            out.second.push_back(static_cast<std::uint32_t>(j));
+            out.image.push_back(im);
+            // Carry the history of the same pair from the old list (same i, same j:
+            // with the minimum-image box at most one image of j can touch i).
+            contact::History h;
+            if (i + 1 < old.first_offset.size()) {
+              for (std::uint32_t k = old.first_offset[i]; k < old.first_offset[i + 1]; ++k) {
+                if (old.second[k] == static_cast<std::uint32_t>(j)) {
+                  h = old.history[k];
+                  break;
+                }
+              }
+            }
+            out.history.push_back(h);
+          }
+        }
+      }
+    }
+    out.first_offset[i + 1] = static_cast<std::uint32_t>(out.first.size());
+  }
+  const std::size_t m = out.first.size();
+  out.state.assign(m, 0);
+  out.force.assign(m, Vec3::Zero());
+  out.torque_first.assign(m, Vec3::Zero());
+  out.torque_second.assign(m, Vec3::Zero());
+  // Keep the touching flags of carried contacts (for reporting until the next step).
+  build_gather(n, out, cursor_);
+}
+
+void NeighborList::build_gather(std::size_t n, PairList& list, std::vector<std::uint32_t>& cursor) {
+  list.gather_offset.assign(n + 1, 0);
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    ++list.gather_offset[list.first[k] + 1];
+    ++list.gather_offset[list.second[k] + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) list.gather_offset[i + 1] += list.gather_offset[i];
+  list.gather_entry.resize(2 * list.size());
+  // A cursor per particle; pairs visited in ascending order keep each particle's entries sorted.
+  cursor.assign(list.gather_offset.begin(), list.gather_offset.end() - 1);
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    list.gather_entry[cursor[list.first[k]]++] = static_cast<std::uint32_t>(2 * k);
+    list.gather_entry[cursor[list.second[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
+  }
+}
+
+void NeighborList::build_wall_candidates(const Particles& p, const std::vector<Wall>& walls, double skin) {
+  const std::size_t n = p.size();
+  WallContactList& out = walls_;
+  const WallContactList& old = old_walls_;
+  out.particle.clear();
+  out.wall.clear();
+  out.history.clear();
+  out.particle_offset.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      const Wall& wall = walls[w];
+      const Vec3 rel = p.position[i] - wall.point;
+      const double h = rel.dot(wall.normal);
+      const double reach = p.radius[i] + skin;
+      if (h >= reach || h <= -p.radius[i]) continue;
+      if (std::abs(rel.dot(wall.axis_u)) > wall.half_u + reach) continue;
+      if (std::abs(rel.dot(wall.axis_v())) > wall.half_v + reach) continue;
+      out.particle.push_back(static_cast<std::uint32_t>(i));
+      out.wall.push_back(static_cast<std::uint32_t>(w));
+      contact::History hist;
+      if (i + 1 < old.particle_offset.size()) {
+        for (std::uint32_t k = old.particle_offset[i]; k < old.particle_offset[i + 1]; ++k) {
+          if (old.wall[k] == w) {
+            hist = old.history[k];
+            break;
+          }
+        }
+      }
+      out.history.push_back(hist);
+    }
+    out.particle_offset[i + 1] = static_cast<std::uint32_t>(out.particle.size());
+  }
+  const std::size_t m = out.particle.size();
+  out.state.assign(m, 0);
+  out.force.assign(m, Vec3::Zero());
+  out.torque.assign(m, Vec3::Zero());
+  out.point.assign(m, Vec3::Zero());
+}
+
+NeighborList::State NeighborList::state() const {
+  return {reference_, reference_offset_, wall_reference_point_, wall_reference_normal_, wall_reach_, builds_};
+}
+
+void NeighborList::restore(const State& s, PairList pairs, WallContactList walls) {
+  reference_ = s.reference;
+  reference_offset_ = s.reference_offset;
+  wall_reference_point_ = s.wall_reference_point;
+  wall_reference_normal_ = s.wall_reference_normal;
+  wall_reach_ = s.wall_reach;
+  builds_ = s.builds;
+  pairs_ = std::move(pairs);
+  walls_ = std::move(walls);
+  build_gather(reference_.size(), pairs_, cursor_);
+  built_ = true;
+}
+
+}  // namespace shearlab::engine

@@ -1,0 +1,67 @@
+#pragma once
+// Contact detection: a cell grid feeding a Verlet list with a skin. The list is rebuilt
+// when particles (or walls, or the sheared boundary) may have moved far enough for a
+// pair outside the list to touch; contact history is carried over at every rebuild.
+#include <cstdint>
+#include <vector>
+
+#include "engine/cell.h"
+#include "engine/contacts.h"
+#include "engine/particles.h"
+#include "engine/walls.h"
+
+namespace shearlab::engine {
+
+class NeighborList {
+ public:
+  // Wraps positions into the periodic box (remapping velocities across a sheared
+  // boundary), then rebuilds pairs and wall candidates with cutoff R_i + R_j + skin,
+  // moving the history of every surviving contact into the new lists.
+  void build(Particles& particles, PeriodicCell& cell, const std::vector<Wall>& walls, double skin);
+
+  // True when a contact not in the lists could have formed since the last build:
+  // 2 max|dx| + |d shear offset| > skin, or max|dx| + wall travel > skin.
+  bool stale(double max_displacement, const PeriodicCell& cell, const std::vector<Wall>& walls,
+             double skin) const;
+
+  PairList& pairs() { return pairs_; }
+  const PairList& pairs() const { return pairs_; }
+  WallContactList& wall_contacts() { return walls_; }
+  const WallContactList& wall_contacts() const { return walls_; }
+
+  // Positions at the last build: the integrator measures displacements against these.
+  const std::vector<Vec3>& reference_position() const { return reference_; }
+  std::uint64_t builds() const { return builds_; }
+  bool built() const { return built_; }
+  void invalidate() { built_ = false; }
+
+  // For checkpoints: the complete state that decides the next steps.
+  struct State {
+    std::vector<Vec3> reference;
+    double reference_offset = 0.0;
+    std::vector<Vec3> wall_reference_point;
+    std::vector<Vec3> wall_reference_normal;
+    std::vector<double> wall_reach;
+    std::uint64_t builds = 0;
+  };
+  State state() const;
+  void restore(const State& s, PairList pairs, WallContactList walls);
+
+ private:
+  void build_pairs(const Particles& p, const PeriodicCell& cell, double skin);
+  void build_wall_candidates(const Particles& p, const std::vector<Wall>& walls, double skin);
+  static void build_gather(std::size_t n, PairList& list, std::vector<std::uint32_t>& cursor);
+
+  PairList pairs_, old_pairs_;
+  WallContactList walls_, old_walls_;
+  std::vector<Vec3> reference_;
+  double reference_offset_ = 0.0;
+  std::vector<Vec3> wall_reference_point_, wall_reference_normal_;
+  std::vector<double> wall_reach_;  // lever arm that turns a wall rotation into travel
+  std::vector<std::int32_t> cell_head_, cell_next_;
+  std::vector<std::uint32_t> cursor_;
+  std::uint64_t builds_ = 0;
+  bool built_ = false;
+};
+
+}  // namespace shearlab::engine

@@ -1,0 +1,44 @@
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "engine/vec.h"
+
+namespace shearlab::engine {
+
+// What a caller gives to create one sphere. SI units.
+struct ParticleSpec {
+  Vec3 position = Vec3::Zero();
+  double radius = 0.0;
+  double density = 2650.0;
+  double rolling_friction = 0.0;  // mu_r of this particle (paper eq. 3 or a constant)
+  double sphericity = 1.0;        // true sphericity S, kept for the record and analysis
+  Vec3 velocity = Vec3::Zero();
+  Vec3 angular_velocity = Vec3::Zero();
+  std::int64_t id = -1;  // caller's label; -1 = the index
+};
+
+// Spheres in structure-of-arrays storage. Indices are stable: the engine never
+// reorders particles, so index i is the same sphere for the whole run.
+struct Particles {
+  std::vector<Vec3> position;          // m; unwrapped between neighbour rebuilds
+  std::vector<Vec3> velocity;          // m/s (at the half step of the leapfrog scheme)
+  std::vector<Vec3> angular_velocity;  // rad/s
+  std::vector<Vec3> rotation;          // accumulated rotation vector sum(omega dt), rad
+  std::vector<Vec3> force;             // N, total of the last step (contacts + body + damping excluded)
+  std::vector<Vec3> torque;            // N m, contacts of the last step
+  std::vector<double> radius;          // m
+  std::vector<double> density;         // kg/m^3, true (unscaled) density
+  std::vector<double> mass;            // kg, includes density scaling
+  std::vector<double> inv_mass;        // 1/kg
+  std::vector<double> inv_inertia;     // 1/(kg m^2), I = 2/5 m R^2
+  std::vector<double> rolling_friction;  // mu_r
+  std::vector<double> sphericity;        // S
+  std::vector<std::int64_t> id;
+
+  std::size_t size() const { return radius.size(); }
+  bool empty() const { return radius.empty(); }
+};
+
+}  // namespace shearlab::engine

@@ -1,0 +1,304 @@
+#include "engine/simulation.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/errors.h"
+#include "engine/contact/law.h"
+
+namespace shearlab::engine {
+
+void ContactModel::validate(const std::string& source) const {
+  auto positive = [&](double v, const char* field) {
+    if (!(v > 0.0) || !std::isfinite(v)) throw InputError(source, field, "must be > 0");
+  };
+  if (stiffness_rule == StiffnessRule::deformability) {
+    positive(e_star, "e_star");
+    positive(kratio, "kratio");
+  } else {
+    positive(kn, "kn");
+    if (!(ks >= 0.0) || !std::isfinite(ks)) throw InputError(source, "ks", "must be >= 0");
+  }
+  if (!(friction >= 0.0) || !std::isfinite(friction)) throw InputError(source, "friction", "must be in [0, inf)");
+  if (!(normal_damping_ratio >= 0.0 && normal_damping_ratio < 1.0))
+    throw InputError(source, "normal_damping_ratio", "must be in [0, 1)");
+  if (!(shear_damping_ratio >= 0.0 && shear_damping_ratio < 1.0))
+    throw InputError(source, "shear_damping_ratio", "must be in [0, 1)");
+  if (!(normal_viscosity >= 0.0) || !std::isfinite(normal_viscosity))
+    throw InputError(source, "normal_viscosity", "must be >= 0");
+}
+
+void SimulationSettings::validate(const std::string& source) const {
+  contact.validate(source + ": contact");
+  if (!(timestep >= 0.0) || !std::isfinite(timestep)) throw InputError(source, "timestep", "must be >= 0 (0 = automatic)");
+  if (!(timestep_safety > 0.0 && timestep_safety <= 1.0))
+    throw InputError(source, "timestep_safety", "must be in (0, 1]");
+  if (!(local_damping >= 0.0 && local_damping < 1.0)) throw InputError(source, "local_damping", "must be in [0, 1)");
+  if (!gravity.allFinite()) throw InputError(source, "gravity", "must be finite");
+  if (!(density_scaling >= 1.0) || !std::isfinite(density_scaling))
+    throw InputError(source, "density_scaling", "must be >= 1");
+  if (!(skin >= 0.0) || !std::isfinite(skin)) throw InputError(source, "skin", "must be >= 0 (0 = automatic)");
+  if (threads < 0) throw InputError(source, "threads", "must be >= 0 (0 = OpenMP default)");
+}
+
+Simulation::Simulation(SimulationSettings settings, PeriodicCell cell)
+    : settings_(std::move(settings)), cell_(cell), rng_(settings_.seed) {
+  settings_.validate();
+  cell_.validate();
+  dt_ = settings_.timestep;
+}
+
+std::size_t Simulation::add_particle(const ParticleSpec& s) {
+  const std::string where = "particle " + std::to_string(particles_.size());
+  if (!(s.radius > 0.0) || !std::isfinite(s.radius)) throw InputError(where, "radius", "must be > 0");
+  if (!(s.density > 0.0) || !std::isfinite(s.density)) throw InputError(where, "density", "must be > 0");
+  if (!(s.rolling_friction >= 0.0)) throw InputError(where, "rolling_friction", "must be >= 0");
+  if (!(s.sphericity > 0.0 && s.sphericity <= 1.0)) throw InputError(where, "sphericity", "must be in (0, 1]");
+  if (!s.position.allFinite() || !s.velocity.allFinite() || !s.angular_velocity.allFinite())
+    throw InputError(where, "position/velocity", "must be finite");
+  Particles& p = particles_;
+  const std::size_t i = p.size();
+  p.position.push_back(s.position);
+  p.velocity.push_back(s.velocity);
+  p.angular_velocity.push_back(s.angular_velocity);
+  p.rotation.push_back(Vec3::Zero());
+  p.force.push_back(Vec3::Zero());
+  p.torque.push_back(Vec3::Zero());
+  p.radius.push_back(s.radius);
+  p.density.push_back(s.density);
+  p.mass.push_back(0.0);
+  p.inv_mass.push_back(0.0);
+  p.inv_inertia.push_back(0.0);
+  p.rolling_friction.push_back(s.rolling_friction);
+  p.sphericity.push_back(s.sphericity);
+  p.id.push_back(s.id >= 0 ? s.id : static_cast<std::int64_t>(i));
+  set_radius(i, s.radius);
+  return i;
+}
+
+void Simulation::set_radius(std::size_t i, double r) {
+  Particles& p = particles_;
+  p.radius.at(i) = r;
+  const double m = settings_.density_scaling * p.density[i] * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  p.mass[i] = m;
+  p.inv_mass[i] = 1.0 / m;
+  p.inv_inertia[i] = 1.0 / (0.4 * m * r * r);
+  neighbors_.invalidate();
+  if (settings_.timestep <= 0.0) dt_ = 0.0;  // the automatic timestep depends on the sizes
+}
+
+void Simulation::set_position(std::size_t i, const Vec3& x) {
+  particles_.position.at(i) = x;
+  neighbors_.invalidate();
+}
+
+std::size_t Simulation::add_wall(const Wall& wall) {
+  validate_wall(wall, "wall " + std::to_string(walls_.size()) + (wall.name.empty() ? "" : " (" + wall.name + ")"));
+  walls_.push_back(wall);
+  wall_loads_.push_back(WallLoad{});
+  neighbors_.invalidate();
+  if (settings_.timestep <= 0.0) dt_ = 0.0;
+  return walls_.size() - 1;
+}
+
+void Simulation::set_wall_angular_velocity(std::size_t w, const Vec3& omega, const Vec3& hinge) {
+  walls_.at(w).angular_velocity = omega;
+  walls_.at(w).hinge = hinge;
+}
+
+void Simulation::place_wall(std::size_t w, const Vec3& point, const Vec3& normal, const Vec3& axis_u) {
+  Wall moved = walls_.at(w);
+  moved.point = point;
+  moved.normal = normal;
+  moved.axis_u = axis_u;
+  validate_wall(moved, "wall " + std::to_string(w));
+  walls_[w] = moved;
+  neighbors_.invalidate();
+}
+
+std::vector<WallContactPoint> Simulation::wall_contact_points(std::size_t w) const {
+  std::vector<WallContactPoint> out;
+  const WallContactList& wl = neighbors_.wall_contacts();
+  for (std::size_t k = 0; k < wl.size(); ++k)
+    if (wl.wall[k] == w && (wl.state[k] & kTouching)) out.push_back({wl.particle[k], wl.point[k], -wl.force[k]});
+  return out;
+}
+
+void Simulation::set_shear_rate(double gamma_dot) {
+  PeriodicCell c = cell_;
+  c.shear_rate = gamma_dot;
+  c.validate();
+  cell_.shear_rate = gamma_dot;
+}
+
+void Simulation::scale_box(int axis, double factor) {
+  if (axis < 0 || axis > 2 || !(factor > 0.0)) throw InputError("scale_box", "factor", "must be > 0 on axis 0..2");
+  const double lo = cell_.lo[axis];
+  cell_.hi[axis] = lo + (cell_.hi[axis] - lo) * factor;
+  for (auto& x : particles_.position) x[axis] = lo + (x[axis] - lo) * factor;
+  if (axis == 0) cell_.shear_offset *= factor;
+  neighbors_.invalidate();
+}
+
+void Simulation::set_timestep(double dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw InputError("set_timestep", "dt", "must be > 0");
+  dt_ = dt;
+}
+
+void Simulation::set_local_damping(double alpha) {
+  if (!(alpha >= 0.0 && alpha < 1.0)) throw InputError("set_local_damping", "alpha", "must be in [0, 1)");
+  settings_.local_damping = alpha;
+}
+
+void Simulation::set_contact_model(const ContactModel& m) {
+  m.validate();
+  settings_.contact = m;
+  if (settings_.timestep <= 0.0) dt_ = 0.0;
+}
+
+void Simulation::resolve_timestep() const {
+  if (dt_ > 0.0) return;
+  if (particles_.empty()) throw RuntimeError("the automatic timestep needs at least one particle");
+  dt_ = stable_timestep(particles_, settings_.contact, !walls_.empty(), settings_.timestep_safety);
+}
+
+double Simulation::timestep() const {
+  resolve_timestep();
+  return dt_;
+}
+
+void Simulation::prepare() {
+  resolve_timestep();
+  threads_ = settings_.threads > 0 ? settings_.threads : omp_get_max_threads();
+  if (settings_.skin > 0.0) {
+    skin_ = settings_.skin;
+  } else {
+    double rmin = particles_.empty() ? 0.0 : particles_.radius[0];
+    for (double r : particles_.radius) rmin = std::min(rmin, r);
+    skin_ = 0.4 * rmin;
+  }
+}
+
+void Simulation::step(std::uint64_t n) {
+  if (n == 0) return;
+  prepare();
+  const MotionSettings motion{dt_, settings_.local_damping, settings_.gravity};
+  for (std::uint64_t s = 0; s < n; ++s) {
+    if (neighbors_.stale(max_displacement_, cell_, walls_, skin_)) {
+      neighbors_.build(particles_, cell_, walls_, skin_);
+      max_displacement_ = 0.0;
+    }
+    EnergyIncrement e = compute_pair_forces(particles_, cell_, settings_.contact, dt_, neighbors_.pairs(),
+                                            force_chunks_, threads_);
+    if (!walls_.empty())
+      e += compute_wall_forces(particles_, walls_, settings_.contact, dt_, neighbors_.wall_contacts(), wall_loads_);
+    const MotionIncrement mi = advance_particles(particles_, neighbors_.pairs(), neighbors_.wall_contacts(), motion,
+                                                 neighbors_.reference_position(), motion_scratch_, threads_);
+    max_displacement_ = mi.max_displacement;
+    for (Wall& w : walls_) move_wall(w, dt_);
+    cell_.advance(dt_);
+    ledger_.friction_dissipated += e.friction;
+    ledger_.rolling_dissipated += e.rolling;
+    ledger_.dashpot_dissipated += e.dashpot;
+    ledger_.boundary_work += e.boundary;
+    ledger_.damping_dissipated += mi.damping_dissipated;
+    ledger_.body_work += mi.body_work;
+    time_ += dt_;
+    ++steps_;
+  }
+  if (!std::isfinite(max_displacement_))
+    throw RuntimeError("the simulation blew up (non-finite positions) at step " + std::to_string(steps_) +
+                       ": reduce the timestep");
+}
+
+EnergyReport Simulation::energy() const {
+  EnergyReport r;
+  r.ledger = ledger_;
+  const Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    r.kinetic += 0.5 * p.mass[i] * p.velocity[i].squaredNorm() +
+                 0.5 / p.inv_inertia[i] * p.angular_velocity[i].squaredNorm();
+  }
+  const ContactModel& m = settings_.contact;
+  const PairList& pl = neighbors_.pairs();
+  for (std::size_t k = 0; k < pl.size(); ++k) {
+    if (!(pl.state[k] & kTouching)) continue;
+    const std::uint32_t i = pl.first[k], j = pl.second[k];
+    const Vec3 d = p.position[j] + cell_.image_shift(pl.image[k]) - p.position[i];
+    const double overlap = std::max(0.0, p.radius[i] + p.radius[j] - d.norm());
+    const contact::Params prm = ball_ball_params(m, p.radius[i], p.radius[j], p.mass[i], p.mass[j],
+                                                 p.rolling_friction[i], p.rolling_friction[j]);
+    r.elastic += contact::elastic_energy(prm, overlap, pl.history[k]);
+  }
+  const WallContactList& wl = neighbors_.wall_contacts();
+  for (std::size_t k = 0; k < wl.size(); ++k) {
+    if (!(wl.state[k] & kTouching)) continue;
+    const std::uint32_t i = wl.particle[k];
+    const Wall& w = walls_[wl.wall[k]];
+    const double overlap = std::max(0.0, p.radius[i] - (p.position[i] - w.point).dot(w.normal));
+    const contact::Params prm =
+        ball_wall_params(m, p.radius[i], p.mass[i], p.rolling_friction[i], w.friction, w.rolling_friction);
+    r.elastic += contact::elastic_energy(prm, overlap, wl.history[k]);
+  }
+  return r;
+}
+
+ContactRecord Simulation::pair_record(std::size_t k) const {
+  const PairList& pl = neighbors_.pairs();
+  const Particles& p = particles_;
+  ContactRecord c;
+  c.first = pl.first[k];
+  c.second = pl.second[k];
+  c.force = pl.force[k];
+  c.branch = p.position[c.second] + cell_.image_shift(pl.image[k]) - p.position[c.first];
+  const double dist = c.branch.norm();
+  const Vec3 n = c.branch / dist;
+  const double overlap = p.radius[c.first] + p.radius[c.second] - dist;
+  c.point = p.position[c.first] + (p.radius[c.first] - 0.5 * overlap) * n;
+  c.normal_force = std::max(0.0, c.force.dot(n));
+  c.sliding = pl.state[k] & kSliding;
+  c.rolling_slip = pl.state[k] & kRollingSlip;
+  return c;
+}
+
+ContactRecord Simulation::wall_record(std::size_t k) const {
+  const WallContactList& wl = neighbors_.wall_contacts();
+  ContactRecord c;
+  c.first = wl.particle[k];
+  c.second = wl.wall[k];
+  c.with_wall = true;
+  c.force = -wl.force[k];
+  c.point = wl.point[k];
+  c.branch = c.point - particles_.position[c.first];
+  c.normal_force = std::max(0.0, -wl.force[k].dot(-walls_[c.second].normal));
+  c.sliding = wl.state[k] & kSliding;
+  c.rolling_slip = wl.state[k] & kRollingSlip;
+  return c;
+}
+
+std::vector<ContactRecord> Simulation::contacts() const {
+  std::vector<ContactRecord> out;
+  for_each_contact([&](const ContactRecord& c) { out.push_back(c); });
+  return out;
+}
+
+std::size_t Simulation::contact_count() const {
+  std::size_t n = 0;
+  for (std::uint8_t s : neighbors_.pairs().state) n += (s & kTouching) ? 1 : 0;
+  for (std::uint8_t s : neighbors_.wall_contacts().state) n += (s & kTouching) ? 1 : 0;
+  return n;
+}
+
+Eigen::Matrix3d love_weber_stress(const Simulation& sim, double volume, bool include_walls) {
+  Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
+  sim.for_each_contact([&](const ContactRecord& c) {
+    if (c.with_wall && !include_walls) return;
+    s += c.force * c.branch.transpose();
+  });
+  return s / volume;
+}
+
+}  // namespace shearlab::engine

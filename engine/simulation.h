@@ -1,0 +1,159 @@
+#pragma once
+// One DEM run: owns the state (particles, walls, cell, contact lists) and steps it. The
+// physics lives elsewhere: contact/ (law), forces (loop), neighbors (detection),
+// integrator (motion), walls, cell. This class only sequences them.
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "engine/cell.h"
+#include "engine/contact/model.h"
+#include "engine/energy.h"
+#include "engine/forces.h"
+#include "engine/integrator.h"
+#include "engine/neighbors.h"
+#include "engine/particles.h"
+#include "engine/walls.h"
+
+namespace shearlab::engine {
+
+struct SimulationSettings {
+  ContactModel contact;
+  double timestep = 0.0;          // s; 0 = automatic (stable_timestep with the safety below)
+  double timestep_safety = 0.2;   // (0, 1]
+  double local_damping = 0.7;     // alpha in [0, 1); physics.md section 2
+  Vec3 gravity = Vec3::Zero();    // m/s^2
+  double density_scaling = 1.0;   // >= 1, multiplies every mass and inertia; recorded
+  double skin = 0.0;              // m, Verlet skin; 0 = 0.4 * smallest radius
+  int threads = 0;                // OpenMP threads; 0 = the OpenMP default
+  std::uint64_t seed = 1;         // seeds rng() (used by callers, saved in checkpoints)
+
+  void validate(const std::string& source = "simulation settings") const;
+};
+
+// One contact for stress and fabric measurements (Love-Weber):
+//   sigma = (1/V) sum_c force_c (outer) branch_c, compression positive.
+struct ContactRecord {
+  std::uint32_t first = 0;     // particle index
+  std::uint32_t second = 0;    // particle index, or wall index when with_wall
+  bool with_wall = false;
+  Vec3 force = Vec3::Zero();   // on `second` (the particle `first` feels the opposite), N
+  Vec3 branch = Vec3::Zero();  // first's centre -> second's centre (image), or -> contact point on the wall
+  Vec3 point = Vec3::Zero();   // contact point, m
+  double normal_force = 0.0;   // N, >= 0
+  bool sliding = false;        // |Fs| = mu Fn
+  bool rolling_slip = false;   // |M| = mu_r Fn R_bar
+};
+
+// One particle touching a wall, as the wall feels it.
+struct WallContactPoint {
+  std::uint32_t particle = 0;
+  Vec3 point = Vec3::Zero();  // on the wall plane, m
+  Vec3 force = Vec3::Zero();  // on the wall, N
+};
+
+class Simulation {
+ public:
+  explicit Simulation(SimulationSettings settings, PeriodicCell cell = {});
+
+  // --- building the scene (any time; the neighbour list is rebuilt on the next step)
+  std::size_t add_particle(const ParticleSpec& spec);
+  std::size_t add_wall(const Wall& wall);
+
+  // --- particles (indices are stable for the whole run)
+  const Particles& particles() const { return particles_; }
+  std::size_t particle_count() const { return particles_.size(); }
+  void set_velocity(std::size_t i, const Vec3& v) { particles_.velocity.at(i) = v; }
+  void set_angular_velocity(std::size_t i, const Vec3& w) { particles_.angular_velocity.at(i) = w; }
+  void set_position(std::size_t i, const Vec3& x);  // forces a neighbour rebuild
+  void set_radius(std::size_t i, double r);         // radius growth; mass follows; rebuild
+  void set_rolling_friction(std::size_t i, double mu_r) { particles_.rolling_friction.at(i) = mu_r; }
+
+  // --- walls
+  std::size_t wall_count() const { return walls_.size(); }
+  const Wall& wall(std::size_t w) const { return walls_.at(w); }
+  void set_wall_velocity(std::size_t w, const Vec3& v) { walls_.at(w).velocity = v; }
+  // Rotation about an axis through `hinge` (the hinge then moves with the wall's velocity).
+  void set_wall_angular_velocity(std::size_t w, const Vec3& omega, const Vec3& hinge);
+  void set_wall_angular_velocity(std::size_t w, const Vec3& omega) { walls_.at(w).angular_velocity = omega; }
+  void set_wall_friction(std::size_t w, double mu) { walls_.at(w).friction = mu; }
+  // Moves a wall without it doing work (set-up only): forces a neighbour rebuild.
+  void place_wall(std::size_t w, const Vec3& point, const Vec3& normal, const Vec3& axis_u);
+  // Total force and torque of the particles on the wall in the last step.
+  const WallLoad& wall_load(std::size_t w) const { return wall_loads_.at(w); }
+  // Every touching particle and the force it puts on the wall (for a stress profile).
+  std::vector<WallContactPoint> wall_contact_points(std::size_t w) const;
+
+  // --- cell
+  const PeriodicCell& cell() const { return cell_; }
+  void set_shear_rate(double gamma_dot);  // Lees-Edwards, x along z
+  // Rescales the periodic box (and the positions in it) about its lower corner along
+  // axis a by `factor` (consolidation of a periodic sample); forces a rebuild.
+  void scale_box(int axis, double factor);
+
+  // --- stepping
+  void step(std::uint64_t n = 1);
+  double timestep() const;  // resolves the automatic timestep when first needed
+  void set_timestep(double dt);
+  double time() const { return time_; }
+  std::uint64_t step_count() const { return steps_; }
+  const SimulationSettings& settings() const { return settings_; }
+  void set_local_damping(double alpha);
+  void set_gravity(const Vec3& g) { settings_.gravity = g; }
+  void set_contact_model(const ContactModel& m);
+  std::uint64_t neighbor_builds() const { return neighbors_.builds(); }
+
+  // --- measurements
+  EnergyReport energy() const;
+  // Calls f(const ContactRecord&) for each touching contact: pairs in list order, then walls.
+  template <class F>
+  void for_each_contact(F&& f) const;
+  std::vector<ContactRecord> contacts() const;
+  std::size_t contact_count() const;  // touching ball-ball + ball-wall
+
+  std::mt19937_64& rng() { return rng_; }
+
+  // Checkpoints (engine/io/checkpoint.h) read and write the whole state.
+  friend void save_checkpoint(const Simulation& sim, const std::string& path);
+  friend Simulation load_checkpoint(const std::string& path);
+
+ private:
+  void prepare();
+  void resolve_timestep() const;
+  ContactRecord pair_record(std::size_t k) const;
+  ContactRecord wall_record(std::size_t k) const;
+
+  SimulationSettings settings_;
+  PeriodicCell cell_;
+  Particles particles_;
+  std::vector<Wall> walls_;
+  std::vector<WallLoad> wall_loads_;
+  NeighborList neighbors_;
+  EnergyLedger ledger_;
+  mutable double dt_ = 0.0;
+  double skin_ = 0.0;
+  double time_ = 0.0;
+  std::uint64_t steps_ = 0;
+  double max_displacement_ = 0.0;
+  int threads_ = 1;
+  std::mt19937_64 rng_;
+  std::vector<EnergyIncrement> force_chunks_;
+  MotionScratch motion_scratch_;
+};
+
+template <class F>
+void Simulation::for_each_contact(F&& f) const {
+  const PairList& pl = neighbors_.pairs();
+  for (std::size_t k = 0; k < pl.size(); ++k)
+    if (pl.state[k] & kTouching) f(pair_record(k));
+  const WallContactList& wl = neighbors_.wall_contacts();
+  for (std::size_t k = 0; k < wl.size(); ++k)
+    if (wl.state[k] & kTouching) f(wall_record(k));
+}
+
+// Love-Weber stress of all contacts in `volume` (Pa, compression positive), row-major
+// sigma(a, b) = (1/V) sum force_a branch_b.
+Eigen::Matrix3d love_weber_stress(const Simulation& sim, double volume, bool include_walls = true);
+
+}  // namespace shearlab::engine
