@@ -6,11 +6,12 @@ add_executable(shearlab
   cmd_campaign.cpp
   cmd_queue.cpp
   cmd_sim.cpp
+  sim_test.cpp
   cmd_bench.cpp
   cmd_report.cpp
   cmd_grains.cpp
   cmd_discrepancy.cpp)
 target_link_libraries(shearlab PRIVATE
-  shearlab::core shearlab::engine shearlab::db shearlab::runner shearlab::analysis
+  shearlab::core shearlab::engine shearlab::apparatus shearlab::db shearlab::runner shearlab::analysis
   shearlab::grains CLI11::CLI11 nlohmann_json::nlohmann_json)
 shearlab_target_defaults(shearlab)

@@ -1,11 +1,40 @@
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 #include "cli/commands.h"
+#include "cli/sim_test.h"
+#include "core/errors.h"
 
 namespace shearlab::cli {
 
 void register_sim(CLI::App& app, Context&) {
   auto* cmd = app.add_subcommand("sim", "Run one scene or one test from its JSON spec");
-  cmd->allow_extras();
-  cmd->callback([] { not_landed("sim", "it arrives with issue #3 (DEM engine core)"); });
+  struct Args {
+    std::string file, out = ".";
+    int threads = 0;
+    bool quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("file", args->file, "scene or test spec (JSON)")->required();
+  cmd->add_option("--out", args->out, "output folder");
+  cmd->add_option("--threads", args->threads, "OpenMP threads (0 = default)");
+  cmd->add_flag("--quiet", args->quiet, "no progress display");
+  cmd->callback([args] {
+    std::ifstream in(args->file);
+    if (!in) throw InputError(args->file, "", "cannot open the file");
+    nlohmann::json spec;
+    try {
+      spec = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw InputError(args->file, "", std::string("not valid JSON: ") + e.what());
+    }
+    // A test spec names its protocol (docs/test-spec.md); anything else is a scene.
+    if (spec.is_object() && spec.contains("protocol")) {
+      run_test_spec(spec, args->file, args->out, {args->threads, args->quiet});
+      return;
+    }
+    not_landed("sim", "scenes arrive with issue #3 (DEM engine core)");
+  });
 }
 
 }  // namespace shearlab::cli

@@ -4,6 +4,11 @@ add_library(shearlab_apparatus STATIC
   csv_columns.cpp
   grading_curve.cpp
   sphericity.cpp
+  simple_shear_box.cpp
+  ../protocols/progress.cpp
+  ../protocols/specimen_generation.cpp
+  ../protocols/simple_shear_test.cpp
+  ../protocols/test_checkpoint.cpp
   ../measure/liquefaction.cpp
   ../io/test_output.cpp
   ../io/xdmf.cpp)

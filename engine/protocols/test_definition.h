@@ -72,6 +72,7 @@ struct TestDefinition {
   std::string source;     // where the spec came from (errors name it)
   std::string spec_json;  // canonical text of the resolved spec
   std::string spec_hash;
+  std::string engine_version, build;  // of the binary running it, stored in test.h5
 };
 
 // Checks what only the engine can judge (relations between fields); throws InputError
