@@ -11,13 +11,15 @@ void register_sim(CLI::App& app, Context&) {
   auto* cmd = app.add_subcommand("sim", "Run one scene or one test from its JSON spec");
   struct Args {
     std::string file, out = ".";
-    int threads = 0;
+    // One thread by default: the apparatus controls its walls every step, and on a
+    // shared machine a thread team per step costs more than it gains for small specimens.
+    int threads = 1;
     bool quiet = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("file", args->file, "scene or test spec (JSON)")->required();
   cmd->add_option("--out", args->out, "output folder");
-  cmd->add_option("--threads", args->threads, "OpenMP threads (0 = default)");
+  cmd->add_option("--threads", args->threads, "OpenMP threads (0 = the OpenMP default)");
   cmd->add_flag("--quiet", args->quiet, "no progress display");
   cmd->callback([args] {
     std::ifstream in(args->file);

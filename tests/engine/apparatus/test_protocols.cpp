@@ -1,0 +1,114 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "core/errors.h"
+#include "engine/io/test_output.h"
+#include "engine/protocols/simple_shear_test.h"
+#include "tests/engine/apparatus/small_specimen.h"
+#include "tests/support/temp_dir.h"
+
+using namespace shearlab;
+using namespace shearlab::engine;
+
+namespace {
+std::vector<SeriesRow> series_of(const std::filesystem::path& dir) {
+  H5::H5File f((dir / "test.h5").string(), H5F_ACC_RDONLY);
+  return read_series(f.openGroup("series"));
+}
+RunOptions options(const test::TempDir& dir) {
+  RunOptions o;
+  o.out_dir = dir.path();
+  o.threads = 1;
+  return o;
+}
+double ratio(const SeriesRow& r) { return r.tau_top_kPa / r.sigma_z_top_kPa; }
+}  // namespace
+
+TEST(DrainedMonotonic, dense_specimen_peaks_then_holds_a_steady_stress_ratio) {
+  test::TempDir dir;
+  auto t = test::small_specimen(Protocol::drained_monotonic, 0.62);
+  // S = 1 (mu_r = 0.196): with the default S = 0.9 (mu_r = 0.51) this small dense specimen
+  // keeps a plateau rather than softening within 25 % strain.
+  t.sphericity = SphericityDistribution::constant(1.0);
+  const auto summary = run_simple_shear_test(t, options(dir));
+  const auto rows = series_of(dir.path());
+  ASSERT_GE(rows.size(), 60u);
+  // sigma_z held at the target by the servo all along; the servo lags in proportion to the
+  // dilation rate, hence 8 % at this test's I = 5e-3 (50 times the paper's limit).
+  for (const auto& r : rows) EXPECT_NEAR(r.sigma_z_top_kPa, 200.0, 16.0) << "gamma " << r.gamma;
+  // Dense: the peak comes early and is clearly above the end state; over the last 5 % of
+  // strain the stress ratio stays within 10 % of its mean; the specimen dilated.
+  double late_sum = 0, late_lo = 1e9, late_hi = -1e9;
+  int late_n = 0;
+  for (const auto& r : rows)
+    if (r.gamma >= t.shear.gamma_max - 0.05) {
+      late_sum += ratio(r);
+      late_lo = std::min(late_lo, ratio(r));
+      late_hi = std::max(late_hi, ratio(r));
+      ++late_n;
+    }
+  const double late = late_sum / late_n;
+  EXPECT_LT(summary.peak_gamma, 0.06);
+  EXPECT_GT(summary.peak_stress_ratio, 1.2 * late) << "late mean " << late;
+  EXPECT_LT(late_hi - late_lo, 0.3 * late) << "late range " << late_lo << " .. " << late_hi;
+  EXPECT_GT(rows.back().e, rows.front().e + 0.02);
+  EXPECT_NEAR(summary.e0, 0.62, 0.05);
+  EXPECT_EQ(summary.n_particles, 315);  // the seed fixes the specimen
+}
+
+TEST(UndrainedMonotonic, height_is_fixed_and_effective_stress_follows_dilation) {
+  test::TempDir dir;
+  auto t = test::small_specimen(Protocol::undrained_monotonic, 0.62);
+  t.shear.gamma_max = 0.05;
+  run_simple_shear_test(t, options(dir));
+  const auto rows = series_of(dir.path());
+  // The void ratio is proportional to the height at fixed length and thickness.
+  for (const auto& r : rows) EXPECT_NEAR(r.e / rows.front().e, 1.0, 1e-6);
+  // A dense specimen wants to dilate: at constant volume sigma'_z rises (r_u < 0).
+  EXPECT_GT(rows.back().sigma_z_top_kPa, 1.5 * 200.0);
+  EXPECT_LT(rows.back().r_u, -0.5);
+}
+
+TEST(UndrainedCyclic, effective_stress_falls_cycle_by_cycle_until_liquefaction) {
+  test::TempDir dir;
+  auto t = test::small_specimen(Protocol::undrained_cyclic, 0.86);  // loose: consolidates to ~0.84
+  t.shear.csr = 0.12;
+  t.shear.n_cycles_max = 10;
+  const auto summary = run_simple_shear_test(t, options(dir));
+  const auto rows = series_of(dir.path());
+  ASSERT_TRUE(summary.n_liq[static_cast<int>(LiquefactionCriterion::gamma_da_7_5)].has_value());
+  const double n_liq = *summary.n_liq[static_cast<int>(LiquefactionCriterion::gamma_da_7_5)];
+  EXPECT_LT(n_liq, 10.0);
+  EXPECT_NE(summary.stop_reason.find("liquefaction"), std::string::npos);
+  // sigma'_z at the end of each full cycle before liquefaction: falling.
+  std::vector<double> at_cycle_end;
+  for (int n = 1; n < n_liq; ++n) {
+    const auto it = std::find_if(rows.begin(), rows.end(), [&](const SeriesRow& r) { return r.cycle >= n; });
+    if (it != rows.end()) at_cycle_end.push_back(it->sigma_z_top_kPa);
+  }
+  ASSERT_GE(at_cycle_end.size(), 1u);
+  EXPECT_LT(at_cycle_end.front(), 200.0 * 0.95);
+  for (std::size_t i = 1; i < at_cycle_end.size(); ++i) EXPECT_LT(at_cycle_end[i], at_cycle_end[i - 1]);
+  // The strain diverges: the double amplitude in the last cycle dwarfs the first cycle's.
+  double first_hi = -1, first_lo = 1, last_hi = -1, last_lo = 1;
+  for (const auto& r : rows) {
+    if (r.cycle <= 1) first_hi = std::max(first_hi, r.gamma), first_lo = std::min(first_lo, r.gamma);
+    if (r.cycle >= rows.back().cycle - 1) last_hi = std::max(last_hi, r.gamma), last_lo = std::min(last_lo, r.gamma);
+  }
+  EXPECT_GT(last_hi - last_lo, 10 * (first_hi - first_lo));
+  EXPECT_GE(last_hi - last_lo, 0.075);
+}
+
+TEST(SimpleShearTest, rejects_a_void_ratio_no_sphere_packing_reaches) {
+  test::TempDir dir;
+  auto t = test::small_specimen(Protocol::drained_monotonic, 0.45);
+  try {
+    run_simple_shear_test(t, options(dir));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "specimen.e0");
+  }
+}
