@@ -6,7 +6,8 @@ add_library(shearlab_engine STATIC
   neighbors.cpp
   forces.cpp
   integrator.cpp
-  simulation.cpp)
+  simulation.cpp
+  packing.cpp)
 add_library(shearlab::engine ALIAS shearlab_engine)
 target_include_directories(shearlab_engine PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(shearlab_engine PUBLIC shearlab::core Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -23,7 +23,7 @@ EnergyIncrement compute_pair_forces(const Particles& p, const PeriodicCell& cell
   const double* __restrict mass = p.mass.data();
   const double* __restrict mu_r = p.rolling_friction.data();
 
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(static) num_threads(threads) if (nchunks > 1)
   for (std::size_t c = 0; c < nchunks; ++c) {
     EnergyIncrement sum;
     const std::size_t end = std::min(m, (c + 1) * kChunk);

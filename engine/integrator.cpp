@@ -35,7 +35,7 @@ MotionIncrement advance_particles(Particles& p, const PairList& pairs, const Wal
   const Vec3* __restrict pt1 = pairs.torque_first.data();
   const Vec3* __restrict pt2 = pairs.torque_second.data();
 
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(static) num_threads(threads) if (nchunks > 1)
   for (std::size_t c = 0; c < nchunks; ++c) {
     MotionScratch::Chunk sum;
     const std::size_t end = std::min(n, (c + 1) * kChunk);

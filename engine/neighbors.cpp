@@ -50,14 +50,21 @@ void NeighborList::build(Particles& p, PeriodicCell& cell, const std::vector<Wal
                                    diagonal + (walls[w].point - lo).norm());
     wall_reach_[w] = extent + 2.0 * rmax + skin;
   }
+  affine_slack_ = 0.0;
   ++builds_;
   built_ = true;
+}
+
+void NeighborList::stretch(int axis, double lo, double factor, double max_cutoff) {
+  for (Vec3& x : reference_) x[axis] = lo + (x[axis] - lo) * factor;
+  if (axis == 0) reference_offset_ *= factor;
+  affine_slack_ += std::abs(1.0 - factor) * max_cutoff;
 }
 
 bool NeighborList::stale(double max_displacement, const PeriodicCell& cell, const std::vector<Wall>& walls,
                          double skin) const {
   if (!built_) return true;
-  if (2.0 * max_displacement + std::abs(cell.shear_offset - reference_offset_) > skin) return true;
+  if (2.0 * max_displacement + std::abs(cell.shear_offset - reference_offset_) + affine_slack_ > skin) return true;
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const double turn = (walls[w].normal - wall_reference_normal_[w]).norm();
     const double travel = (walls[w].point - wall_reference_point_[w]).norm() + turn * wall_reach_[w];
@@ -252,7 +259,8 @@ void NeighborList::build_wall_candidates(const Particles& p, const std::vector<W
 }
 
 NeighborList::State NeighborList::state() const {
-  return {reference_, reference_offset_, wall_reference_point_, wall_reference_normal_, wall_reach_, builds_};
+  return {reference_, reference_offset_, wall_reference_point_, wall_reference_normal_, wall_reach_, affine_slack_,
+          builds_};
 }
 
 void NeighborList::restore(const State& s, PairList pairs, WallContactList walls) {
@@ -261,6 +269,7 @@ void NeighborList::restore(const State& s, PairList pairs, WallContactList walls
   wall_reference_point_ = s.wall_reference_point;
   wall_reference_normal_ = s.wall_reference_normal;
   wall_reach_ = s.wall_reach;
+  affine_slack_ = s.affine_slack;
   builds_ = s.builds;
   pairs_ = std::move(pairs);
   walls_ = std::move(walls);

@@ -32,6 +32,11 @@ class NeighborList {
   // Positions at the last build: the integrator measures displacements against these.
   const std::vector<Vec3>& reference_position() const { return reference_; }
   std::uint64_t builds() const { return builds_; }
+
+  // An affine stretch of the box along `axis` about `lo` (consolidating a periodic sample):
+  // the reference positions follow, and pair distances may shrink by |1 - factor| times
+  // the largest cutoff, which the staleness test then counts against the skin.
+  void stretch(int axis, double lo, double factor, double max_cutoff);
   bool built() const { return built_; }
   void invalidate() { built_ = false; }
 
@@ -42,6 +47,7 @@ class NeighborList {
     std::vector<Vec3> wall_reference_point;
     std::vector<Vec3> wall_reference_normal;
     std::vector<double> wall_reach;
+    double affine_slack = 0.0;
     std::uint64_t builds = 0;
   };
   State state() const;
@@ -60,6 +66,7 @@ class NeighborList {
   std::vector<double> wall_reach_;  // lever arm that turns a wall rotation into travel
   std::vector<std::int32_t> cell_head_, cell_next_;
   std::vector<std::uint32_t> cursor_;
+  double affine_slack_ = 0.0;
   std::uint64_t builds_ = 0;
   bool built_ = false;
 };

@@ -140,7 +140,12 @@ void Simulation::scale_box(int axis, double factor) {
   cell_.hi[axis] = lo + (cell_.hi[axis] - lo) * factor;
   for (auto& x : particles_.position) x[axis] = lo + (x[axis] - lo) * factor;
   if (axis == 0) cell_.shear_offset *= factor;
-  neighbors_.invalidate();
+  if (neighbors_.built()) {
+    double rmax = 0.0;
+    for (double r : particles_.radius) rmax = std::max(rmax, r);
+    prepare();
+    neighbors_.stretch(axis, lo, factor, 2.0 * rmax + skin_);
+  }
 }
 
 void Simulation::set_timestep(double dt) {

@@ -89,7 +89,8 @@ class Simulation {
   const PeriodicCell& cell() const { return cell_; }
   void set_shear_rate(double gamma_dot);  // Lees-Edwards, x along z
   // Rescales the periodic box (and the positions in it) about its lower corner along
-  // axis a by `factor` (consolidation of a periodic sample); forces a rebuild.
+  // axis a by `factor` (consolidation of a periodic sample). Small steps keep the
+  // neighbour list (the stretch is counted against the skin).
   void scale_box(int axis, double factor);
 
   // --- stepping

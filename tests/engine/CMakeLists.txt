@@ -3,3 +3,7 @@ shearlab_add_test(NAME test_engine_contact_law LABELS unit
   SOURCES test_contact_law.cpp LIBS shearlab::engine)
 shearlab_add_test(NAME test_engine_impact LABELS unit
   SOURCES test_impact.cpp LIBS shearlab::engine)
+shearlab_add_test(NAME test_engine_rolling LABELS unit
+  SOURCES test_rolling.cpp LIBS shearlab::engine)
+shearlab_add_test(NAME test_engine_periodic LABELS unit
+  SOURCES test_periodic.cpp LIBS shearlab::engine)

@@ -1,0 +1,54 @@
+#pragma once
+// A small dense periodic packing for the tests that need many contacts.
+#include "engine/packing.h"
+#include "engine/simulation.h"
+
+namespace shearlab::engine::test {
+
+inline SimulationSettings bench_like_settings(int threads) {
+  SimulationSettings s;
+  s.contact.stiffness_rule = StiffnessRule::given;
+  s.contact.kn = 5e5;
+  s.contact.ks = 2.5e5;
+  s.contact.friction = 0.5;
+  s.contact.normal_damping_ratio = 0.1;
+  s.contact.rolling_resistance = true;
+  s.local_damping = 0.0;
+  s.timestep = 3.3e-7;
+  s.skin = 0.3e-3;
+  s.threads = threads;
+  return s;
+}
+
+// n spheres, d in [1, 2] mm, mu_r 0.1, compressed to solid fraction phi, at rest.
+inline Simulation dense_periodic_packing(std::size_t n, double phi, int threads, std::uint64_t seed = 7) {
+  double side = 0.0;
+  auto specs = random_periodic_gas(n, 1e-3, 2e-3, 0.3, 2650, seed, side);
+  SimulationSettings s = bench_like_settings(threads);
+  s.local_damping = 0.7;  // compression only
+  s.contact.friction = 0.2;
+  PeriodicCell cell;
+  cell.hi = Vec3::Constant(side);
+  cell.periodic = {true, true, true};
+  Simulation sim(s, cell);
+  for (auto& p : specs) {
+    p.rolling_friction = 0.1;
+    sim.add_particle(p);
+  }
+  compress_periodic(sim, phi, 1000, 1e-4);
+  s.local_damping = 0.0;
+  s.contact.friction = 0.5;
+  sim.set_local_damping(0.0);
+  sim.set_contact_model(s.contact);
+  return sim;
+}
+
+// Starts simple shear d(v_x)/dz = rate from the affine profile v_x = rate (z - L/2).
+inline void start_simple_shear(Simulation& sim, double rate) {
+  const double lz = sim.cell().length().z();
+  for (std::size_t i = 0; i < sim.particle_count(); ++i)
+    sim.set_velocity(i, Vec3(rate * (sim.particles().position[i].z() - sim.cell().lo.z() - 0.5 * lz), 0, 0));
+  sim.set_shear_rate(rate);
+}
+
+}  // namespace shearlab::engine::test

@@ -1,0 +1,160 @@
+// Periodic wrap-around, sheared (Lees-Edwards) images, momentum conservation,
+// determinism across thread counts, history across neighbour rebuilds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+#include "tests/engine/dense_packing.h"
+
+using namespace shearlab::engine;
+
+namespace {
+
+SimulationSettings plain(double kn) {
+  SimulationSettings s;
+  s.contact.stiffness_rule = StiffnessRule::given;
+  s.contact.kn = kn;
+  s.contact.ks = kn / 2;
+  s.contact.friction = 0.5;
+  s.contact.rolling_resistance = false;
+  s.local_damping = 0.0;
+  s.threads = 1;
+  return s;
+}
+
+PeriodicCell cube(double side) {
+  PeriodicCell c;
+  c.hi = Vec3::Constant(side);
+  c.periodic = {true, true, true};
+  return c;
+}
+
+Vec3 momentum(const Simulation& sim) {
+  Vec3 p = Vec3::Zero();
+  for (std::size_t i = 0; i < sim.particle_count(); ++i) p += sim.particles().mass[i] * sim.particles().velocity[i];
+  return p;
+}
+
+}  // namespace
+
+TEST(PeriodicCell, spheres_collide_across_the_boundary_and_wrap_back_into_the_box) {
+  const double r = 1e-3, side = 10e-3, v0 = 0.1, kn = 1e5;
+  SimulationSettings s = plain(kn);
+  const double m = 2650 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double tc = std::numbers::pi * std::sqrt(m / 2 / kn);
+  s.timestep = tc / 1000;
+  Simulation sim(s, cube(side));
+  // 0 sits just right of x = 0 and moves left; 1 sits just left of x = side, moves right:
+  // they meet across the boundary.
+  sim.add_particle({.position = Vec3(1.05 * r, 5e-3, 5e-3), .radius = r, .velocity = Vec3(-v0, 0, 0)});
+  sim.add_particle({.position = Vec3(side - 1.05 * r, 5e-3, 5e-3), .radius = r, .velocity = Vec3(v0, 0, 0)});
+  const double t_end = 0.1 * r / v0 + 2 * tc;
+  while (sim.time() < t_end) sim.step();
+  // Equal masses, elastic, head-on: the velocities are reversed (0.5 %).
+  EXPECT_NEAR(sim.particles().velocity[0].x(), v0, 0.005 * v0);
+  EXPECT_NEAR(sim.particles().velocity[1].x(), -v0, 0.005 * v0);
+  // A free flight across the box comes back in at the other side.
+  sim.set_velocity(0, Vec3(0, 0, -1.0));
+  sim.set_velocity(1, Vec3(0, 0, 0));
+  sim.step(static_cast<std::uint64_t>(7e-3 / sim.timestep()));  // 7 mm down from z = 5 mm
+  sim.step(static_cast<std::uint64_t>(2.0 * 0.4 * r / sim.timestep()) + 2);  // past the next rebuild
+  const Vec3 x = sim.particles().position[0];
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_GE(x[a], -r) << a;
+    EXPECT_LT(x[a], side + r) << a;
+  }
+  EXPECT_NEAR(std::fmod(x.z() + side, side), std::fmod(5e-3 - sim.time() + 2 * side, side) , 2 * r);
+}
+
+TEST(PeriodicCell, sheared_image_is_offset_by_the_strain_and_moves_with_the_shear_velocity) {
+  const double r = 1e-3, side = 10e-3, kn = 1e5, rate = 10.0;
+  SimulationSettings s = plain(kn);
+  s.timestep = 1e-7;
+  PeriodicCell c = cube(side);
+  c.shear_rate = rate;
+  c.shear_offset = 3e-3;  // the image above is displaced by 3 mm in x
+  Simulation sim(s, c);
+  // Top sphere at x = 5 mm; the bottom sphere's image above sits at x_b + 3 mm = 5 mm,
+  // z_b + side: 1.8 r above the top sphere, so they overlap by 0.2 r across z.
+  sim.add_particle({.position = Vec3(5e-3, 5e-3, side - 0.9 * r), .radius = r});
+  sim.add_particle({.position = Vec3(2e-3, 5e-3, 0.9 * r), .radius = r});
+  sim.step();
+  const auto cs = sim.contacts();
+  ASSERT_EQ(cs.size(), 1u);
+  EXPECT_EQ(cs[0].first, 0u);
+  // Read after the step: the offset (and so the image) has moved on by rate * side * dt.
+  EXPECT_NEAR(cs[0].branch.x(), rate * side * s.timestep, 1e-12);
+  EXPECT_NEAR(cs[0].branch.z(), 1.8 * r, 1e-4 * r);  // the pair pushes apart by ~2e-5 r in a step
+  // Normal force kn * 0.2 r on the top sphere, downwards; the image slides by +x at
+  // rate * side, so the first shear increment ks * rate * side * dt drags it along +x.
+  const Vec3 f0 = sim.particles().force[0];
+  EXPECT_NEAR(f0.z(), -kn * 0.2 * r, 1e-9 * kn * r);
+  EXPECT_NEAR(f0.x(), kn / 2 * rate * side * s.timestep, 1e-9 * kn * rate * side * s.timestep);
+  EXPECT_NEAR(sim.cell().shear_offset, 3e-3 + rate * side * s.timestep, 1e-15);
+}
+
+TEST(Momentum, is_conserved_to_round_off_in_a_periodic_box_without_walls) {
+  Simulation sim = test::dense_periodic_packing(300, 0.55, 1);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n01(0.0, 0.05);
+  for (std::size_t i = 0; i < sim.particle_count(); ++i) {
+    sim.set_velocity(i, Vec3(n01(rng), n01(rng), n01(rng)));
+    sim.set_angular_velocity(i, Vec3(n01(rng), n01(rng), n01(rng)) * 100.0);
+  }
+  const Vec3 p0 = momentum(sim);
+  double scale = 0.0;
+  for (std::size_t i = 0; i < sim.particle_count(); ++i)
+    scale += sim.particles().mass[i] * sim.particles().velocity[i].norm();
+  std::size_t touching = 0;
+  for (int k = 0; k < 30; ++k) {
+    sim.step(100);
+    touching += sim.contact_count();
+  }
+  ASSERT_GT(touching, 300u);
+  // Pair forces are equal and opposite: only round-off remains (1e-12 of sum m |v|).
+  EXPECT_LT((momentum(sim) - p0).norm(), 1e-12 * scale);
+}
+
+TEST(Determinism, one_and_two_threads_give_bit_identical_states) {
+  Simulation a = test::dense_periodic_packing(600, 0.58, 1);
+  Simulation b = test::dense_periodic_packing(600, 0.58, 2);
+  test::start_simple_shear(a, 10.0);
+  test::start_simple_shear(b, 10.0);
+  a.step(3000);
+  b.step(3000);
+  ASSERT_GT(a.neighbor_builds(), 1u);
+  const auto& pa = a.particles();
+  const auto& pb = b.particles();
+  ASSERT_EQ(pa.size(), pb.size());
+  EXPECT_EQ(0, std::memcmp(pa.position.data(), pb.position.data(), pa.size() * sizeof(Vec3)));
+  EXPECT_EQ(0, std::memcmp(pa.velocity.data(), pb.velocity.data(), pa.size() * sizeof(Vec3)));
+  EXPECT_EQ(0, std::memcmp(pa.angular_velocity.data(), pb.angular_velocity.data(), pa.size() * sizeof(Vec3)));
+  EXPECT_EQ(a.energy().ledger.friction_dissipated, b.energy().ledger.friction_dissipated);
+  EXPECT_EQ(a.energy().ledger.boundary_work, b.energy().ledger.boundary_work);
+}
+
+TEST(ContactHistory, survives_neighbour_rebuilds) {
+  // A sphere pressed on another and sheared slowly keeps its shear spring when the list
+  // is rebuilt (forced here by moving a third, far away sphere).
+  const double r = 1e-3, kn = 1e5;
+  SimulationSettings s = plain(kn);
+  s.timestep = 1e-7;
+  s.skin = 0.1 * r;
+  s.contact.friction = 10.0;  // no slip
+  Simulation sim(s);
+  sim.add_particle({.position = Vec3(0, 0, 0), .radius = r, .density = 1e12});  // effectively fixed
+  sim.add_particle({.position = Vec3(0, 0, 1.99 * r), .radius = r, .density = 1e12, .velocity = Vec3(1e-3, 0, 0)});
+  sim.add_particle({.position = Vec3(1, 1, 1), .radius = r, .velocity = Vec3(100, 0, 0)});  // triggers rebuilds
+  sim.step(2000);
+  ASSERT_GT(sim.neighbor_builds(), 3u);
+  const auto cs = sim.contacts();
+  ASSERT_EQ(cs.size(), 1u);
+  // Shear displacement 1e-3 m/s * t along x: Fs = ks * u (to first order, 1 %).
+  const double u = 1e-3 * sim.time();
+  const Vec3 n = cs[0].branch.normalized();
+  const Vec3 fs = cs[0].force - cs[0].force.dot(n) * n;
+  EXPECT_NEAR(fs.norm(), kn / 2 * u, 1e-3 * kn / 2 * u);  // 0.1 %
+  EXPECT_LT(fs.x(), 0.0);  // it resists the motion of the upper sphere
+}
