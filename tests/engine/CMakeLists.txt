@@ -1,6 +1,10 @@
 # Tests of engine/ (see tests/CMakeLists.txt for shearlab_add_test).
+add_subdirectory(apparatus)
 shearlab_add_test(NAME test_engine_contact_law LABELS unit
   SOURCES test_contact_law.cpp LIBS shearlab::engine)
 shearlab_add_test(NAME test_engine_impact LABELS unit
   SOURCES test_impact.cpp LIBS shearlab::engine)
-add_subdirectory(apparatus)
+shearlab_add_test(NAME test_engine_rolling LABELS unit
+  SOURCES test_rolling.cpp LIBS shearlab::engine)
+shearlab_add_test(NAME test_engine_periodic LABELS unit
+  SOURCES test_periodic.cpp LIBS shearlab::engine)
