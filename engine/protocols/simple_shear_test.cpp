@@ -130,6 +130,10 @@ class TestRun {
     double constrained_modulus = 0;
     double e_consolidated = 0, sigma_consolidated = 0;
     double strain_rate = 0, period = 0;
+    // Cyclic: the loading phase (2 pi per cycle) and, with an automatic period, the
+    // largest strain rate seen in the current half cycle.
+    double phase = 0, half_cycle_max_rate = 0, last_gamma = 0, last_time = 0;
+    int half_cycle = 0;
     double shear_t0 = 0, top_x0 = 0;
     double next_output = 0;
     int next_snapshot = 0;
@@ -232,7 +236,9 @@ class TestRun {
     s_.stage_steps += chunk;
     const double sigma = vertical_stress();
     const double h = current_height();
-    if (s_.sigma_half == 0 && sigma >= 0.5 * target) {
+    // The constrained modulus over the last fifth of the loading (a gas-like start would
+    // make an earlier secant far too soft); it sets the first cyclic period.
+    if (s_.sigma_half == 0 && sigma >= 0.8 * target) {
       s_.sigma_half = sigma;
       s_.height_half = h;
     }
@@ -323,15 +329,13 @@ class TestRun {
   double gamma() const {
     return is_periodic(t_.protocol) ? sim_->cell().shear_strain : box_.shear_strain(*sim_);
   }
-  double cycles() const { return is_cyclic(t_.protocol) ? shear_time() / s_.period : 0.0; }
+  double cycles() const { return is_cyclic(t_.protocol) ? s_.phase / (2 * std::numbers::pi) : 0.0; }
 
-  // Peak rate the cyclic servo may drive: ten times the automatic rate (lets the strain
-  // diverge at liquefaction while keeping the plate's motion bounded).
+  // Peak rate the cyclic servo may drive: 20 times the limit's rate at sigma_z0 (lets the
+  // strain diverge at liquefaction while keeping the plate's motion bounded).
   double cyclic_speed_cap() const {
-    const double g0 = shear_modulus_from_constrained(s_.constrained_modulus);
-    const RateMargins m;
-    const double amplitude = m.cyclic_strain_amplification * t_.shear.csr * t_.sigma_z0 / (g0 > 0 ? g0 : 1e7);
-    return 10.0 * 2 * std::numbers::pi * amplitude / s_.period * current_height();
+    return 20.0 * strain_rate_at_inertial_number(t_.shear.inertial_number_max, d_.d50, d_.rho, t_.sigma_z0) *
+           current_height();
   }
 
   void shear() {
@@ -361,7 +365,7 @@ class TestRun {
         break;
       case Protocol::undrained_cyclic: {
         // tau = CSR sigma_z0 sin(2 pi t / T), followed by a servo on the plate's velocity.
-        const double tau = t_.shear.csr * t_.sigma_z0 * std::sin(2 * std::numbers::pi * shear_time() / s_.period);
+        const double tau = t_.shear.csr * t_.sigma_z0 * std::sin(s_.phase);
         const double applied = -sim_->wall_load(box_.top).force.x();
         const double ks = wall_contact_stiffness(*sim_, box_.top, d_.r50) / t_.material.kratio;
         vx = WallServo{0.5, cyclic_speed_cap()}.velocity(tau * box_.area() - applied, ks, sim_->timestep());
@@ -371,17 +375,42 @@ class TestRun {
     }
     drive_top_plate(*sim_, box_, vx, vz);
     sim_->step(1);
+    if (is_cyclic(t_.protocol)) advance_phase();
+  }
+
+  // tau = CSR sigma_z0 sin(phase), phase advancing 2 pi per period. With an automatic
+  // period, T is re-chosen at every half cycle (where tau passes zero) so that the peak
+  // strain rate of the half cycle just done gives half the inertial-number limit; it may
+  // shrink by at most 4 times and grow by at most 2 times per half cycle. Quasi-static
+  // response does not depend on the rate, so this keeps I bounded at the least cost.
+  void advance_phase() {
+    s_.phase += 2 * std::numbers::pi * sim_->timestep() / s_.period;
+    const int half = static_cast<int>(std::floor(s_.phase / std::numbers::pi));
+    if (half == s_.half_cycle) return;
+    s_.half_cycle = half;
+    if (!t_.shear.period && s_.half_cycle_max_rate > 0) {
+      const double sigma = std::max(plate_stresses(*sim_, box_).sigma_top, 1e-3 * t_.sigma_z0);
+      const double measured = inertial_number(s_.half_cycle_max_rate, d_.d50, d_.rho, sigma);
+      s_.period *= std::clamp(measured / (0.5 * t_.shear.inertial_number_max), 0.25, 2.0);
+    }
+    s_.half_cycle_max_rate = 0;
   }
 
   void output_if_due() {
     const bool cyclic = is_cyclic(t_.protocol);
-    const double now = cyclic ? shear_time() : gamma();
-    const double interval = cyclic ? std::min(s_.period / 20.0, t_.shear.n_cycles_max * s_.period / t_.numerics.output_points)
+    const double now = cyclic ? cycles() : gamma();
+    // Cyclic: at least 20 rows per cycle (the liquefaction criteria need them).
+    const double interval = cyclic ? std::min(1.0 / 20.0, static_cast<double>(t_.shear.n_cycles_max) / t_.numerics.output_points)
                                    : t_.shear.gamma_max / t_.numerics.output_points;
-    bool end = cyclic ? now >= t_.shear.n_cycles_max * s_.period : now >= t_.shear.gamma_max;
+    bool end = cyclic ? now >= t_.shear.n_cycles_max : now >= t_.shear.gamma_max;
     if (now >= s_.next_output || end) {
       const SeriesRow row = measure();
       rows_.push_back(row);
+      if (row.time_s > s_.last_time)
+        s_.half_cycle_max_rate =
+            std::max(s_.half_cycle_max_rate, std::abs(row.gamma - s_.last_gamma) / (row.time_s - s_.last_time));
+      s_.last_gamma = row.gamma;
+      s_.last_time = row.time_s;
       s_.next_output = (std::floor(now / interval + 1e-9) + 1) * interval;
       if (cyclic) {
         tracker_.add(row.cycle, row.gamma, row.tau_top_kPa, row.sigma_z_top_kPa, row.r_u);
@@ -450,8 +479,11 @@ class TestRun {
     r.coordination = (2.0 * pairs + walls) / static_cast<double>(sim_->particle_count());
     r.sliding_fraction = all ? static_cast<double>(sliding) / all : 0.0;
     r.rolling_fraction = all ? static_cast<double>(rolling) / all : 0.0;
+    // Cyclic: the mean rate since the previous row (the servo's plate velocity is noisy).
     const double rate = is_periodic(t_.protocol) ? s_.strain_rate
-                                                 : std::abs(sim_->wall(box_.top).velocity.x()) / box_.height(*sim_);
+                        : is_cyclic(t_.protocol)
+                            ? (r.time_s > s_.last_time ? std::abs(r.gamma - s_.last_gamma) / (r.time_s - s_.last_time) : 0.0)
+                            : std::abs(sim_->wall(box_.top).velocity.x()) / box_.height(*sim_);
     r.inertial_number = inertial_number(rate, d_.d50, d_.rho, r.sigma_z_top_kPa / kPa);
     const EnergyReport e = sim_->energy();
     r.kinetic_J = e.kinetic;
