@@ -91,7 +91,7 @@ EnergyIncrement compute_wall_forces(const Particles& p, const std::vector<Wall>&
     const double ri = p.radius[i];
     const bool inside = std::abs(rel.dot(wall.axis_u)) <= wall.half_u &&
                         std::abs(rel.dot(wall.axis_v())) <= wall.half_v;
-    if (h >= ri || h <= -ri || !inside) {
+    if (h >= ri || h <= 0.0 || !inside) {
       contacts.state[k] = 0;
       contacts.history[k] = contact::History{};
       contacts.force[k].setZero();

@@ -233,7 +233,7 @@ void NeighborList::build_wall_candidates(const Particles& p, const std::vector<W
       const Vec3 rel = p.position[i] - wall.point;
       const double h = rel.dot(wall.normal);
       const double reach = p.radius[i] + skin;
-      if (h >= reach || h <= -p.radius[i]) continue;
+      if (h >= reach || h <= 0.0) continue;  // one-sided: centres behind the plane never touch
       if (std::abs(rel.dot(wall.axis_u)) > wall.half_u + reach) continue;
       if (std::abs(rel.dot(wall.axis_v())) > wall.half_v + reach) continue;
       out.particle.push_back(static_cast<std::uint32_t>(i));

@@ -1,6 +1,8 @@
 #include "engine/packing.h"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <random>
 
@@ -19,6 +21,8 @@ std::vector<ParticleSpec> random_periodic_gas(std::size_t n, double d_min, doubl
     r = 0.5 * (d_min + (d_max - d_min) * u01(rng));
     volume += 4.0 / 3.0 * std::numbers::pi * r * r * r;
   }
+  // Largest first: sequential addition then reaches higher solid fractions.
+  std::sort(radius.begin(), radius.end(), std::greater<>());
   side = std::cbrt(volume / solid_fraction);
   // A coarse grid of cell size d_max makes the overlap check local.
   const int nc = std::max(1, static_cast<int>(side / d_max));
@@ -29,7 +33,7 @@ std::vector<ParticleSpec> random_periodic_gas(std::size_t n, double d_min, doubl
   auto cell_of = [&](double x) { return std::min(nc - 1, static_cast<int>(x / cs)); };
   for (std::size_t i = 0; i < n; ++i) {
     bool placed = false;
-    for (int attempt = 0; attempt < 100000 && !placed; ++attempt) {
+    for (int attempt = 0; attempt < 1000000 && !placed; ++attempt) {
       const Vec3 x(side * u01(rng), side * u01(rng), side * u01(rng));
       bool free = true;
       const int cx = cell_of(x.x()), cy = cell_of(x.y()), cz = cell_of(x.z());

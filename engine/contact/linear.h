@@ -76,16 +76,19 @@ struct ShearResult {
 inline ShearResult shear_force(const Params& p, const Kinematics& k, double fn, const Vec3& stored) {
   ShearResult r;
   const Vec3 vt = k.relative_velocity - k.relative_velocity.dot(k.normal) * k.normal;
-  const Vec3 trial = rotate_into_plane(stored, k.normal) - (p.ks * k.dt) * vt;
+  const Vec3 old = rotate_into_plane(stored, k.normal);
+  const Vec3 trial = old - (p.ks * k.dt) * vt;
   const double limit = p.friction * fn;
   const double t2 = trial.squaredNorm();
   if (t2 > limit * limit) {
-    // Coulomb slip: the spring is cut back to the limit and its excess energy is lost.
+    // Coulomb slip: the spring is cut back to the limit. The work on the slip
+    // displacement (trial - new) / ks at the mean force of the step is lost (PFC's slip
+    // energy; the trapezoid keeps the energy balance second order in dt).
     const double t = std::sqrt(t2);
     r.elastic = trial * (limit / t);
     r.total = r.elastic;
     r.sliding = true;
-    if (p.ks > 0.0) r.slip_dissipation = (t2 - limit * limit) / (2.0 * p.ks);
+    if (p.ks > 0.0) r.slip_dissipation = 0.5 * (old + r.elastic).dot(trial - r.elastic) / p.ks;
   } else {
     r.elastic = trial;
     r.total = trial - p.shear_damping * vt;

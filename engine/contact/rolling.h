@@ -19,14 +19,16 @@ inline RollingResult rolling_moment(const Params& p, const Kinematics& k, double
   if (p.kr <= 0.0) return r;
   // Bending only: the twisting component (along the normal) is removed.
   const Vec3 spin = k.relative_spin - k.relative_spin.dot(k.normal) * k.normal;
-  const Vec3 trial = rotate_into_plane(stored, k.normal) - (p.kr * k.dt) * spin;
+  const Vec3 old = rotate_into_plane(stored, k.normal);
+  const Vec3 trial = old - (p.kr * k.dt) * spin;
   const double limit = p.rolling_limit_per_fn * fn;
   const double t2 = trial.squaredNorm();
   if (t2 > limit * limit) {
     const double t = std::sqrt(t2);
     r.moment = t > 0.0 ? Vec3(trial * (limit / t)) : Vec3(Vec3::Zero());
     r.slipping = true;
-    r.dissipation = (t2 - limit * limit) / (2.0 * p.kr);
+    // As for sliding: the mean moment of the step times the plastic rotation.
+    r.dissipation = 0.5 * (old + r.moment).dot(trial - r.moment) / p.kr;
   } else {
     r.moment = trial;
   }

@@ -7,3 +7,5 @@ shearlab_add_test(NAME test_engine_rolling LABELS unit
   SOURCES test_rolling.cpp LIBS shearlab::engine)
 shearlab_add_test(NAME test_engine_periodic LABELS unit
   SOURCES test_periodic.cpp LIBS shearlab::engine)
+shearlab_add_test(NAME test_engine_energy LABELS unit
+  SOURCES test_energy.cpp LIBS shearlab::engine)
