@@ -96,7 +96,7 @@ TEST(PeriodicCell, sheared_image_is_offset_by_the_strain_and_moves_with_the_shea
 }
 
 TEST(Momentum, is_conserved_to_round_off_in_a_periodic_box_without_walls) {
-  Simulation sim = test::dense_periodic_packing(300, 0.55, 1);
+  Simulation sim = test::dense_periodic_packing(300, 0.6, 1);
   std::mt19937_64 rng(3);
   std::normal_distribution<double> n01(0.0, 0.05);
   for (std::size_t i = 0; i < sim.particle_count(); ++i) {
