@@ -7,3 +7,6 @@ shearlab_add_test(NAME test_apparatus_unit LABELS unit
 shearlab_add_test(NAME test_apparatus_protocols LABELS integration
   SOURCES test_protocols.cpp
   LIBS shearlab::apparatus)
+shearlab_add_test(NAME test_apparatus_sim_cli LABELS integration
+  SOURCES test_sim_cli.cpp
+  LIBS nlohmann_json::nlohmann_json)

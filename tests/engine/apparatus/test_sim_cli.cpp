@@ -1,0 +1,93 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "tests/support/run_command.h"
+#include "tests/support/temp_dir.h"
+
+using nlohmann::json;
+using shearlab::test::run_shearlab;
+using shearlab::test::TempDir;
+
+namespace {
+
+// A test-sized drained test: 14 x 10 mm, fast shear, 8 % strain.
+json small_spec() {
+  return json::parse(R"({
+    "test_id": "cli-small", "protocol": "drained_monotonic",
+    "specimen": {"length_mm": 14, "height_mm": 10, "e0": 0.62},
+    "consolidation": {"sigma_z0_kPa": 200},
+    "shear": {"gamma_max": 0.08, "inertial_number_max": 1e-2},
+    "numerics": {"output_points": 20, "snapshot_gammas": [0.0, 0.04]}
+  })");
+}
+
+std::string write(const TempDir& dir, const json& spec) {
+  const auto path = dir / "spec.json";
+  std::ofstream(path) << spec.dump(2);
+  return path.string();
+}
+
+json read_json(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return json::parse(in);
+}
+
+void expect_input_error(const json& spec, const std::string& field) {
+  TempDir dir;
+  const auto r = run_shearlab("sim '" + write(dir, spec) + "' --out '" + (dir / "out").string() + "' --quiet");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(field), std::string::npos) << r.output;
+}
+
+}  // namespace
+
+TEST(SimTest, bad_input_is_an_error_naming_the_field) {
+  auto spec = small_spec();
+  spec["specimen"]["e0"] = 0.4;  // denser than any packing of spheres
+  expect_input_error(spec, "specimen.e0");
+  spec = small_spec();
+  spec["psd"] = json::parse(R"({"kind": "table", "d_mm": [1, 1.5, 2], "passing": [0, 0.7, 0.6]})");
+  expect_input_error(spec, "psd.passing");
+  spec["psd"]["passing"] = {0.0, 0.5, 0.9};  // does not end at 100 %
+  expect_input_error(spec, "psd.passing");
+  spec = small_spec();
+  spec["specimen"]["thickness_dmax"] = 1.5;
+  expect_input_error(spec, "specimen.thickness_dmax");
+  spec = small_spec();
+  spec["protocol"] = "undrained_cyclic";
+  spec["shear"]["csr"] = 0.0;
+  expect_input_error(spec, "shear.csr");
+  spec = small_spec();
+  spec["consolidation"]["sigma_z0_kPa"] = -100;
+  expect_input_error(spec, "consolidation.sigma_z0_kPa");
+  spec = small_spec();
+  spec["specimen"]["colour"] = "grey";
+  expect_input_error(spec, "specimen.colour");
+}
+
+TEST(SimTest, writes_test_h5_xdmf_summary_and_progress) {
+  TempDir dir;
+  const auto out = dir / "out";
+  const auto r = run_shearlab("sim '" + write(dir, small_spec()) + "' --out '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("uniform by mass"), std::string::npos);  // the PSD assumption is said
+  EXPECT_TRUE(std::filesystem::exists(out / "test.h5"));
+  EXPECT_TRUE(std::filesystem::exists(out / "test.xmf"));
+  EXPECT_FALSE(std::filesystem::exists(out / "checkpoint.h5"));
+  const json s = read_json(out / "summary.json");
+  for (const char* key : {"test_id", "protocol", "spec_hash", "engine_version", "n_particles", "steps", "wall_time_s",
+                          "threads", "e0", "sigma_z0_kPa", "csr", "density_scaling", "local_damping", "timestep_s",
+                          "max_inertial_number", "inertial_limit_exceeded", "final", "peak", "critical", "n_liq"})
+    EXPECT_TRUE(s.contains(key)) << key;
+  EXPECT_EQ(s["test_id"], "cli-small");
+  EXPECT_NEAR(s["final"]["gamma"].get<double>(), 0.08, 0.002);
+  EXPECT_NEAR(s["sigma_z0_kPa"].get<double>(), 200.0, 2.0);
+  EXPECT_TRUE(s["n_liq"].contains("gamma_da_7.5"));
+  EXPECT_EQ(s["spec_hash"].get<std::string>().size(), 64u);
+  const json p = read_json(out / "progress.json");
+  EXPECT_EQ(p["phase"], "done");
+  EXPECT_EQ(p["fraction"], 1.0);
+}
