@@ -7,8 +7,11 @@ add_library(shearlab_engine STATIC
   forces.cpp
   integrator.cpp
   simulation.cpp
-  packing.cpp)
+  packing.cpp
+  io/hdf5_file.cpp
+  io/checkpoint.cpp)
 add_library(shearlab::engine ALIAS shearlab_engine)
 target_include_directories(shearlab_engine PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(shearlab_engine PUBLIC shearlab::core Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_link_libraries(shearlab_engine PUBLIC shearlab::core Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE hdf5::hdf5)
 shearlab_target_defaults(shearlab_engine)

@@ -9,3 +9,5 @@ shearlab_add_test(NAME test_engine_periodic LABELS unit
   SOURCES test_periodic.cpp LIBS shearlab::engine)
 shearlab_add_test(NAME test_engine_energy LABELS unit
   SOURCES test_energy.cpp LIBS shearlab::engine)
+shearlab_add_test(NAME test_engine_checkpoint LABELS unit
+  SOURCES test_checkpoint.cpp LIBS shearlab::engine)
