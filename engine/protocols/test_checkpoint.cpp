@@ -5,21 +5,18 @@
 #include "core/errors.h"
 #include "engine/io/test_output.h"
 
-#if __has_include("engine/io/checkpoint.h")
 #include "engine/io/checkpoint.h"
-#define SHEARLAB_HAVE_ENGINE_CHECKPOINT 1
-#endif
 
 namespace shearlab::engine {
 
 namespace {
-[[maybe_unused]] void write_bytes(H5::Group& g, const std::string& name, const void* data, std::size_t size) {
+void write_bytes(H5::Group& g, const std::string& name, const void* data, std::size_t size) {
   const hsize_t dims[1] = {size};
   H5::DataSpace space(1, dims);
   auto ds = g.createDataSet(name, H5::PredType::NATIVE_UINT8, space);
   if (size) ds.write(data, H5::PredType::NATIVE_UINT8);
 }
-[[maybe_unused]] std::vector<char> read_bytes(const H5::Group& g, const std::string& name) {
+std::vector<char> read_bytes(const H5::Group& g, const std::string& name) {
   auto ds = g.openDataSet(name);
   std::vector<char> v(static_cast<std::size_t>(ds.getSpace().getSimpleExtentNpoints()));
   if (!v.empty()) ds.read(v.data(), H5::PredType::NATIVE_UINT8);
@@ -28,7 +25,6 @@ namespace {
 }  // namespace
 
 void write_run_checkpoint(const std::filesystem::path& path, const RunCheckpointView& c) {
-#ifdef SHEARLAB_HAVE_ENGINE_CHECKPOINT
   const auto partial = std::filesystem::path(path.string() + ".partial");
   save_checkpoint(c.sim, partial.string());
   try {
@@ -49,14 +45,9 @@ void write_run_checkpoint(const std::filesystem::path& path, const RunCheckpoint
     throw RuntimeError("cannot write checkpoint " + path.string() + ": " + e.getDetailMsg());
   }
   std::filesystem::rename(partial, path);
-#else
-  (void)c;
-  throw RuntimeError("checkpoints need the engine's checkpoint support: " + path.string());
-#endif
 }
 
 RunCheckpoint read_run_checkpoint(const std::filesystem::path& path) {
-#ifdef SHEARLAB_HAVE_ENGINE_CHECKPOINT
   RunCheckpoint c;
   c.sim = std::make_unique<Simulation>(load_checkpoint(path.string()));
   try {
@@ -75,9 +66,6 @@ RunCheckpoint read_run_checkpoint(const std::filesystem::path& path) {
     throw RuntimeError("cannot read checkpoint " + path.string() + ": " + e.getDetailMsg());
   }
   return c;
-#else
-  throw RuntimeError("checkpoints need the engine's checkpoint support: " + path.string());
-#endif
 }
 
 }  // namespace shearlab::engine

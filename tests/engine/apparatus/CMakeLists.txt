@@ -10,3 +10,6 @@ shearlab_add_test(NAME test_apparatus_protocols LABELS integration
 shearlab_add_test(NAME test_apparatus_sim_cli LABELS integration
   SOURCES test_sim_cli.cpp
   LIBS nlohmann_json::nlohmann_json)
+shearlab_add_test(NAME test_apparatus_resume LABELS integration
+  SOURCES test_resume.cpp
+  LIBS shearlab::apparatus nlohmann_json::nlohmann_json)

@@ -1,0 +1,97 @@
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "engine/io/test_output.h"
+#include "engine/protocols/simple_shear_test.h"
+#include "tests/engine/apparatus/small_specimen.h"
+#include "tests/support/run_command.h"
+#include "tests/support/temp_dir.h"
+
+using namespace shearlab;
+using namespace shearlab::engine;
+
+namespace {
+
+struct Stop {};  // thrown from the checkpoint hook: the run dies there, as if killed
+
+std::vector<SeriesRow> series_of(const std::filesystem::path& dir) {
+  H5::H5File f((dir / "test.h5").string(), H5F_ACC_RDONLY);
+  return read_series(f.openGroup("series"));
+}
+
+void expect_identical(const std::vector<SeriesRow>& a, const std::vector<SeriesRow>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    for (std::size_t c = 0; c < series_columns.size(); ++c)
+      ASSERT_EQ(a[i].*series_columns[c], b[i].*series_columns[c]) << series_column_names[c] << " row " << i;
+    ASSERT_EQ(a[i].stress_tensor_kPa, b[i].stress_tensor_kPa) << "row " << i;
+  }
+}
+
+}  // namespace
+
+TEST(Resume, a_run_stopped_after_a_checkpoint_resumes_to_the_identical_end) {
+  auto t = test::small_specimen(Protocol::undrained_monotonic, 0.62);
+  t.shear.gamma_max = 0.03;
+  t.numerics.checkpoint_interval_s = 0.0;  // a checkpoint after every chunk of steps
+  test::TempDir reference, resumed;
+  RunOptions o;
+  o.threads = 1;
+  o.out_dir = reference.path();
+  const auto whole = run_simple_shear_test(t, o);
+
+  o.out_dir = resumed.path();
+  int checkpoints = 0;
+  std::uint64_t stopped_at = 0;
+  o.after_checkpoint = [&](std::uint64_t step) {
+    // Stop during shear, well after generation and consolidation.
+    if (++checkpoints == 1 || step < static_cast<std::uint64_t>(whole.steps) * 9 / 10) return;
+    stopped_at = step;
+    throw Stop{};
+  };
+  EXPECT_THROW(run_simple_shear_test(t, o), Stop);
+  ASSERT_GT(stopped_at, 0u);
+  ASSERT_TRUE(std::filesystem::exists(resumed / "checkpoint.h5"));
+  o.after_checkpoint = nullptr;
+  const auto again = run_simple_shear_test(t, o);
+  EXPECT_EQ(again.steps, whole.steps);
+  expect_identical(series_of(reference.path()), series_of(resumed.path()));
+  EXPECT_FALSE(std::filesystem::exists(resumed / "checkpoint.h5"));
+}
+
+TEST(Resume, a_sigkilled_cyclic_test_resumes_to_the_identical_end) {
+  const std::string spec = R"({
+    "test_id": "kill", "protocol": "undrained_cyclic",
+    "specimen": {"length_mm": 14, "height_mm": 10, "e0": 0.86},
+    "consolidation": {"sigma_z0_kPa": 200},
+    "shear": {"csr": 0.12, "n_cycles_max": 6, "inertial_number_max": 1e-2},
+    "numerics": {"checkpoint_interval_s": 0.3}})";
+  test::TempDir dir;
+  std::ofstream(dir / "spec.json") << spec;
+  const std::string spec_path = (dir / "spec.json").string();
+  const auto ref = dir / "ref", killed = dir / "killed";
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(test::run_shearlab("sim '" + spec_path + "' --quiet --out '" + ref.string() + "'").exit_code, 0);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Start, SIGKILL at 70 % of the reference run's duration (in the cyclic stage; a
+  // checkpoint comes every 0.3 s).
+  const std::string script = "'" + std::string(SHEARLAB_BIN) + "' sim '" + spec_path + "' --quiet --out '" +
+                             killed.string() + "' & pid=$!; sleep " + std::to_string(0.7 * took) +
+                             "; kill -9 $pid; wait $pid; echo killed";
+  std::ofstream(dir / "kill.sh") << script << "\n";
+  const auto k = test::run_command("bash '" + (dir / "kill.sh").string() + "'");
+  ASSERT_NE(k.output.find("killed"), std::string::npos) << k.output;
+  ASSERT_FALSE(std::filesystem::exists(killed / "summary.json")) << "the run finished before it was killed";
+  ASSERT_TRUE(std::filesystem::exists(killed / "checkpoint.h5"));
+  const auto r = test::run_shearlab("sim '" + spec_path + "' --quiet --out '" + killed.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_identical(series_of(ref), series_of(killed));
+  std::ifstream a(ref / "summary.json"), b(killed / "summary.json");
+  const auto sa = nlohmann::json::parse(a), sb = nlohmann::json::parse(b);
+  EXPECT_EQ(sa["steps"], sb["steps"]);
+  EXPECT_EQ(sa["n_liq"], sb["n_liq"]);
+  EXPECT_EQ(sa["final"], sb["final"]);
+}
