@@ -131,7 +131,7 @@ class TestRun {
     double e_consolidated = 0, sigma_consolidated = 0;
     double strain_rate = 0, period = 0;
     // Cyclic: the loading phase (2 pi per cycle) and, with an automatic period, the
-    // largest strain rate seen in the current half cycle.
+    // largest strain rate seen in the current quarter cycle (half_cycle counts quarters).
     double phase = 0, half_cycle_max_rate = 0, last_gamma = 0, last_time = 0;
     int half_cycle = 0;
     double shear_t0 = 0, top_x0 = 0;
@@ -312,6 +312,7 @@ class TestRun {
       s_.period = t_.shear.period ? *t_.shear.period
                                   : automatic_cyclic_period(t_.shear.inertial_number_max, d_.d50, d_.rho, t_.sigma_z0,
                                                             t_.shear.csr, g0 > 0 ? g0 : 1e7);
+      if (!t_.shear.period) s_.period = std::max(s_.period, shortest_period());
     } else {
       s_.strain_rate = t_.shear.strain_rate ? *t_.shear.strain_rate
                                             : automatic_strain_rate(t_.shear.inertial_number_max, d_.d50, d_.rho,
@@ -323,6 +324,15 @@ class TestRun {
     s_.next_output = 0;
     s_.next_snapshot = 0;
     output_if_due();
+  }
+
+  // Never load faster than 500 times the time a wave needs to cross the specimen at the
+  // speed of a chain of contacts (d50 sqrt(kn / m), an upper bound): beyond that the
+  // response turns dynamic, strains stop following the rate and the adaptation would run away.
+  double shortest_period() const {
+    const double kn = normal_stiffness_ball_ball(t_.material.e_star, d_.r50, d_.r50);
+    const double m = d_.rho * 4.0 / 3.0 * std::numbers::pi * d_.r50 * d_.r50 * d_.r50;
+    return 500.0 * t_.specimen.height / (d_.d50 * std::sqrt(kn / m));
   }
 
   double shear_time() const { return sim_->time() - s_.shear_t0; }
@@ -379,19 +389,22 @@ class TestRun {
   }
 
   // tau = CSR sigma_z0 sin(phase), phase advancing 2 pi per period. With an automatic
-  // period, T is re-chosen at every half cycle (where tau passes zero) so that the peak
-  // strain rate of the half cycle just done gives half the inertial-number limit; it may
-  // shrink by at most 4 times and grow by at most 2 times per half cycle. Quasi-static
-  // response does not depend on the rate, so this keeps I bounded at the least cost.
+  // period, T is re-chosen at every quarter cycle (tau at zero or at its peak; each
+  // quarter holds a zero crossing, where the strain rate peaks) so that the largest
+  // strain rate of the quarter just done gives half the inertial-number limit; it may
+  // shrink by at most 16 times and grow by at most 2 times per quarter. Quasi-static
+  // response does not depend on the rate, so this keeps I bounded at the least cost;
+  // the first period (from the consolidation's stiffness) errs on the slow side.
   void advance_phase() {
     s_.phase += 2 * std::numbers::pi * sim_->timestep() / s_.period;
-    const int half = static_cast<int>(std::floor(s_.phase / std::numbers::pi));
-    if (half == s_.half_cycle) return;
-    s_.half_cycle = half;
+    const int quarter = static_cast<int>(std::floor(s_.phase / (0.5 * std::numbers::pi)));
+    if (quarter == s_.half_cycle) return;
+    s_.half_cycle = quarter;
     if (!t_.shear.period && s_.half_cycle_max_rate > 0) {
       const double sigma = std::max(plate_stresses(*sim_, box_).sigma_top, 1e-3 * t_.sigma_z0);
       const double measured = inertial_number(s_.half_cycle_max_rate, d_.d50, d_.rho, sigma);
-      s_.period *= std::clamp(measured / (0.5 * t_.shear.inertial_number_max), 0.25, 2.0);
+      s_.period *= std::clamp(measured / (0.5 * t_.shear.inertial_number_max), 1.0 / 16.0, 2.0);
+      s_.period = std::max(s_.period, shortest_period());
     }
     s_.half_cycle_max_rate = 0;
   }

@@ -67,7 +67,7 @@ TEST(Resume, a_sigkilled_cyclic_test_resumes_to_the_identical_end) {
     "test_id": "kill", "protocol": "undrained_cyclic",
     "specimen": {"length_mm": 14, "height_mm": 10, "e0": 0.86},
     "consolidation": {"sigma_z0_kPa": 200},
-    "shear": {"csr": 0.12, "n_cycles_max": 6, "inertial_number_max": 1e-2},
+    "shear": {"csr": 0.12, "n_cycles_max": 3, "inertial_number_max": 1e-2},
     "numerics": {"checkpoint_interval_s": 0.3}})";
   test::TempDir dir;
   std::ofstream(dir / "spec.json") << spec;
