@@ -312,7 +312,9 @@ class TestRun {
       s_.period = t_.shear.period ? *t_.shear.period
                                   : automatic_cyclic_period(t_.shear.inertial_number_max, d_.d50, d_.rho, t_.sigma_z0,
                                                             t_.shear.csr, g0 > 0 ? g0 : 1e7);
-      if (!t_.shear.period) s_.period = std::max(s_.period, shortest_period());
+      // The stiffness estimate from consolidation is far too soft for a loose specimen;
+      // start within [1, 4] times the shortest period and let the adaptation settle it.
+      if (!t_.shear.period) s_.period = std::clamp(s_.period, shortest_period(), 4.0 * shortest_period());
     } else {
       s_.strain_rate = t_.shear.strain_rate ? *t_.shear.strain_rate
                                             : automatic_strain_rate(t_.shear.inertial_number_max, d_.d50, d_.rho,
