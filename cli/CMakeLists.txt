@@ -6,6 +6,7 @@ add_executable(shearlab
   cmd_campaign.cpp
   cmd_queue.cpp
   cmd_sim.cpp
+  scene_json.cpp
   cmd_bench.cpp
   cmd_report.cpp
   cmd_grains.cpp

@@ -1,11 +1,85 @@
+// `shearlab sim FILE.json --out DIR`: a generic scene (docs/scene-format.md) runs on the
+// engine directly. A test spec (docs/test-spec.md, it has a "protocol" field) belongs
+// to the simple shear apparatus: it is dispatched to run_test_spec() once that lands.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
 #include "cli/commands.h"
+#include "cli/scene_json.h"
+#include "core/errors.h"
+#include "core/version.h"
+#include "engine/scene.h"
 
 namespace shearlab::cli {
 
+namespace {
+
+struct SimOptions {
+  std::string spec;
+  std::string out = ".";
+};
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "", "cannot open the file");
+  try {
+    return nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/true);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
+  }
+}
+
+void run_scene_file(const nlohmann::json& j, const SimOptions& o) {
+  const std::string base = std::filesystem::path(o.spec).parent_path().string();
+  const engine::Scene scene = scene_from_json(j, o.spec, base.empty() ? "." : base);
+  const engine::SceneSummary r = engine::run_scene(scene, o.out);
+  nlohmann::json summary = {
+      {"name", scene.name},
+      {"engine_version", version_string()},
+      {"n_particles", scene.particles.size()},
+      {"n_walls", scene.walls.size()},
+      {"steps", r.steps},
+      {"time_s", r.time_s},
+      {"timestep_s", r.timestep_s},
+      {"wall_time_s", r.wall_time_s},
+      {"threads", r.threads},
+      {"records", r.records},
+      {"density_scaling", scene.settings.density_scaling},
+      {"local_damping", scene.settings.local_damping},
+      {"contacts", r.contacts},
+      {"energy_J",
+       {{"kinetic", r.energy.kinetic},
+        {"elastic", r.energy.elastic},
+        {"friction_dissipated", r.energy.ledger.friction_dissipated},
+        {"rolling_dissipated", r.energy.ledger.rolling_dissipated},
+        {"dashpot_dissipated", r.energy.ledger.dashpot_dissipated},
+        {"damping_dissipated", r.energy.ledger.damping_dissipated},
+        {"boundary_work", r.energy.ledger.boundary_work},
+        {"body_work", r.energy.ledger.body_work}}}};
+  std::ofstream(std::filesystem::path(o.out) / "summary.json") << summary.dump(2) << '\n';
+  std::cout << "shearlab sim: " << scene.name << ": " << r.steps << " steps of " << r.timestep_s << " s, "
+            << scene.particles.size() << " particles, " << r.wall_time_s << " s wall time -> "
+            << (std::filesystem::path(o.out) / "scene.h5").string() << '\n';
+}
+
+}  // namespace
+
 void register_sim(CLI::App& app, Context&) {
+  auto opts = std::make_shared<SimOptions>();
   auto* cmd = app.add_subcommand("sim", "Run one scene or one test from its JSON spec");
-  cmd->allow_extras();
-  cmd->callback([] { not_landed("sim", "it arrives with issue #3 (DEM engine core)"); });
+  cmd->add_option("spec", opts->spec, "scene file (docs/scene-format.md) or test spec (docs/test-spec.md)")
+      ->required();
+  cmd->add_option("--out", opts->out, "output folder (created if missing)")->capture_default_str();
+  cmd->callback([opts] {
+    const nlohmann::json j = read_json(opts->spec);
+    if (j.is_object() && j.contains("protocol")) {
+      // Test specs are run by the apparatus (issue #4), through run_test_spec(spec, out).
+      not_landed("sim for test specs (\"protocol\")", "the simple shear apparatus arrives with issue #4");
+    }
+    run_scene_file(j, *opts);
+  });
 }
 
 }  // namespace shearlab::cli

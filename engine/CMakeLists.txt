@@ -9,7 +9,9 @@ add_library(shearlab_engine STATIC
   simulation.cpp
   packing.cpp
   io/hdf5_file.cpp
-  io/checkpoint.cpp)
+  io/checkpoint.cpp
+  io/particle_csv.cpp
+  scene.cpp)
 add_library(shearlab::engine ALIAS shearlab_engine)
 target_include_directories(shearlab_engine PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(shearlab_engine PUBLIC shearlab::core Eigen3::Eigen OpenMP::OpenMP_CXX

@@ -1,0 +1,166 @@
+#include "engine/scene.h"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "core/errors.h"
+#include "core/version.h"
+#include "engine/io/hdf5_file.h"
+#include "engine/io/particle_csv.h"
+
+namespace shearlab::engine {
+
+namespace {
+
+// Time series kept in memory and written once at the end (a few hundred rows).
+struct Series {
+  std::vector<std::string> names{"time_s",
+                                 "kinetic_J",
+                                 "elastic_J",
+                                 "friction_dissipated_J",
+                                 "rolling_dissipated_J",
+                                 "dashpot_dissipated_J",
+                                 "damping_J",
+                                 "boundary_work_J",
+                                 "body_work_J",
+                                 "contacts",
+                                 "shear_strain"};
+  std::vector<std::vector<double>> columns = std::vector<std::vector<double>>(names.size());
+  std::vector<double> stress;  // n x 9, Pa (periodic cells only)
+  std::vector<std::vector<double>> wall_position, wall_normal, wall_force, wall_torque;
+};
+
+void record(const Simulation& sim, Series& s, io::Hdf5File& h5, const SceneOutput& out, std::size_t index) {
+  const EnergyReport e = sim.energy();
+  const double row[] = {sim.time(),
+                        e.kinetic,
+                        e.elastic,
+                        e.ledger.friction_dissipated,
+                        e.ledger.rolling_dissipated,
+                        e.ledger.dashpot_dissipated,
+                        e.ledger.damping_dissipated,
+                        e.ledger.boundary_work,
+                        e.ledger.body_work,
+                        static_cast<double>(sim.contact_count()),
+                        sim.cell().shear_strain};
+  for (std::size_t k = 0; k < s.names.size(); ++k) s.columns[k].push_back(row[k]);
+  const PeriodicCell& c = sim.cell();
+  if (c.periodic[0] && c.periodic[1] && c.periodic[2]) {
+    const Eigen::Matrix3d sig = love_weber_stress(sim, c.volume());
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) s.stress.push_back(sig(a, b));
+  }
+  s.wall_position.resize(sim.wall_count());
+  s.wall_normal.resize(sim.wall_count());
+  s.wall_force.resize(sim.wall_count());
+  s.wall_torque.resize(sim.wall_count());
+  for (std::size_t w = 0; w < sim.wall_count(); ++w) {
+    for (int a = 0; a < 3; ++a) {
+      s.wall_position[w].push_back(sim.wall(w).point[a]);
+      s.wall_normal[w].push_back(sim.wall(w).normal[a]);
+      s.wall_force[w].push_back(sim.wall_load(w).force[a]);
+      s.wall_torque[w].push_back(sim.wall_load(w).torque[a]);
+    }
+  }
+  if (out.snapshots) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/frames/%04zu", index);
+    const Particles& p = sim.particles();
+    const std::size_t n = p.size();
+    h5.write(std::string(name) + "/position", p.position.data()->data(), 3 * n, {n, 3});
+    h5.write(std::string(name) + "/velocity", p.velocity.data()->data(), 3 * n, {n, 3});
+    h5.write(std::string(name) + "/angular_velocity", p.angular_velocity.data()->data(), 3 * n, {n, 3});
+    h5.write(std::string(name) + "/rotation", p.rotation.data()->data(), 3 * n, {n, 3});
+    h5.set_attribute(name, "time_s", sim.time());
+  }
+}
+
+void write_series(const Series& s, const Simulation& sim, io::Hdf5File& h5) {
+  for (std::size_t k = 0; k < s.names.size(); ++k) h5.write("/series/" + s.names[k], s.columns[k]);
+  const std::size_t rows = s.columns[0].size();
+  if (!s.stress.empty()) h5.write("/series/stress_tensor_Pa", s.stress, {rows, 9});
+  for (std::size_t w = 0; w < sim.wall_count(); ++w) {
+    const std::string g = "/series/walls/" + std::to_string(w);
+    h5.write(g + "/position_m", s.wall_position[w], {rows, 3});
+    h5.write(g + "/normal", s.wall_normal[w], {rows, 3});
+    h5.write(g + "/force_N", s.wall_force[w], {rows, 3});
+    h5.write(g + "/torque_N_m", s.wall_torque[w], {rows, 3});
+    h5.set_attribute(g, "name", sim.wall(w).name);
+  }
+}
+
+void write_series_csv(const Series& s, const Simulation& sim, const std::filesystem::path& path) {
+  std::FILE* f = std::fopen(path.string().c_str(), "w");
+  if (!f) throw RuntimeError("cannot write " + path.string());
+  for (std::size_t k = 0; k < s.names.size(); ++k) std::fprintf(f, "%s%s", k ? "," : "", s.names[k].c_str());
+  for (std::size_t w = 0; w < sim.wall_count(); ++w)
+    std::fprintf(f, ",wall%zu_fx_N,wall%zu_fy_N,wall%zu_fz_N", w, w, w);
+  std::fprintf(f, "\n");
+  for (std::size_t r = 0; r < s.columns[0].size(); ++r) {
+    for (std::size_t k = 0; k < s.names.size(); ++k) std::fprintf(f, "%s%.10g", k ? "," : "", s.columns[k][r]);
+    for (std::size_t w = 0; w < sim.wall_count(); ++w)
+      for (int a = 0; a < 3; ++a) std::fprintf(f, ",%.10g", s.wall_force[w][3 * r + a]);
+    std::fprintf(f, "\n");
+  }
+  std::fclose(f);
+}
+
+}  // namespace
+
+SceneSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir) {
+  std::filesystem::create_directories(out_dir);
+  Simulation sim(scene.settings, scene.cell);
+  for (const ParticleSpec& p : scene.particles) sim.add_particle(p);
+  for (const Wall& w : scene.walls) sim.add_wall(w);
+  const double dt = sim.timestep();
+  const auto total = static_cast<std::uint64_t>(std::ceil(scene.duration_s / dt - 1e-9));
+  const double interval = scene.output.interval_s > 0.0 ? scene.output.interval_s : scene.duration_s / 100.0;
+  // Whole intervals, so that a run of duration D with records every D/10 gives 11 rows.
+  const auto intervals = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(scene.duration_s / interval)));
+  const std::uint64_t every = std::max<std::uint64_t>(1, (total + intervals - 1) / intervals);
+
+  io::Hdf5File h5((out_dir / "scene.h5").string(), io::Hdf5File::Mode::create);
+  h5.set_attribute("/", "name", scene.name);
+  h5.set_attribute("/", "engine_version", std::string(version_string()));
+  h5.set_attribute("/", "spec", scene.spec_text);
+  h5.set_attribute("/", "timestep_s", dt);
+  h5.set_attribute("/", "density_scaling", scene.settings.density_scaling);
+  h5.set_attribute("/", "local_damping", scene.settings.local_damping);
+  {
+    const Particles& p = sim.particles();
+    h5.write("/particles/radius", p.radius);
+    h5.write("/particles/mu_r", p.rolling_friction);
+    h5.write("/particles/id", p.id.data(), p.id.size());
+  }
+
+  Series series;
+  const auto start = std::chrono::steady_clock::now();
+  std::size_t records = 0;
+  record(sim, series, h5, scene.output, records++);
+  while (sim.step_count() < total) {
+    const std::uint64_t n = std::min(every, total - sim.step_count());
+    sim.step(n);
+    record(sim, series, h5, scene.output, records++);
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_series(series, sim, h5);
+  if (scene.output.csv) {
+    write_series_csv(series, sim, out_dir / "series.csv");
+    io::write_particle_csv((out_dir / "final_particles.csv").string(), sim.particles());
+  }
+  SceneSummary out;
+  out.steps = sim.step_count();
+  out.time_s = sim.time();
+  out.timestep_s = dt;
+  out.wall_time_s = wall_s;
+  out.records = records;
+  out.threads = scene.settings.threads > 0 ? scene.settings.threads : omp_get_max_threads();
+  out.energy = sim.energy();
+  out.contacts = sim.contact_count();
+  return out;
+}
+
+}  // namespace shearlab::engine

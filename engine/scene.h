@@ -1,0 +1,44 @@
+#pragma once
+// A generic scene: particles, walls, box, contact model and how long to run; and the
+// runner that steps it and records time series and snapshots (engine side of
+// `shearlab sim SCENE.json`; the JSON is read in cli/, docs/scene-format.md).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "engine/simulation.h"
+
+namespace shearlab::engine {
+
+struct SceneOutput {
+  double interval_s = 0.0;  // time between records; 0 = 100 records over the run
+  bool csv = false;         // also series.csv and final_particles.csv
+  bool snapshots = true;    // particle states at each record in scene.h5 /frames
+};
+
+struct Scene {
+  std::string name;
+  SimulationSettings settings;
+  PeriodicCell cell;
+  std::vector<ParticleSpec> particles;
+  std::vector<Wall> walls;
+  double duration_s = 0.0;
+  SceneOutput output;
+  std::string spec_text;  // the scene file as given, stored with the results
+};
+
+struct SceneSummary {
+  std::uint64_t steps = 0;
+  double time_s = 0.0;
+  double timestep_s = 0.0;
+  double wall_time_s = 0.0;
+  std::size_t records = 0;
+  int threads = 1;
+  EnergyReport energy;
+  std::size_t contacts = 0;
+};
+
+// Runs the scene and writes out_dir/scene.h5 (and CSV files on request).
+SceneSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir);
+
+}  // namespace shearlab::engine

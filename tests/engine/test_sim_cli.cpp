@@ -1,0 +1,80 @@
+// `shearlab sim SCENE.json`: runs a scene, writes its files; bad input names the field.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "engine/io/hdf5_file.h"
+#include "tests/support/run_command.h"
+#include "tests/support/temp_dir.h"
+
+using shearlab::test::run_shearlab;
+using shearlab::test::TempDir;
+
+namespace {
+
+const char* kScene = R"({
+  "name": "two spheres on a floor",
+  "contact": {"stiffness": "given", "kn_N_m": 1e5, "ks_N_m": 5e4, "friction": 0.5, "normal_damping_ratio": 0.3},
+  "numerics": {"local_damping": 0.0},
+  "gravity_m_s2": [0, 0, -9.81],
+  "particle_defaults": {"radius_m": 0.001, "rolling_friction": 0.1},
+  "particles_csv": "spheres.csv",
+  "walls": [{"name": "floor", "point_m": [0, 0, 0], "normal": [0, 0, 1], "friction": 0.3}],
+  "duration_s": 0.05,
+  "output": {"interval_s": 0.005, "csv": true}
+})";
+
+void write(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+}  // namespace
+
+TEST(SimCommand, runs_a_scene_and_writes_series_snapshots_and_summary) {
+  TempDir dir;
+  write(dir / "scene.json", kScene);
+  write(dir / "spheres.csv", "# two spheres\nid,x,y,z,radius,density\n1,0,0,0.00101,0.001,2650\n2,0.003,0,0.00102,0.001,2650\n");
+  const auto r = run_shearlab("sim '" + (dir / "scene.json").string() + "' --out '" + (dir / "out").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "series.csv"));
+  shearlab::engine::io::Hdf5File h5((dir / "out" / "scene.h5").string(), shearlab::engine::io::Hdf5File::Mode::read);
+  std::vector<double> t, fz;
+  h5.read("/series/time_s", t);
+  EXPECT_EQ(t.size(), 11u);  // the start and every 5 ms of 50 ms
+  h5.read("/series/walls/0/force_N", fz);
+  // At the end both spheres rest on the floor: it carries their weight (2 %).
+  const double weight = 2 * 2650 * 4.0 / 3.0 * 3.14159265358979 * 1e-9 * 9.81;
+  EXPECT_NEAR(-fz.back(), weight, 0.02 * weight);
+  EXPECT_TRUE(h5.exists("/frames/0010/position"));
+  EXPECT_EQ(h5.attribute_string("/series/walls/0", "name"), "floor");
+}
+
+TEST(SimCommand, bad_field_is_rejected_with_its_json_path) {
+  TempDir dir;
+  std::string bad = kScene;
+  bad.replace(bad.find("\"friction\": 0.3"), 15, "\"friction\": -1");
+  write(dir / "scene.json", bad);
+  write(dir / "spheres.csv", "x,y,z,radius\n0,0,0.0015,0.001\n");
+  const auto r = run_shearlab("sim '" + (dir / "scene.json").string() + "' --out '" + (dir / "out").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("walls[0].friction"), std::string::npos) << r.output;
+}
+
+TEST(SimCommand, unknown_field_is_rejected) {
+  TempDir dir;
+  std::string bad = kScene;
+  bad.replace(bad.find("\"duration_s\""), 12, "\"duration\"");
+  write(dir / "scene.json", bad);
+  write(dir / "spheres.csv", "x,y,z,radius\n0,0,0.0015,0.001\n");
+  const auto r = run_shearlab("sim '" + (dir / "scene.json").string() + "' --out '" + (dir / "out").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("duration"), std::string::npos) << r.output;
+}
+
+TEST(SimCommand, test_spec_with_protocol_says_the_apparatus_is_not_available_yet) {
+  TempDir dir;
+  write(dir / "spec.json", R"({"spec_version": 1, "test_id": "T1", "protocol": "drained_monotonic"})");
+  const auto r = run_shearlab("sim '" + (dir / "spec.json").string() + "' --out '" + (dir / "out").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("not available"), std::string::npos) << r.output;
+}
