@@ -1,11 +1,231 @@
+// `shearlab bench`: the shared simple shear workload (docs/performance.md, "DEM engine"):
+// a dense periodic packing of 5000 spheres sheared at 10 1/s with the peers' contact
+// constants; prints particle-steps per second for each configuration and the stress,
+// so that the same packing can be compared with LAMMPS in speed and in result.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <regex>
+#include <sstream>
+
 #include "cli/commands.h"
+#include "core/errors.h"
+#include "engine/io/particle_csv.h"
+#include "engine/packing.h"
+#include "engine/simulation.h"
 
 namespace shearlab::cli {
 
+namespace {
+
+using namespace engine;
+
+struct BenchOptions {
+  std::string packing;          // CSV (id,x,y,z,radius,density) in a periodic cube
+  double box_side = 0.0;        // m; 0 = from the packing's "side X m" comment
+  std::size_t particles = 5000; // for the generated packing
+  std::uint64_t seed = 1;
+  std::uint64_t steps = 10000;
+  int reps = 1;
+  std::string threads = "1,2";
+  std::string rolling = "both";  // on | off | both
+  double skin = 0.3e-3;          // as the peers' "neighbor 0.3e-3 bin"
+  bool sort = true;              // spatial sort of the input (locality)
+};
+
+// The peers' contact constants (shared bench README).
+SimulationSettings workload_settings(bool rolling, int threads, double skin) {
+  SimulationSettings s;
+  s.contact.stiffness_rule = StiffnessRule::given;
+  s.contact.kn = 5e5;
+  s.contact.ks = 2.5e5;
+  s.contact.normal_viscosity = 1.85e5;  // gamma_n: c_n = gamma_n m*
+  s.contact.friction = 0.5;
+  s.contact.rolling_resistance = rolling;
+  s.contact.no_tension = false;  // as gran/hooke/history without limit_damping
+  s.local_damping = 0.0;
+  s.timestep = 3.3e-7;
+  s.skin = skin;
+  s.threads = threads;
+  return s;
+}
+
+double side_from_comment(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  const std::regex re("side ([0-9.eE+-]+) m");
+  while (std::getline(in, line) && !line.empty() && line[0] == '#') {
+    std::smatch m;
+    if (std::regex_search(line, m, re)) return std::stod(m[1]);
+  }
+  return 0.0;
+}
+
+// Morton order of the cell of each particle: neighbours in space become neighbours in
+// memory, which the force loop's gathers reward. Done once, before the run.
+void sort_spatially(std::vector<ParticleSpec>& specs, double side) {
+  auto spread = [](std::uint64_t v) {
+    std::uint64_t x = v & 0x1fffff;
+    x = (x | x << 32) & 0x1f00000000ffffULL;
+    x = (x | x << 16) & 0x1f0000ff0000ffULL;
+    x = (x | x << 8) & 0x100f00f00f00f00fULL;
+    x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+    x = (x | x << 2) & 0x1249249249249249ULL;
+    return x;
+  };
+  const double cells = 1024.0;
+  auto key = [&](const ParticleSpec& p) {
+    std::uint64_t k = 0;
+    for (int a = 0; a < 3; ++a) {
+      double f = p.position[a] / side;
+      f -= std::floor(f);
+      k |= spread(static_cast<std::uint64_t>(f * cells)) << a;
+    }
+    return k;
+  };
+  std::stable_sort(specs.begin(), specs.end(), [&](const ParticleSpec& a, const ParticleSpec& b) { return key(a) < key(b); });
+}
+
+std::vector<ParticleSpec> load_or_make(const BenchOptions& o, double& side) {
+  if (!o.packing.empty()) {
+    auto specs = io::read_particle_csv(o.packing);
+    side = o.box_side > 0.0 ? o.box_side : side_from_comment(o.packing);
+    if (!(side > 0.0))
+      throw InputError(o.packing, "--box", "the packing names no box side ('side X m' comment): give --box");
+    return specs;
+  }
+  // An equivalent packing: d uniform in [1, 2] mm, compressed to solid fraction 0.6 with
+  // friction 0.2 (as the peers' prep.lmp), then at rest.
+  auto gas = random_periodic_gas(o.particles, 1e-3, 2e-3, 0.3, 2650, o.seed, side);
+  SimulationSettings s = workload_settings(false, 0, o.skin);
+  s.contact.friction = 0.2;
+  s.local_damping = 0.7;
+  PeriodicCell cell;
+  cell.hi = Vec3::Constant(side);
+  cell.periodic = {true, true, true};
+  Simulation sim(s, cell);
+  for (const auto& p : gas) sim.add_particle(p);
+  compress_periodic(sim, 0.6, 5000, 1e-4);
+  side = sim.cell().length().x();
+  std::vector<ParticleSpec> out;
+  for (std::size_t i = 0; i < sim.particle_count(); ++i) {
+    ParticleSpec p;
+    p.position = sim.particles().position[i] - sim.cell().lo;
+    p.radius = sim.particles().radius[i];
+    p.density = sim.particles().density[i];
+    p.id = sim.particles().id[i];
+    out.push_back(p);
+  }
+  return out;
+}
+
+struct Result {
+  double seconds = 0.0;
+  double mean_stress = 0.0, shear_stress = 0.0;  // Pa, compression positive; sigma_xz
+  double coordination = 0.0;
+  double bytes_per_particle = 0.0;
+  std::uint64_t builds = 0;
+  double pairs_per_particle = 0.0;
+};
+
+Result run_once(const std::vector<ParticleSpec>& specs, double side, bool rolling, int threads, const BenchOptions& o) {
+  PeriodicCell cell;
+  cell.hi = Vec3::Constant(side);
+  cell.periodic = {true, true, true};
+  Simulation sim(workload_settings(rolling, threads, o.skin), cell);
+  for (ParticleSpec p : specs) {
+    p.rolling_friction = 0.1;
+    // The affine start of simple shear: v_x = gamma_dot (z - L/2).
+    p.velocity = Vec3(10.0 * (p.position.z() - 0.5 * side), 0, 0);
+    p.angular_velocity = Vec3::Zero();
+    sim.add_particle(p);
+  }
+  sim.set_shear_rate(10.0);
+  sim.step(1);  // builds the list and touches the memory: not part of the figure
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.step(o.steps - 1);
+  Result r;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.seconds *= static_cast<double>(o.steps) / static_cast<double>(o.steps - 1);
+  const Eigen::Matrix3d sig = love_weber_stress(sim, sim.cell().volume());
+  r.mean_stress = sig.trace() / 3.0;
+  r.shear_stress = 0.5 * (sig(0, 2) + sig(2, 0));
+  r.coordination = 2.0 * static_cast<double>(sim.contact_count()) / static_cast<double>(sim.particle_count());
+  r.bytes_per_particle = static_cast<double>(sim.memory_bytes()) / static_cast<double>(sim.particle_count());
+  r.builds = sim.neighbor_builds();
+  r.pairs_per_particle = static_cast<double>(sim.pair_list_size()) / static_cast<double>(sim.particle_count());
+  return r;
+}
+
+std::vector<int> parse_threads(const std::string& s) {
+  std::vector<int> out;
+  std::stringstream in(s);
+  std::string tok;
+  while (std::getline(in, tok, ',')) {
+    try {
+      const int t = std::stoi(tok);
+      if (t < 1) throw std::invalid_argument("");
+      out.push_back(t);
+    } catch (const std::exception&) {
+      throw InputError("command line", "--threads", "must be a list of positive integers, got '" + s + "'");
+    }
+  }
+  return out;
+}
+
+void run_bench(const BenchOptions& o) {
+  if (o.steps < 2) throw InputError("command line", "--steps", "must be >= 2");
+  if (o.rolling != "on" && o.rolling != "off" && o.rolling != "both")
+    throw InputError("command line", "--rolling", "must be on, off or both");
+  const std::vector<int> threads = parse_threads(o.threads);
+  double side = 0.0;
+  std::vector<ParticleSpec> specs = load_or_make(o, side);
+  if (o.sort) sort_spatially(specs, side);
+  std::printf("shearlab bench: %zu spheres, periodic cube %.6g m, simple shear 10 1/s, dt 3.3e-7 s, %llu steps%s\n",
+              specs.size(), side, static_cast<unsigned long long>(o.steps),
+              o.packing.empty() ? " (generated packing)" : "");
+  std::printf("%-8s %-7s %10s %14s %12s %12s %6s %6s %8s %7s\n", "rolling", "threads", "loop_s", "particle-steps/s",
+              "p_Pa", "tau_xz_Pa", "Z", "pairs", "B/part", "builds");
+  std::vector<std::pair<bool, const char*>> modes;
+  if (o.rolling != "off") modes.push_back({true, "on"});
+  if (o.rolling != "on") modes.push_back({false, "off"});
+  for (const auto& [rolling, name] : modes) {
+    for (int t : threads) {
+      std::vector<double> secs;
+      Result last;
+      for (int k = 0; k < o.reps; ++k) {
+        last = run_once(specs, side, rolling, t, o);
+        secs.push_back(last.seconds);
+      }
+      std::sort(secs.begin(), secs.end());
+      const double median = secs[secs.size() / 2];
+      std::printf("%-8s %-7d %10.3f %14.3e %12.6g %12.6g %6.3f %6.2f %8.0f %7llu\n", name, t, median,
+                  static_cast<double>(specs.size()) * static_cast<double>(o.steps) / median, last.mean_stress,
+                  last.shear_stress, last.coordination, last.pairs_per_particle, last.bytes_per_particle,
+                  static_cast<unsigned long long>(last.builds));
+      std::fflush(stdout);
+    }
+  }
+}
+
+}  // namespace
+
 void register_bench(CLI::App& app, Context&) {
-  auto* cmd = app.add_subcommand("bench", "Run the engine benchmark workload");
-  cmd->allow_extras();
-  cmd->callback([] { not_landed("bench", "it arrives with issue #3 (DEM engine core)"); });
+  auto o = std::make_shared<BenchOptions>();
+  auto* cmd = app.add_subcommand("bench", "Run the engine benchmark workload (simple shear of a periodic packing)");
+  cmd->add_option("--packing", o->packing, "CSV packing id,x,y,z,radius,density (default: generate one)");
+  cmd->add_option("--box", o->box_side, "side of the periodic cube, m (default: from the packing's comment)");
+  cmd->add_option("--particles", o->particles, "spheres in the generated packing")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "seed of the generated packing")->capture_default_str();
+  cmd->add_option("--steps", o->steps, "timed steps")->capture_default_str();
+  cmd->add_option("--reps", o->reps, "repetitions per configuration (the median is shown)")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "comma-separated thread counts")->capture_default_str();
+  cmd->add_option("--rolling", o->rolling, "rolling resistance: on | off | both")->capture_default_str();
+  cmd->add_option("--skin", o->skin, "Verlet skin, m")->capture_default_str();
+  cmd->add_flag("!--no-sort", o->sort, "keep the input order (no spatial sort)");
+  cmd->callback([o] { run_bench(*o); });
 }
 
 }  // namespace shearlab::cli

@@ -18,15 +18,19 @@ enum ContactFlag : std::uint8_t {
   kRollingSlip = 4,   // |M| reached mu_r Fn R_bar
 };
 
+// Force and torques of one pair, side by side: the gather reads them together.
+struct PairLoad {
+  Vec3 force = Vec3::Zero();                    // on `second` (first gets the opposite), N
+  Vec3 torque[2] = {Vec3::Zero(), Vec3::Zero()};  // on first, on second, N m
+};
+
 // Half list: first < second; sorted by first, then by discovery order (deterministic).
 struct PairList {
   std::vector<std::uint32_t> first, second;
   std::vector<Image> image;  // which image of `second` interacts with `first`
   std::vector<contact::History> history;
   std::vector<std::uint8_t> state;
-  std::vector<Vec3> force;          // on `second` (first gets the opposite), N
-  std::vector<Vec3> torque_first;   // N m
-  std::vector<Vec3> torque_second;  // N m
+  std::vector<PairLoad> load;       // what the force loop computed for the pair this step
   std::vector<std::uint32_t> first_offset;  // pairs of particle i as first: [off[i], off[i+1])
   // Per particle, its pairs in ascending pair order: entry = 2 * pair + (1 if it is second).
   // Summing in this fixed order is what makes forces independent of the thread count.
@@ -40,9 +44,7 @@ struct PairList {
     image.resize(n);
     history.resize(n);
     state.resize(n);
-    force.resize(n);
-    torque_first.resize(n);
-    torque_second.resize(n);
+    load.resize(n);
   }
 };
 

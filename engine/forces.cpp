@@ -37,33 +37,36 @@ EnergyIncrement compute_pair_forces(const Particles& p, const PeriodicCell& cell
       const double rsum = r[i] + r[j];
       const double dist2 = d.squaredNorm();
       if (dist2 >= rsum * rsum) {
-        // Apart: the contact (and its memory) ends, as in PFC and LAMMPS.
+        // Apart: the contact (and its memory) ends, as in PFC and LAMMPS. A pair that
+        // was apart already holds zeros: no need to write them again.
+        if (pairs.state[k] == 0) continue;
         pairs.state[k] = 0;
         pairs.history[k] = contact::History{};
-        pairs.force[k].setZero();
-        pairs.torque_first[k].setZero();
-        pairs.torque_second[k].setZero();
+        pairs.load[k] = PairLoad{};
         continue;
       }
       const double dist = std::sqrt(dist2);
       contact::Kinematics kin;
-      kin.normal = d / dist;
+      kin.normal = d * (1.0 / dist);
       kin.overlap = rsum - dist;
       kin.dt = dt;
-      // Lever arms to the contact point at the middle of the overlap: keeps angular
-      // momentum exact (the two torques balance the couple of the pair forces).
-      const Vec3 arm_i = (r[i] - 0.5 * kin.overlap) * kin.normal;
-      const Vec3 arm_j = -(r[j] - 0.5 * kin.overlap) * kin.normal;
-      Vec3 vj = v[j] + w[j].cross(arm_j);
-      if (imaged) vj += cell.image_velocity(im);
-      kin.relative_velocity = vj - (v[i] + w[i].cross(arm_i));
+      // Lever arms a_i = l_i n and a_j = -l_j n to the contact point at the middle of the
+      // overlap: keeps angular momentum exact (the torques balance the pair's couple).
+      const double li = r[i] - 0.5 * kin.overlap;
+      const double lj = r[j] - 0.5 * kin.overlap;
+      // v_rel = v_j + w_j x a_j - v_i - w_i x a_i = v_j - v_i - (l_i w_i + l_j w_j) x n
+      kin.relative_velocity = v[j] - v[i] - (li * w[i] + lj * w[j]).cross(kin.normal);
+      if (imaged) kin.relative_velocity += cell.image_velocity(im);
       kin.relative_spin = w[i] - w[j];
       const contact::Params prm = ball_ball_params(model, r[i], r[j], mass[i], mass[j], mu_r[i], mu_r[j]);
       const contact::Outcome o = contact::evaluate(prm, kin, pairs.history[k]);
       pairs.history[k] = o.history;
-      pairs.force[k] = o.force;
-      pairs.torque_first[k] = arm_i.cross(-o.force) + o.rolling_moment;
-      pairs.torque_second[k] = arm_j.cross(o.force) - o.rolling_moment;
+      // T_i = a_i x (-F) + M = -l_i (n x F) + M;  T_j = a_j x F - M = -l_j (n x F) - M.
+      const Vec3 nxf = kin.normal.cross(o.force);
+      PairLoad& out = pairs.load[k];
+      out.force = o.force;
+      out.torque[0] = o.rolling_moment - li * nxf;
+      out.torque[1] = -o.rolling_moment - lj * nxf;
       pairs.state[k] = static_cast<std::uint8_t>(kTouching | (o.sliding ? kSliding : 0) |
                                                  (o.rolling_slip ? kRollingSlip : 0));
       sum.friction += o.slip_dissipation;

@@ -31,9 +31,7 @@ MotionIncrement advance_particles(Particles& p, const PairList& pairs, const Wal
   const bool has_gravity = s.gravity.squaredNorm() > 0.0;
   const std::uint32_t* __restrict goff = pairs.gather_offset.data();
   const std::uint32_t* __restrict gent = pairs.gather_entry.data();
-  const Vec3* __restrict pf = pairs.force.data();
-  const Vec3* __restrict pt1 = pairs.torque_first.data();
-  const Vec3* __restrict pt2 = pairs.torque_second.data();
+  const PairLoad* __restrict load = pairs.load.data();
 
 #pragma omp parallel for schedule(static) num_threads(threads) if (nchunks > 1)
   for (std::size_t c = 0; c < nchunks; ++c) {
@@ -42,16 +40,13 @@ MotionIncrement advance_particles(Particles& p, const PairList& pairs, const Wal
     for (std::size_t i = c * kChunk; i < end; ++i) {
       Vec3 f = Vec3::Zero();
       Vec3 t = Vec3::Zero();
+      // Branch-free: the entry's low bit says whether i is the pair's second body.
       for (std::uint32_t e = goff[i]; e < goff[i + 1]; ++e) {
         const std::uint32_t entry = gent[e];
-        const std::uint32_t k = entry >> 1;
-        if (entry & 1u) {
-          f += pf[k];
-          t += pt2[k];
-        } else {
-          f -= pf[k];
-          t += pt1[k];
-        }
+        const std::uint32_t side = entry & 1u;
+        const PairLoad& pl = load[entry >> 1];
+        f += (side ? 1.0 : -1.0) * pl.force;
+        t += pl.torque[side];
       }
       for (std::uint32_t k = walls.particle_offset[i]; k < walls.particle_offset[i + 1]; ++k) {
         f += walls.force[k];

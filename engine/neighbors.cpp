@@ -24,8 +24,12 @@ void NeighborList::build(Particles& p, PeriodicCell& cell, const std::vector<Wal
   if (cell.any_periodic())
     for (std::size_t i = 0; i < n; ++i) cell.wrap(p.position[i], p.velocity[i]);
 
-  std::swap(pairs_, old_pairs_);
-  std::swap(walls_, old_walls_);
+  old_second_.swap(pairs_.second);
+  old_first_offset_.swap(pairs_.first_offset);
+  old_history_.swap(pairs_.history);
+  old_wall_.swap(walls_.wall);
+  old_particle_offset_.swap(walls_.particle_offset);
+  old_wall_history_.swap(walls_.history);
   build_pairs(p, cell, skin);
   build_wall_candidates(p, walls, skin);
 
@@ -76,7 +80,6 @@ bool NeighborList::stale(double max_displacement, const PeriodicCell& cell, cons
 void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, double skin) {
   const std::size_t n = p.size();
   PairList& out = pairs_;
-  const PairList& old = old_pairs_;
   out.first.clear();
   out.second.clear();
   out.image.clear();
@@ -179,10 +182,10 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
             // Carry the history of the same pair from the old list (same i, same j:
             // with the minimum-image box at most one image of j can touch i).
             contact::History h;
-            if (i + 1 < old.first_offset.size()) {
-              for (std::uint32_t k = old.first_offset[i]; k < old.first_offset[i + 1]; ++k) {
-                if (old.second[k] == static_cast<std::uint32_t>(j)) {
-                  h = old.history[k];
+            if (i + 1 < old_first_offset_.size()) {
+              for (std::uint32_t k = old_first_offset_[i]; k < old_first_offset_[i + 1]; ++k) {
+                if (old_second_[k] == static_cast<std::uint32_t>(j)) {
+                  h = old_history_[k];
                   break;
                 }
               }
@@ -195,11 +198,14 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
     out.first_offset[i + 1] = static_cast<std::uint32_t>(out.first.size());
   }
   const std::size_t m = out.first.size();
-  out.state.assign(m, 0);
-  out.force.assign(m, Vec3::Zero());
-  out.torque_first.assign(m, Vec3::Zero());
-  out.torque_second.assign(m, Vec3::Zero());
-  // Keep the touching flags of carried contacts (for reporting until the next step).
+  // A pair that carries history was touching: flag it so that the force loop clears
+  // that history if the pair has come apart (it skips pairs already flagged apart).
+  out.state.resize(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const contact::History& h = out.history[k];
+    out.state[k] = (h.shear_force.squaredNorm() > 0.0 || h.rolling_moment.squaredNorm() > 0.0) ? kTouching : 0;
+  }
+  out.load.assign(m, PairLoad{});
   build_gather(n, out, cursor_);
 }
 
@@ -222,7 +228,6 @@ void NeighborList::build_gather(std::size_t n, PairList& list, std::vector<std::
 void NeighborList::build_wall_candidates(const Particles& p, const std::vector<Wall>& walls, double skin) {
   const std::size_t n = p.size();
   WallContactList& out = walls_;
-  const WallContactList& old = old_walls_;
   out.particle.clear();
   out.wall.clear();
   out.history.clear();
@@ -239,10 +244,10 @@ void NeighborList::build_wall_candidates(const Particles& p, const std::vector<W
       out.particle.push_back(static_cast<std::uint32_t>(i));
       out.wall.push_back(static_cast<std::uint32_t>(w));
       contact::History hist;
-      if (i + 1 < old.particle_offset.size()) {
-        for (std::uint32_t k = old.particle_offset[i]; k < old.particle_offset[i + 1]; ++k) {
-          if (old.wall[k] == w) {
-            hist = old.history[k];
+      if (i + 1 < old_particle_offset_.size()) {
+        for (std::uint32_t k = old_particle_offset_[i]; k < old_particle_offset_[i + 1]; ++k) {
+          if (old_wall_[k] == w) {
+            hist = old_wall_history_[k];
             break;
           }
         }
@@ -275,6 +280,31 @@ void NeighborList::restore(const State& s, PairList pairs, WallContactList walls
   walls_ = std::move(walls);
   build_gather(reference_.size(), pairs_, cursor_);
   built_ = true;
+}
+
+}  // namespace shearlab::engine
+
+namespace shearlab::engine {
+
+namespace {
+template <class T>
+std::size_t bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+std::size_t list_bytes(const PairList& l) {
+  return bytes(l.first) + bytes(l.second) + bytes(l.image) + bytes(l.history) + bytes(l.state) + bytes(l.load) +
+         bytes(l.first_offset) + bytes(l.gather_offset) +
+         bytes(l.gather_entry);
+}
+std::size_t list_bytes(const WallContactList& l) {
+  return bytes(l.particle) + bytes(l.wall) + bytes(l.history) + bytes(l.state) + bytes(l.force) + bytes(l.torque) +
+         bytes(l.point) + bytes(l.particle_offset);
+}
+}  // namespace
+
+std::size_t NeighborList::memory_bytes() const {
+  return list_bytes(pairs_) + list_bytes(walls_) + bytes(old_second_) + bytes(old_first_offset_) + bytes(old_wall_) +
+         bytes(old_particle_offset_) + bytes(old_history_) + bytes(old_wall_history_) + bytes(reference_) + bytes(cell_head_) + bytes(cell_next_) + bytes(cursor_);
 }
 
 }  // namespace shearlab::engine

@@ -32,6 +32,7 @@ class NeighborList {
   // Positions at the last build: the integrator measures displacements against these.
   const std::vector<Vec3>& reference_position() const { return reference_; }
   std::uint64_t builds() const { return builds_; }
+  std::size_t memory_bytes() const;  // heap bytes of both list buffers and the grid
 
   // An affine stretch of the box along `axis` about `lo` (consolidating a periodic sample):
   // the reference positions follow, and pair distances may shrink by |1 - factor| times
@@ -58,8 +59,11 @@ class NeighborList {
   void build_wall_candidates(const Particles& p, const std::vector<Wall>& walls, double skin);
   static void build_gather(std::size_t n, PairList& list, std::vector<std::uint32_t>& cursor);
 
-  PairList pairs_, old_pairs_;
-  WallContactList walls_, old_walls_;
+  PairList pairs_;
+  WallContactList walls_;
+  // What a rebuild needs of the previous lists to carry history over (swapped, not copied).
+  std::vector<std::uint32_t> old_second_, old_first_offset_, old_wall_, old_particle_offset_;
+  std::vector<contact::History> old_history_, old_wall_history_;
   std::vector<Vec3> reference_;
   double reference_offset_ = 0.0;
   std::vector<Vec3> wall_reference_point_, wall_reference_normal_;

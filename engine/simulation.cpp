@@ -257,7 +257,7 @@ ContactRecord Simulation::pair_record(std::size_t k) const {
   ContactRecord c;
   c.first = pl.first[k];
   c.second = pl.second[k];
-  c.force = pl.force[k];
+  c.force = pl.load[k].force;
   c.branch = p.position[c.second] + cell_.image_shift(pl.image[k]) - p.position[c.first];
   const double dist = c.branch.norm();
   const Vec3 n = c.branch / dist;
@@ -295,6 +295,24 @@ std::size_t Simulation::contact_count() const {
   for (std::uint8_t s : neighbors_.pairs().state) n += (s & kTouching) ? 1 : 0;
   for (std::uint8_t s : neighbors_.wall_contacts().state) n += (s & kTouching) ? 1 : 0;
   return n;
+}
+
+namespace {
+template <class T>
+std::size_t bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+}  // namespace
+
+std::size_t Simulation::memory_bytes() const {
+  const Particles& p = particles_;
+  std::size_t b = bytes(p.position) + bytes(p.velocity) + bytes(p.angular_velocity) + bytes(p.rotation) +
+                  bytes(p.force) + bytes(p.torque) + bytes(p.radius) + bytes(p.density) + bytes(p.mass) +
+                  bytes(p.inv_mass) + bytes(p.inv_inertia) + bytes(p.rolling_friction) + bytes(p.sphericity) +
+                  bytes(p.id);
+  b += neighbors_.memory_bytes();
+  b += bytes(force_chunks_) + bytes(motion_scratch_.chunks);
+  return b;
 }
 
 Eigen::Matrix3d love_weber_stress(const Simulation& sim, double volume, bool include_walls) {

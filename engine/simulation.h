@@ -104,6 +104,7 @@ class Simulation {
   void set_gravity(const Vec3& g) { settings_.gravity = g; }
   void set_contact_model(const ContactModel& m);
   std::uint64_t neighbor_builds() const { return neighbors_.builds(); }
+  std::size_t pair_list_size() const { return neighbors_.pairs().size(); }  // Verlet pairs, touching or not
 
   // --- measurements
   EnergyReport energy() const;
@@ -114,6 +115,9 @@ class Simulation {
   std::size_t contact_count() const;  // touching ball-ball + ball-wall
 
   std::mt19937_64& rng() { return rng_; }
+
+  // Heap bytes held by particles and contact lists (capacity, not size).
+  std::size_t memory_bytes() const;
 
   // Checkpoints (engine/io/checkpoint.h) read and write the whole state.
   friend void save_checkpoint(const Simulation& sim, const std::string& path);

@@ -1,4 +1,5 @@
 #pragma once
+#include "engine/vec.h"
 // The whole contact law in one call: (params, kinematics, history) -> (force, moment,
 // new history). The force loop calls only this.
 #include "engine/contact/linear.h"
@@ -18,7 +19,7 @@ struct Outcome {
   double dashpot_dissipation = 0.0;  // J this step
 };
 
-inline Outcome evaluate(const Params& p, const Kinematics& k, const History& h) {
+SHEARLAB_INLINE Outcome evaluate(const Params& p, const Kinematics& k, const History& h) {
   Outcome o;
   const NormalResult n = normal_force(p, k);
   const ShearResult s = shear_force(p, k, n.force, h.shear_force);
@@ -37,7 +38,7 @@ inline Outcome evaluate(const Params& p, const Kinematics& k, const History& h) 
 }
 
 // Elastic energy held by one contact (for the energy balance).
-inline double elastic_energy(const Params& p, double overlap, const History& h) {
+SHEARLAB_INLINE double elastic_energy(const Params& p, double overlap, const History& h) {
   double e = 0.5 * p.kn * overlap * overlap;
   if (p.ks > 0.0) e += h.shear_force.squaredNorm() / (2.0 * p.ks);
   if (p.kr > 0.0) e += h.rolling_moment.squaredNorm() / (2.0 * p.kr);

@@ -1,4 +1,5 @@
 #pragma once
+#include "engine/vec.h"
 // The contact model as the user states it, and the mixing of it into per-contact
 // parameters (kept apart from the law, style.md habit 2).
 #include <cmath>
@@ -33,7 +34,7 @@ struct ContactModel {
 };
 
 // Parameters of a ball-ball contact from the model and the two particles.
-inline contact::Params ball_ball_params(const ContactModel& m, double r1, double r2, double m1,
+SHEARLAB_INLINE contact::Params ball_ball_params(const ContactModel& m, double r1, double r2, double m1,
                                         double m2, double mu_r1, double mu_r2) {
   contact::Params p;
   if (m.stiffness_rule == StiffnessRule::deformability) {
@@ -43,9 +44,12 @@ inline contact::Params ball_ball_params(const ContactModel& m, double r1, double
     p.kn = m.kn;
     p.ks = m.ks;
   }
-  const double meff = effective_mass(m1, m2);
-  p.normal_damping = 2.0 * m.normal_damping_ratio * std::sqrt(meff * p.kn) + m.normal_viscosity * meff;
-  p.shear_damping = 2.0 * m.shear_damping_ratio * std::sqrt(meff * p.ks);
+  if (m.normal_damping_ratio > 0.0 || m.shear_damping_ratio > 0.0 || m.normal_viscosity > 0.0) {
+    const double meff = effective_mass(m1, m2);
+    if (m.normal_damping_ratio > 0.0) p.normal_damping = 2.0 * m.normal_damping_ratio * std::sqrt(meff * p.kn);
+    p.normal_damping += m.normal_viscosity * meff;
+    if (m.shear_damping_ratio > 0.0) p.shear_damping = 2.0 * m.shear_damping_ratio * std::sqrt(meff * p.ks);
+  }
   p.friction = m.friction;
   p.no_tension = m.no_tension;
   if (m.rolling_resistance) {
@@ -58,7 +62,7 @@ inline contact::Params ball_ball_params(const ContactModel& m, double r1, double
 
 // Ball-wall: R2 -> infinity, m2 -> infinity; the wall's friction, and the particle's mu_r
 // unless the wall states its own (wall_mu_r >= 0).
-inline contact::Params ball_wall_params(const ContactModel& m, double r, double mass, double mu_r,
+SHEARLAB_INLINE contact::Params ball_wall_params(const ContactModel& m, double r, double mass, double mu_r,
                                         double wall_friction, double wall_mu_r) {
   contact::Params p;
   if (m.stiffness_rule == StiffnessRule::deformability) {
@@ -68,8 +72,9 @@ inline contact::Params ball_wall_params(const ContactModel& m, double r, double 
     p.kn = m.kn;
     p.ks = m.ks;
   }
-  p.normal_damping = 2.0 * m.normal_damping_ratio * std::sqrt(mass * p.kn) + m.normal_viscosity * mass;
-  p.shear_damping = 2.0 * m.shear_damping_ratio * std::sqrt(mass * p.ks);
+  if (m.normal_damping_ratio > 0.0) p.normal_damping = 2.0 * m.normal_damping_ratio * std::sqrt(mass * p.kn);
+  p.normal_damping += m.normal_viscosity * mass;
+  if (m.shear_damping_ratio > 0.0) p.shear_damping = 2.0 * m.shear_damping_ratio * std::sqrt(mass * p.ks);
   p.friction = wall_friction;
   p.no_tension = m.no_tension;
   if (m.rolling_resistance) {

@@ -1,4 +1,5 @@
 #pragma once
+#include "engine/vec.h"
 // Rolling resistance, elastic-perfectly-plastic, bending only (Iwashita & Oda 1998;
 // Ai et al. 2011 type C without dashpot; PFC rrlinear): kr = ks R_bar^2 and
 // |M| <= mu_r Fn R_bar (paper eq. 2).
@@ -14,7 +15,7 @@ struct RollingResult {
   double dissipation = 0.0;    // J this step, >= 0
 };
 
-inline RollingResult rolling_moment(const Params& p, const Kinematics& k, double fn, const Vec3& stored) {
+SHEARLAB_INLINE RollingResult rolling_moment(const Params& p, const Kinematics& k, double fn, const Vec3& stored) {
   RollingResult r;
   if (p.kr <= 0.0) return r;
   // Bending only: the twisting component (along the normal) is removed.

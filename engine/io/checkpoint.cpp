@@ -143,9 +143,8 @@ void save_checkpoint(const Simulation& sim, const std::string& path) {
     put_images(f, "/neighbors/pairs/image", pl.image);
     put_history(f, "/neighbors/pairs/history", pl.history);
     f.write("/neighbors/pairs/state", pl.state.data(), pl.state.size());
-    put_vec3(f, "/neighbors/pairs/force", pl.force);
-    put_vec3(f, "/neighbors/pairs/torque_first", pl.torque_first);
-    put_vec3(f, "/neighbors/pairs/torque_second", pl.torque_second);
+    f.write("/neighbors/pairs/load", pl.load.empty() ? nullptr : pl.load.data()->force.data(), 9 * pl.load.size(),
+            {pl.load.size(), 9});
     f.write("/neighbors/pairs/first_offset", pl.first_offset.data(), pl.first_offset.size());
     const WallContactList& wl = sim.neighbors_.wall_contacts();
     f.write("/neighbors/walls/particle", wl.particle.data(), wl.particle.size());
@@ -266,9 +265,16 @@ Simulation load_checkpoint(const std::string& path) {
     get_images(f, "/neighbors/pairs/image", pl.image);
     get_history(f, "/neighbors/pairs/history", pl.history);
     f.read("/neighbors/pairs/state", pl.state);
-    get_vec3(f, "/neighbors/pairs/force", pl.force);
-    get_vec3(f, "/neighbors/pairs/torque_first", pl.torque_first);
-    get_vec3(f, "/neighbors/pairs/torque_second", pl.torque_second);
+    {
+      std::vector<double> raw;
+      f.read("/neighbors/pairs/load", raw);
+      pl.load.resize(raw.size() / 9);
+      for (std::size_t k = 0; k < pl.load.size(); ++k) {
+        pl.load[k].force = vec_of(raw, 9 * k);
+        pl.load[k].torque[0] = vec_of(raw, 9 * k + 3);
+        pl.load[k].torque[1] = vec_of(raw, 9 * k + 6);
+      }
+    }
     f.read("/neighbors/pairs/first_offset", pl.first_offset);
     WallContactList wl;
     f.read("/neighbors/walls/particle", wl.particle);
