@@ -1,41 +1,92 @@
+// `shearlab sim FILE.json --out DIR`: a generic scene (docs/scene-format.md) runs on the
+// engine directly. A test spec (docs/test-spec.md, it has a "protocol" field) belongs
+// to the simple shear apparatus: it is dispatched to run_test_spec() (cli/sim_test.h).
+#include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/scene_json.h"
 #include "cli/sim_test.h"
 #include "core/errors.h"
+#include "core/version.h"
+#include "engine/scene.h"
 
 namespace shearlab::cli {
 
+namespace {
+
+struct SimOptions {
+  std::string spec;
+  std::string out = ".";
+  // Test specs: one thread by default (the apparatus drives its walls every step, and on
+  // small specimens a thread team per step costs more than it gains); no progress display.
+  int threads = 1;
+  bool quiet = false;
+};
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "", "cannot open the file");
+  try {
+    return nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/true);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
+  }
+}
+
+void run_scene_file(const nlohmann::json& j, const SimOptions& o) {
+  const std::string base = std::filesystem::path(o.spec).parent_path().string();
+  const engine::Scene scene = scene_from_json(j, o.spec, base.empty() ? "." : base);
+  const engine::SceneSummary r = engine::run_scene(scene, o.out);
+  nlohmann::json summary = {
+      {"name", scene.name},
+      {"engine_version", version_string()},
+      {"n_particles", scene.particles.size()},
+      {"n_walls", scene.walls.size()},
+      {"steps", r.steps},
+      {"time_s", r.time_s},
+      {"timestep_s", r.timestep_s},
+      {"wall_time_s", r.wall_time_s},
+      {"threads", r.threads},
+      {"records", r.records},
+      {"density_scaling", scene.settings.density_scaling},
+      {"local_damping", scene.settings.local_damping},
+      {"contacts", r.contacts},
+      {"energy_J",
+       {{"kinetic", r.energy.kinetic},
+        {"elastic", r.energy.elastic},
+        {"friction_dissipated", r.energy.ledger.friction_dissipated},
+        {"rolling_dissipated", r.energy.ledger.rolling_dissipated},
+        {"dashpot_dissipated", r.energy.ledger.dashpot_dissipated},
+        {"damping_dissipated", r.energy.ledger.damping_dissipated},
+        {"boundary_work", r.energy.ledger.boundary_work},
+        {"body_work", r.energy.ledger.body_work}}}};
+  std::ofstream(std::filesystem::path(o.out) / "summary.json") << summary.dump(2) << '\n';
+  std::cout << "shearlab sim: " << scene.name << ": " << r.steps << " steps of " << r.timestep_s << " s, "
+            << scene.particles.size() << " particles, " << r.wall_time_s << " s wall time -> "
+            << (std::filesystem::path(o.out) / "scene.h5").string() << '\n';
+}
+
+}  // namespace
+
 void register_sim(CLI::App& app, Context&) {
+  auto opts = std::make_shared<SimOptions>();
   auto* cmd = app.add_subcommand("sim", "Run one scene or one test from its JSON spec");
-  struct Args {
-    std::string file, out = ".";
-    // One thread by default: the apparatus controls its walls every step, and on a
-    // shared machine a thread team per step costs more than it gains for small specimens.
-    int threads = 1;
-    bool quiet = false;
-  };
-  auto args = std::make_shared<Args>();
-  cmd->add_option("file", args->file, "scene or test spec (JSON)")->required();
-  cmd->add_option("--out", args->out, "output folder");
-  cmd->add_option("--threads", args->threads, "OpenMP threads (0 = the OpenMP default)");
-  cmd->add_flag("--quiet", args->quiet, "no progress display");
-  cmd->callback([args] {
-    std::ifstream in(args->file);
-    if (!in) throw InputError(args->file, "", "cannot open the file");
-    nlohmann::json spec;
-    try {
-      spec = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw InputError(args->file, "", std::string("not valid JSON: ") + e.what());
-    }
-    // A test spec names its protocol (docs/test-spec.md); anything else is a scene.
-    if (spec.is_object() && spec.contains("protocol")) {
-      run_test_spec(spec, args->file, args->out, {args->threads, args->quiet});
+  cmd->add_option("spec", opts->spec, "scene file (docs/scene-format.md) or test spec (docs/test-spec.md)")
+      ->required();
+  cmd->add_option("--out", opts->out, "output folder (created if missing)")->capture_default_str();
+  cmd->add_option("--threads", opts->threads, "test specs: OpenMP threads (0 = the OpenMP default)")
+      ->capture_default_str();
+  cmd->add_flag("--quiet", opts->quiet, "test specs: no progress display");
+  cmd->callback([opts] {
+    const nlohmann::json j = read_json(opts->spec);
+    if (j.is_object() && j.contains("protocol")) {
+      run_test_spec(j, opts->spec, opts->out, {opts->threads, opts->quiet});
       return;
     }
-    not_landed("sim", "scenes arrive with issue #3 (DEM engine core)");
+    run_scene_file(j, *opts);
   });
 }
 
