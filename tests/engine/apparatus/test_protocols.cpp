@@ -103,6 +103,20 @@ TEST(UndrainedCyclic, effective_stress_falls_cycle_by_cycle_until_liquefaction) 
   EXPECT_GE(last_hi - last_lo, 0.075);
 }
 
+TEST(PeriodicSimpleShear, the_same_specimen_without_walls_shears_at_constant_volume) {
+  test::TempDir dir;
+  auto t = test::small_specimen(Protocol::periodic_simple_shear, 0.62);
+  t.shear.gamma_max = 0.05;
+  const auto summary = run_simple_shear_test(t, options(dir));
+  const auto rows = series_of(dir.path());
+  EXPECT_EQ(summary.n_particles, 315);                 // the same grains as in the box
+  EXPECT_NEAR(rows.front().sigma_z_top_kPa, 200.0, 4.0);  // K0-consolidated cell
+  for (const auto& r : rows) EXPECT_NEAR(r.e / rows.front().e, 1.0, 1e-12);
+  EXPECT_NEAR(rows.back().gamma, 0.05, 1e-3);
+  EXPECT_GT(rows.back().sigma_z_top_kPa, 1.5 * 200.0);  // dense: dilative
+  EXPECT_GT(rows.back().tau_top_kPa, 0.4 * rows.back().sigma_z_top_kPa);
+}
+
 TEST(SimpleShearTest, rejects_a_void_ratio_no_sphere_packing_reaches) {
   test::TempDir dir;
   auto t = test::small_specimen(Protocol::drained_monotonic, 0.45);
