@@ -13,3 +13,9 @@ shearlab_add_test(NAME test_apparatus_sim_cli LABELS integration
 shearlab_add_test(NAME test_apparatus_resume LABELS integration
   SOURCES test_resume.cpp
   LIBS shearlab::apparatus nlohmann_json::nlohmann_json)
+shearlab_add_test(NAME test_apparatus_demo_specs LABELS unit
+  SOURCES test_demo_specs.cpp
+  LIBS shearlab::runner nlohmann_json::nlohmann_json)
+shearlab_add_test(NAME test_apparatus_demo_run LABELS slow TIMEOUT 1200
+  SOURCES test_demo_run.cpp
+  LIBS nlohmann_json::nlohmann_json)
