@@ -91,8 +91,10 @@ class TestRun {
       if (c.spec_hash != t_.spec_hash)
         throw InputError(checkpoint.string(), "spec_hash",
                          "the checkpoint belongs to another spec; remove it to start afresh");
+      if (c.state.size() != sizeof s_)
+        throw RuntimeError(checkpoint.string() + ": written by another build of the apparatus; remove it to start afresh");
       sim_ = std::move(c.sim);
-      std::memcpy(&s_, c.state.data(), std::min(c.state.size(), sizeof s_));
+      std::memcpy(&s_, c.state.data(), sizeof s_);
       rows_ = std::move(c.rows);
       snapshots_ = std::move(c.snapshots);
       tracker_.restore(c.tracker);
