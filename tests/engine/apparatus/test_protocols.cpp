@@ -72,6 +72,23 @@ TEST(UndrainedMonotonic, height_is_fixed_and_effective_stress_follows_dilation) 
   EXPECT_LT(rows.back().r_u, -0.5);
 }
 
+TEST(UndrainedMonotonic, loose_specimen_contracts_then_turns_dilative) {
+  test::TempDir dir;
+  auto t = test::small_specimen(Protocol::undrained_monotonic, 0.86);  // consolidates to ~0.845
+  t.shear.gamma_max = 0.05;
+  run_simple_shear_test(t, options(dir));
+  const auto rows = series_of(dir.path());
+  for (const auto& r : rows) EXPECT_NEAR(r.e / rows.front().e, 1.0, 1e-6);
+  const auto low = std::min_element(rows.begin(), rows.end(), [](const SeriesRow& a, const SeriesRow& b) {
+    return a.sigma_z_top_kPa < b.sigma_z_top_kPa;
+  });
+  // Contractive at first: sigma'_z falls (positive excess pore pressure) ...
+  EXPECT_LT(low->sigma_z_top_kPa, 0.8 * 200.0);
+  EXPECT_GT(low->r_u, 0.2);
+  // ... then past the phase transformation it rises again.
+  EXPECT_GT(rows.back().sigma_z_top_kPa, low->sigma_z_top_kPa + 40.0);
+}
+
 TEST(UndrainedCyclic, effective_stress_falls_cycle_by_cycle_until_liquefaction) {
   test::TempDir dir;
   auto t = test::small_specimen(Protocol::undrained_cyclic, 0.86);  // loose: consolidates to ~0.84
