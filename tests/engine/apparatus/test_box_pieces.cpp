@@ -3,7 +3,7 @@
 #include <cmath>
 #include <vector>
 
-#include "engine/apparatus/hinged_side_wall.h"
+#include "engine/apparatus/simple_shear_box.h"
 #include "engine/apparatus/wall_servo.h"
 #include "engine/measure/wall_profile.h"
 #include "engine/protocols/blow_up.h"
@@ -20,16 +20,34 @@ TEST(WallServo, closes_alpha_of_the_force_error_per_step_and_respects_the_cap) {
   EXPECT_DOUBLE_EQ(servo.velocity(5.0, 0.0, 1e-6), 10.0);  // no contact: approach at the cap
 }
 
-TEST(HingedSideWall, normal_turns_with_the_top_displacement) {
-  const HingedSideWall left{{0, 0, 0}, true}, right{{0.07, 0, 0}, false};
-  const double h = 0.03, u = 0.003;  // gamma = 0.1
-  const Eigen::Vector3d n = left.normal(u, h);
-  EXPECT_NEAR(n.dot(Eigen::Vector3d(u, 0, h).normalized()), 0.0, 1e-15);  // perpendicular to the wall
-  EXPECT_GT(n.x(), 0);
-  EXPECT_NEAR(std::atan2(-n.z(), n.x()), std::atan(0.1), 1e-15);
-  EXPECT_NEAR((right.normal(u, h) + n).norm(), 0.0, 1e-15);
-  // d/dt atan(u / H) with H fixed: u_dot H / (u^2 + H^2).
-  EXPECT_NEAR(left.angular_velocity_y(u, h, 0.01, 0.0), 0.01 * h / (u * u + h * h), 1e-15);
+TEST(ShearBox, side_walls_stay_on_their_hinges_at_the_angle_of_the_top_displacement) {
+  SimulationSettings settings;
+  settings.timestep = 1e-6;
+  Simulation sim(settings, shear_box_cell({0.07, 0.03, 0.005}, 0.015));
+  ShearBox box = add_shear_box_walls(sim, {0.07, 0.03, 0.005}, 0.15, 1.0);
+  // One grain far from every wall, so the engine has something to step.
+  ParticleSpec p;
+  p.position = {0.035, 0.0025, 0.015};
+  p.radius = 1e-3;
+  sim.add_particle(p);
+  for (int k = 0; k < 2000; ++k) {
+    drive_top_plate(sim, box, 1.5, k < 1000 ? 0.3 : -0.3);  // shear while the height changes
+    sim.step(1);
+  }
+  const double u = box.top_displacement(sim), h = box.height(sim);
+  EXPECT_NEAR(u, 2000 * 1.5e-6, 1e-12);
+  EXPECT_NEAR(h, 0.03, 1e-12);
+  EXPECT_NEAR(box.shear_strain(sim), 0.1, 1e-9);
+  // Each side wall: through its hinge, perpendicular to the direction (u, 0, H).
+  const Vec3 along = Vec3(u, 0, h).normalized();
+  for (std::size_t w : {box.left, box.right}) {
+    EXPECT_NEAR(sim.wall(w).normal.dot(along), 0.0, 1e-9) << w;
+    EXPECT_NEAR((sim.wall(w).point - sim.wall(w).hinge).norm(), 0.0, 1e-12);
+  }
+  EXPECT_GT(sim.wall(box.left).normal.x(), 0.9);
+  EXPECT_LT(sim.wall(box.right).normal.x(), -0.9);
+  EXPECT_NEAR(sim.wall(box.left).point.x(), 0.0, 1e-15);
+  EXPECT_NEAR(sim.wall(box.right).point.x(), 0.07, 1e-15);
 }
 
 TEST(WallProfile, bins_forces_into_stresses_along_the_wall) {
