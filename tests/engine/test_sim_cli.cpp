@@ -71,10 +71,11 @@ TEST(SimCommand, unknown_field_is_rejected) {
   EXPECT_NE(r.output.find("duration"), std::string::npos) << r.output;
 }
 
-TEST(SimCommand, test_spec_with_protocol_says_the_apparatus_is_not_available_yet) {
+TEST(SimCommand, test_spec_with_protocol_goes_to_the_apparatus) {
+  // A test spec is checked by the apparatus' resolver: this one lacks required fields.
   TempDir dir;
   write(dir / "spec.json", R"({"spec_version": 1, "test_id": "T1", "protocol": "drained_monotonic"})");
   const auto r = run_shearlab("sim '" + (dir / "spec.json").string() + "' --out '" + (dir / "out").string() + "'");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("not available"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("specimen.e0"), std::string::npos) << r.output;
 }

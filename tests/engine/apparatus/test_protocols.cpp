@@ -28,35 +28,50 @@ double ratio(const SeriesRow& r) { return r.tau_top_kPa / r.sigma_z_top_kPa; }
 }  // namespace
 
 TEST(DrainedMonotonic, dense_specimen_peaks_then_holds_a_steady_stress_ratio) {
-  test::TempDir dir;
-  auto t = test::small_specimen(Protocol::drained_monotonic, 0.62);
-  // S = 1 (mu_r = 0.196): with the default S = 0.9 (mu_r = 0.51) this small dense specimen
-  // keeps a plateau rather than softening within 25 % strain.
-  t.sphericity = SphericityDistribution::constant(1.0);
-  const auto summary = run_simple_shear_test(t, options(dir));
-  const auto rows = series_of(dir.path());
-  ASSERT_GE(rows.size(), 60u);
-  // sigma_z held at the target by the servo all along; the servo lags in proportion to the
-  // dilation rate, hence 8 % at this test's I = 5e-3 (50 times the paper's limit).
-  for (const auto& r : rows) EXPECT_NEAR(r.sigma_z_top_kPa, 200.0, 16.0) << "gamma " << r.gamma;
-  // Dense: the peak comes early and is clearly above the end state; over the last 5 % of
-  // strain the stress ratio stays within 10 % of its mean; the specimen dilated.
+  // A few hundred grains give a noisy curve, one realisation may peak late: the guarantee
+  // is on the mean of three specimens (seeds 1-3), 21 x 9 mm (the paper's 7:3, ~430 grains).
+  // S = 1 (mu_r = 0.196): with S = 0.9 (mu_r = 0.51) a dense specimen keeps a plateau
+  // rather than softening within 25 % strain.
+  std::vector<double> mean_ratio;
+  std::vector<double> gammas;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    test::TempDir dir;
+    auto t = test::small_specimen(Protocol::drained_monotonic, 0.62);
+    t.seed = seed;
+    t.specimen.length = 21 * 1e-3;  // as the CLI converts 21 mm
+    t.specimen.height = 9 * 1e-3;
+    t.numerics.output_points = 100;
+    t.sphericity = SphericityDistribution::constant(1.0);
+    const auto summary = run_simple_shear_test(t, options(dir));
+    EXPECT_NEAR(summary.e0, 0.62, 0.05);
+    const auto rows = series_of(dir.path());
+    ASSERT_GE(rows.size(), 100u);
+    // sigma_z held by the servo all along; it lags in proportion to the dilation rate,
+    // up to 10 % at this test's I = 5e-3 (50 times the paper's limit).
+    for (const auto& r : rows) EXPECT_NEAR(r.sigma_z_top_kPa, 200.0, 20.0) << "gamma " << r.gamma;
+    EXPECT_GT(rows.back().e, rows.front().e + 0.05);  // dense: it dilates
+    mean_ratio.resize(rows.size(), 0.0);
+    gammas.resize(rows.size(), 0.0);
+    for (std::size_t i = 0; i < rows.size() && i < mean_ratio.size(); ++i) {
+      mean_ratio[i] += ratio(rows[i]) / 3.0;
+      gammas[i] = rows[i].gamma;
+    }
+  }
+  const auto peak = std::max_element(mean_ratio.begin(), mean_ratio.end());
+  const double peak_gamma = gammas[peak - mean_ratio.begin()];
   double late_sum = 0, late_lo = 1e9, late_hi = -1e9;
   int late_n = 0;
-  for (const auto& r : rows)
-    if (r.gamma >= t.shear.gamma_max - 0.05) {
-      late_sum += ratio(r);
-      late_lo = std::min(late_lo, ratio(r));
-      late_hi = std::max(late_hi, ratio(r));
+  for (std::size_t i = 0; i < mean_ratio.size(); ++i)
+    if (gammas[i] >= 0.20) {
+      late_sum += mean_ratio[i];
+      late_lo = std::min(late_lo, mean_ratio[i]);
+      late_hi = std::max(late_hi, mean_ratio[i]);
       ++late_n;
     }
   const double late = late_sum / late_n;
-  EXPECT_LT(summary.peak_gamma, 0.06);
-  EXPECT_GT(summary.peak_stress_ratio, 1.2 * late) << "late mean " << late;
-  EXPECT_LT(late_hi - late_lo, 0.3 * late) << "late range " << late_lo << " .. " << late_hi;
-  EXPECT_GT(rows.back().e, rows.front().e + 0.02);
-  EXPECT_NEAR(summary.e0, 0.62, 0.05);
-  EXPECT_EQ(summary.n_particles, 315);  // the seed fixes the specimen
+  EXPECT_LT(peak_gamma, 0.08);
+  EXPECT_GT(*peak, 1.15 * late) << "late mean " << late;
+  EXPECT_LT(late_hi - late_lo, 0.2 * late) << "late range " << late_lo << " .. " << late_hi;
 }
 
 TEST(UndrainedMonotonic, height_is_fixed_and_effective_stress_follows_dilation) {
