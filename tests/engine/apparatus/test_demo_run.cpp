@@ -25,7 +25,9 @@ TEST(DemoRun, demo_set_runs_and_shows_the_documented_behaviour) {
     std::ifstream in(out / "summary.json");
     s[name] = json::parse(in);
     // Cyclic: the strain runs away shortly before the criteria are met, and I with it.
-    if (s[name]["protocol"] != "undrained_cyclic") EXPECT_FALSE(s[name]["inertial_limit_exceeded"].get<bool>()) << name;
+    if (s[name]["protocol"] != "undrained_cyclic") {
+      EXPECT_FALSE(s[name]["inertial_limit_exceeded"].get<bool>()) << name;
+    }
   }
   for (const char* d : {"DEMO-SS-D-100", "DEMO-SS-D-200"}) {
     EXPECT_LT(s[d]["peak"]["gamma"].get<double>(), 0.05) << d;
