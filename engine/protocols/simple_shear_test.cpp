@@ -554,7 +554,6 @@ class TestRun {
   void check_stability() const {
     StabilityProbe probe;
     const Particles& p = sim_->particles();
-    const double h = current_height();
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (!p.position[i].allFinite() || !p.velocity[i].allFinite()) probe.all_finite = false;
       if (is_periodic(t_.protocol)) continue;
@@ -564,7 +563,6 @@ class TestRun {
         probe.worst_escape = std::max(probe.worst_escape, -(x - wall.point).dot(wall.normal));
       }
     }
-    (void)h;
     const EnergyReport e = sim_->energy();
     probe.kinetic_J = e.kinetic;
     probe.elastic_J = e.elastic;
