@@ -164,7 +164,10 @@ class TestRun {
       cell = shear_box_cell(g, 0.5 * g.height);
     }
     sim_ = std::make_unique<Simulation>(s, cell);
-    if (!periodic) box_ = add_shear_box_walls(*sim_, g, t_.specimen.generation_friction, t_.specimen.generation_friction);
+    if (!periodic) {
+      box_ = add_shear_box_walls(*sim_, g, t_.specimen.generation_friction, t_.specimen.generation_friction);
+      s_.top_x0 = box_.top_x0;  // the side walls follow u = x_top - top_x0 from the start
+    }
     std::vector<double> small(d_.radii);
     const double f0 = o_.growth.initial_radius_factor;
     for (double& r : small) r *= f0;

@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -73,14 +72,15 @@ TEST(Resume, a_sigkilled_cyclic_test_resumes_to_the_identical_end) {
   std::ofstream(dir / "spec.json") << spec;
   const std::string spec_path = (dir / "spec.json").string();
   const auto ref = dir / "ref", killed = dir / "killed";
-  const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(test::run_shearlab("sim '" + spec_path + "' --quiet --out '" + ref.string() + "'").exit_code, 0);
-  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  // Start, SIGKILL at 70 % of the reference run's duration (in the cyclic stage; a
-  // checkpoint comes every 0.3 s).
+  // Start, SIGKILL as soon as the first checkpoint is there (early: in generation or
+  // consolidation; the in-process test above stops during shear). Checkpoints come every 0.3 s,
+  // the run takes several seconds, so it dies mid-run whatever the machine's load).
+  const std::string checkpoint = (killed / "checkpoint.h5").string();
   const std::string script = "'" + std::string(SHEARLAB_BIN) + "' sim '" + spec_path + "' --quiet --out '" +
-                             killed.string() + "' & pid=$!; sleep " + std::to_string(0.7 * took) +
-                             "; kill -9 $pid; wait $pid; echo killed";
+                             killed.string() + "' & pid=$!; n=0; until [ -f '" + checkpoint +
+                             "' ] || [ $n -gt 2000 ]; do sleep 0.01; n=$((n+1)); done; kill -9 $pid; "
+                             "wait $pid; echo killed";
   std::ofstream(dir / "kill.sh") << script << "\n";
   const auto k = test::run_command("bash '" + (dir / "kill.sh").string() + "'");
   ASSERT_NE(k.output.find("killed"), std::string::npos) << k.output;
