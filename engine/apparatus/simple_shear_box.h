@@ -18,7 +18,7 @@ struct ShearBoxGeometry {
 struct ShearBox {
   std::size_t bottom = 0, top = 0, left = 0, right = 0;  // wall indices in the Simulation
   double length = 0, thickness = 0;
-  double top_x0 = 0;  // top plate x at the start of shear (gamma = u / H, u from here)
+  double top_x0 = 0;  // top plate x when the walls were built: u counts from here
 
   double area() const { return length * thickness; }
   double height(const Simulation& sim) const { return sim.wall(top).point.z() - sim.wall(bottom).point.z(); }

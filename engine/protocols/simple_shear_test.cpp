@@ -137,6 +137,7 @@ class TestRun {
     double phase = 0, half_cycle_max_rate = 0, last_gamma = 0, last_time = 0;
     int half_cycle = 0;
     double shear_t0 = 0, top_x0 = 0;
+    double u0 = 0;  // top displacement at the start of shear (gamma counts from there)
     double next_output = 0;
     int next_snapshot = 0;
     double max_inertial = 0;
@@ -248,7 +249,9 @@ class TestRun {
       s_.height_half = h;
     }
     const double ratio = unbalanced_force_ratio(*sim_);
-    const bool close = std::abs(sigma / target - 1.0) < 0.01 && ratio < 5e-3;
+    const bool shear_free =
+        is_periodic(t_.protocol) || std::abs(plate_stresses(*sim_, box_).tau_top) < 0.02 * target;
+    const bool close = std::abs(sigma / target - 1.0) < 0.01 && ratio < 5e-3 && shear_free;
     s_.converged_checks = close ? s_.converged_checks + 1 : 0;
     check_stability();
     report("consolidation", 0.06 + 0.04 * std::clamp(sigma / target, 0.0, 1.0));
@@ -292,7 +295,13 @@ class TestRun {
       sim_->step(1);
       return;
     }
-    drive_top_plate(*sim_, box_, 0.0, vertical_servo_velocity(target, speed_cap));
+    // The top plate is also free of shear: a horizontal servo to tau = 0 releases the
+    // shear stress that consolidation between rough plates locks in (tens of kPa at
+    // 200 kPa), which would otherwise load the specimen at the start of shear.
+    const double applied = -sim_->wall_load(box_.top).force.x();
+    const double ks = wall_contact_stiffness(*sim_, box_.top, d_.r50) / t_.material.kratio;
+    const double vx = WallServo{0.5, speed_cap}.velocity(-applied, ks, sim_->timestep());
+    drive_top_plate(*sim_, box_, vx, vertical_servo_velocity(target, speed_cap));
     sim_->step(1);
   }
 
@@ -307,10 +316,7 @@ class TestRun {
   // ---- shear
   void start_shear() {
     s_.shear_t0 = sim_->time();
-    if (!is_periodic(t_.protocol)) {
-      box_.top_x0 = sim_->wall(box_.top).point.x();
-      s_.top_x0 = box_.top_x0;
-    }
+    if (!is_periodic(t_.protocol)) s_.u0 = box_.top_displacement(*sim_);
     const bool undrained = !is_drained(t_.protocol);
     if (is_cyclic(t_.protocol)) {
       const double g0 = shear_modulus_from_constrained(s_.constrained_modulus);
@@ -344,7 +350,8 @@ class TestRun {
 
   double shear_time() const { return sim_->time() - s_.shear_t0; }
   double gamma() const {
-    return is_periodic(t_.protocol) ? sim_->cell().shear_strain : box_.shear_strain(*sim_);
+    return is_periodic(t_.protocol) ? sim_->cell().shear_strain
+                                    : (box_.top_displacement(*sim_) - s_.u0) / box_.height(*sim_);
   }
   double cycles() const { return is_cyclic(t_.protocol) ? s_.phase / (2 * std::numbers::pi) : 0.0; }
 
