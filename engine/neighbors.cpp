@@ -24,12 +24,7 @@ void NeighborList::build(Particles& p, PeriodicCell& cell, const std::vector<Wal
   if (cell.any_periodic())
     for (std::size_t i = 0; i < n; ++i) cell.wrap(p.position[i], p.velocity[i]);
 
-  old_second_.swap(pairs_.second);
-  old_first_offset_.swap(pairs_.first_offset);
-  old_history_.swap(pairs_.history);
-  old_wall_.swap(walls_.wall);
-  old_particle_offset_.swap(walls_.particle_offset);
-  old_wall_history_.swap(walls_.history);
+  keep_history(n);
   build_pairs(p, cell, skin);
   build_wall_candidates(p, walls, skin);
 
@@ -63,6 +58,43 @@ void NeighborList::stretch(int axis, double lo, double factor, double max_cutoff
   for (Vec3& x : reference_) x[axis] = lo + (x[axis] - lo) * factor;
   if (axis == 0) reference_offset_ *= factor;
   affine_slack_ += std::abs(1.0 - factor) * max_cutoff;
+}
+
+void NeighborList::keep_history(std::size_t n) {
+  // Only contacts with a non-zero history need carrying: copy those (about half the
+  // Verlet pairs) aside, indexed by their first particle, instead of double-buffering
+  // the whole list.
+  auto carried = [](const contact::History& h) {
+    return h.shear_force.squaredNorm() > 0.0 || h.rolling_moment.squaredNorm() > 0.0;
+  };
+  const PairList& pl = pairs_;
+  std::size_t carry = 0;
+  for (std::size_t k = 0; k < pl.size(); ++k) carry += carried(pl.history[k]) ? 1 : 0;
+  if (carry > old_history_.capacity()) {
+    old_second_.reserve(carry + carry / 16 + 16);
+    old_history_.reserve(carry + carry / 16 + 16);
+  }
+  old_second_.clear();
+  old_history_.clear();
+  old_first_offset_.assign(n + 1, 0);
+  for (std::size_t k = 0; k < pl.size(); ++k) {
+    if (pl.first[k] >= n || !carried(pl.history[k])) continue;
+    old_second_.push_back(pl.second[k]);
+    old_history_.push_back(pl.history[k]);
+    ++old_first_offset_[pl.first[k] + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) old_first_offset_[i + 1] += old_first_offset_[i];
+  old_wall_.clear();
+  old_wall_history_.clear();
+  old_particle_offset_.assign(n + 1, 0);
+  const WallContactList& wl = walls_;
+  for (std::size_t k = 0; k < wl.size(); ++k) {
+    if (wl.particle[k] >= n || !carried(wl.history[k])) continue;
+    old_wall_.push_back(wl.wall[k]);
+    old_wall_history_.push_back(wl.history[k]);
+    ++old_particle_offset_[wl.particle[k] + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) old_particle_offset_[i + 1] += old_particle_offset_[i];
 }
 
 bool NeighborList::stale(double max_displacement, const PeriodicCell& cell, const std::vector<Wall>& walls,
@@ -149,6 +181,21 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
     return q;  // image index
   };
 
+  // Two passes: count, reserve with a little room (vectors grown by doubling would hold
+  // up to twice the memory), then fill. A rebuild is rare; memory per particle counts.
+  std::size_t count = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+  const bool fill = pass == 1;
+  if (fill && count > out.first.capacity()) {
+    const std::size_t room = count + count / 16 + 16;
+    out.first.reserve(room);
+    out.second.reserve(room);
+    out.image.reserve(room);
+    out.history.reserve(room);
+    out.state.reserve(room);
+    out.load.reserve(room);
+    out.gather_entry.reserve(2 * room);
+  }
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 xi = p.position[i];
     const double reach = p.radius[i] + rmax + skin;
@@ -176,6 +223,10 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
             if (static_cast<std::size_t>(j) <= i) continue;
             const double cut = p.radius[i] + p.radius[j] + skin;
             if ((p.position[j] + shift - xi).squaredNorm() >= cut * cut) continue;
+            if (!fill) {
+              ++count;
+              continue;
+            }
             out.first.push_back(static_cast<std::uint32_t>(i));
             out.second.push_back(static_cast<std::uint32_t>(j));
             out.image.push_back(im);
@@ -195,7 +246,8 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
         }
       }
     }
-    out.first_offset[i + 1] = static_cast<std::uint32_t>(out.first.size());
+    if (fill) out.first_offset[i + 1] = static_cast<std::uint32_t>(out.first.size());
+  }
   }
   const std::size_t m = out.first.size();
   // A pair that carries history was touching: flag it so that the force loop clears

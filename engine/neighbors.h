@@ -55,6 +55,7 @@ class NeighborList {
   void restore(const State& s, PairList pairs, WallContactList walls);
 
  private:
+  void keep_history(std::size_t n);
   void build_pairs(const Particles& p, const PeriodicCell& cell, double skin);
   void build_wall_candidates(const Particles& p, const std::vector<Wall>& walls, double skin);
   static void build_gather(std::size_t n, PairList& list, std::vector<std::uint32_t>& cursor);
