@@ -2,6 +2,9 @@
 // a dense periodic packing of 5000 spheres sheared at 10 1/s with the peers' contact
 // constants; prints particle-steps per second for each configuration and the stress,
 // so that the same packing can be compared with LAMMPS in speed and in result.
+#include <time.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -24,6 +27,7 @@ using namespace engine;
 
 struct BenchOptions {
   std::string packing;          // CSV (id,x,y,z,radius,density) in a periodic cube
+  int tile = 1;                 // replicate the packing tile^3 times (larger systems, same state)
   double box_side = 0.0;        // m; 0 = from the packing's "side X m" comment
   std::size_t particles = 5000; // for the generated packing
   std::uint64_t seed = 1;
@@ -31,8 +35,9 @@ struct BenchOptions {
   int reps = 1;
   std::string threads = "1,2";
   std::string rolling = "both";  // on | off | both
-  double skin = 0.3e-3;          // as the peers' "neighbor 0.3e-3 bin"
+  double skin = 0.2e-3;          // m; fewer pairs than the peers' 0.3 mm, same results (docs/performance.md)
   bool sort = true;              // spatial sort of the input (locality)
+  std::uint64_t series = 0;      // > 0: untimed, print the stress every this many steps
 };
 
 // The peers' contact constants (shared bench README).
@@ -121,8 +126,15 @@ std::vector<ParticleSpec> load_or_make(const BenchOptions& o, double& side) {
   return out;
 }
 
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 struct Result {
   double seconds = 0.0;
+  double cpu_seconds = 0.0;  // all threads together; on a shared machine the honest 1-thread figure
   double mean_stress = 0.0, shear_stress = 0.0;  // Pa, compression positive; sigma_xz
   double coordination = 0.0;
   double bytes_per_particle = 0.0;
@@ -143,12 +155,27 @@ Result run_once(const std::vector<ParticleSpec>& specs, double side, bool rollin
     sim.add_particle(p);
   }
   sim.set_shear_rate(10.0);
+  if (o.series > 0) {
+    // The agreement check (untimed): the same rows as the peers' thermo output.
+    std::printf("%8s %14s %14s %14s %14s %14s %8s\n", "step", "p_Pa", "sxx_Pa", "syy_Pa", "szz_Pa", "sxz_Pa", "Z");
+    for (std::uint64_t s = 0; s <= o.steps; s += o.series) {
+      if (s > 0) sim.step(o.series);
+      const Eigen::Matrix3d sig = love_weber_stress(sim, sim.cell().volume());
+      std::printf("%8llu %14.6f %14.6f %14.6f %14.6f %14.6f %8.4f\n", static_cast<unsigned long long>(s),
+                  sig.trace() / 3.0, sig(0, 0), sig(1, 1), sig(2, 2), 0.5 * (sig(0, 2) + sig(2, 0)),
+                  2.0 * static_cast<double>(sim.contact_count()) / static_cast<double>(sim.particle_count()));
+    }
+    return {};
+  }
   sim.step(1);  // builds the list and touches the memory: not part of the figure
   const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = process_cpu_seconds();
   sim.step(o.steps - 1);
   Result r;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.cpu_seconds = process_cpu_seconds() - c0;
   r.seconds *= static_cast<double>(o.steps) / static_cast<double>(o.steps - 1);
+  r.cpu_seconds *= static_cast<double>(o.steps) / static_cast<double>(o.steps - 1);
   const Eigen::Matrix3d sig = love_weber_stress(sim, sim.cell().volume());
   r.mean_stress = sig.trace() / 3.0;
   r.shear_stress = 0.5 * (sig(0, 2) + sig(2, 0));
@@ -182,27 +209,53 @@ void run_bench(const BenchOptions& o) {
   const std::vector<int> threads = parse_threads(o.threads);
   double side = 0.0;
   std::vector<ParticleSpec> specs = load_or_make(o, side);
+  if (o.tile < 1 || o.tile > 20) throw InputError("command line", "--tile", "must be in [1, 20]");
+  if (o.tile > 1) {
+    // Periodic copies side by side: the same local structure at tile^3 times the size.
+    std::vector<ParticleSpec> tiled;
+    tiled.reserve(specs.size() * o.tile * o.tile * o.tile);
+    for (int a = 0; a < o.tile; ++a)
+      for (int b = 0; b < o.tile; ++b)
+        for (int c = 0; c < o.tile; ++c)
+          for (ParticleSpec s : specs) {
+            for (int k = 0; k < 3; ++k) s.position[k] -= side * std::floor(s.position[k] / side);
+            s.position += side * Vec3(a, b, c);
+            tiled.push_back(s);
+          }
+    specs.swap(tiled);
+    side *= o.tile;
+  }
   if (o.sort) sort_spatially(specs, side);
   std::printf("shearlab bench: %zu spheres, periodic cube %.6g m, simple shear 10 1/s, dt 3.3e-7 s, %llu steps%s\n",
               specs.size(), side, static_cast<unsigned long long>(o.steps),
               o.packing.empty() ? " (generated packing)" : "");
-  std::printf("%-8s %-7s %10s %14s %12s %12s %6s %6s %8s %7s\n", "rolling", "threads", "loop_s", "particle-steps/s",
-              "p_Pa", "tau_xz_Pa", "Z", "pairs", "B/part", "builds");
+  if (o.series == 0)
+    std::printf("%-8s %-7s %9s %9s %16s %16s %11s %11s %6s %6s %7s %6s\n", "rolling", "threads", "loop_s", "cpu_s",
+              "particle-steps/s", "per-cpu-second", "p_Pa", "tau_xz_Pa", "Z", "pairs", "B/part", "builds");
   std::vector<std::pair<bool, const char*>> modes;
   if (o.rolling != "off") modes.push_back({true, "on"});
   if (o.rolling != "on") modes.push_back({false, "off"});
   for (const auto& [rolling, name] : modes) {
     for (int t : threads) {
-      std::vector<double> secs;
+      std::vector<double> secs, cpus;
       Result last;
+      if (o.series > 0) {
+        std::printf("rolling %s:\n", name);
+        run_once(specs, side, rolling, t, o);
+        continue;
+      }
       for (int k = 0; k < o.reps; ++k) {
         last = run_once(specs, side, rolling, t, o);
         secs.push_back(last.seconds);
+        cpus.push_back(last.cpu_seconds);
       }
       std::sort(secs.begin(), secs.end());
+      std::sort(cpus.begin(), cpus.end());
       const double median = secs[secs.size() / 2];
-      std::printf("%-8s %-7d %10.3f %14.3e %12.6g %12.6g %6.3f %6.2f %8.0f %7llu\n", name, t, median,
-                  static_cast<double>(specs.size()) * static_cast<double>(o.steps) / median, last.mean_stress,
+      const double cpu = cpus[cpus.size() / 2];
+      const double work = static_cast<double>(specs.size()) * static_cast<double>(o.steps);
+      std::printf("%-8s %-7d %9.3f %9.3f %16.3e %16.3e %11.6g %11.6g %6.3f %6.2f %7.0f %6llu\n", name, t, median, cpu,
+                  work / median, work / cpu, last.mean_stress,
                   last.shear_stress, last.coordination, last.pairs_per_particle, last.bytes_per_particle,
                   static_cast<unsigned long long>(last.builds));
       std::fflush(stdout);
@@ -217,6 +270,7 @@ void register_bench(CLI::App& app, Context&) {
   auto* cmd = app.add_subcommand("bench", "Run the engine benchmark workload (simple shear of a periodic packing)");
   cmd->add_option("--packing", o->packing, "CSV packing id,x,y,z,radius,density (default: generate one)");
   cmd->add_option("--box", o->box_side, "side of the periodic cube, m (default: from the packing's comment)");
+  cmd->add_option("--tile", o->tile, "replicate the packing N x N x N (scaling runs)")->capture_default_str();
   cmd->add_option("--particles", o->particles, "spheres in the generated packing")->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the generated packing")->capture_default_str();
   cmd->add_option("--steps", o->steps, "timed steps")->capture_default_str();
@@ -225,6 +279,7 @@ void register_bench(CLI::App& app, Context&) {
   cmd->add_option("--rolling", o->rolling, "rolling resistance: on | off | both")->capture_default_str();
   cmd->add_option("--skin", o->skin, "Verlet skin, m")->capture_default_str();
   cmd->add_flag("!--no-sort", o->sort, "keep the input order (no spatial sort)");
+  cmd->add_option("--series", o->series, "untimed: print the stress every N steps (agreement with a peer)");
   cmd->callback([o] { run_bench(*o); });
 }
 

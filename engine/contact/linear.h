@@ -84,7 +84,9 @@ SHEARLAB_INLINE ShearResult shear_force(const Params& p, const Kinematics& k, do
   const Vec3 vt = k.relative_velocity - k.relative_velocity.dot(k.normal) * k.normal;
   const Vec3 old = rotate_into_plane(stored, k.normal);
   const Vec3 trial = old - (p.ks * k.dt) * vt;
-  const double limit = p.friction * fn;
+  // |Fn|: fn < 0 only when the dashpot pulls (no_tension off), and then the limit is
+  // taken on its magnitude, as LAMMPS gran/hooke/history does (the peer comparison).
+  const double limit = p.friction * std::abs(fn);
   const double t2 = trial.squaredNorm();
   if (t2 > limit * limit) {
     // Coulomb slip: the spring is cut back to the limit. The work on the slip

@@ -27,7 +27,8 @@ struct ContactModel {
   double normal_viscosity = 0.0;  // 1/s, adds c_n = gamma_n m* (LAMMPS gran/hooke convention)
   bool rolling_resistance = true;
   RollingMixing rolling_mixing = RollingMixing::mean;
-  bool no_tension = true;  // the dashpot may not make the normal force attractive
+  bool no_tension = true;  // the dashpot may not make Fn attractive; false = LAMMPS gran/hooke
+                           // (Fn may pull, Coulomb limit on |Fn|)
 
   // Throws InputError naming the field; source is where the model came from.
   void validate(const std::string& source = "contact model") const;

@@ -3,6 +3,7 @@
 // Rolling resistance, elastic-perfectly-plastic, bending only (Iwashita & Oda 1998;
 // Ai et al. 2011 type C without dashpot; PFC rrlinear): kr = ks R_bar^2 and
 // |M| <= mu_r Fn R_bar (paper eq. 2).
+#include <algorithm>
 #include <cmath>
 
 #include "engine/contact/linear.h"
@@ -22,7 +23,7 @@ SHEARLAB_INLINE RollingResult rolling_moment(const Params& p, const Kinematics& 
   const Vec3 spin = k.relative_spin - k.relative_spin.dot(k.normal) * k.normal;
   const Vec3 old = rotate_into_plane(stored, k.normal);
   const Vec3 trial = old - (p.kr * k.dt) * spin;
-  const double limit = p.rolling_limit_per_fn * fn;
+  const double limit = p.rolling_limit_per_fn * std::abs(fn);  // as for sliding
   const double t2 = trial.squaredNorm();
   if (t2 > limit * limit) {
     const double t = std::sqrt(t2);
