@@ -78,3 +78,18 @@ TEST(SimCommand, test_spec_with_protocol_says_the_apparatus_is_not_available_yet
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("not available"), std::string::npos) << r.output;
 }
+
+TEST(SimCommand, worked_example_of_the_scene_format_settles_both_spheres_on_the_floor) {
+  // tests/engine/data/two_spheres_on_a_floor.json is the example of docs/scene-format.md.
+  TempDir dir;
+  const std::string scene = std::string(SHEARLAB_SOURCE_DIR) + "/tests/engine/data/two_spheres_on_a_floor.json";
+  const auto r = run_shearlab("sim '" + scene + "' --out '" + (dir / "out").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  shearlab::engine::io::Hdf5File h5((dir / "out" / "scene.h5").string(), shearlab::engine::io::Hdf5File::Mode::read);
+  std::vector<double> f, ke;
+  h5.read("/series/walls/0/force_N", f);
+  h5.read("/series/kinetic_J", ke);
+  const double weight = 2 * 2650 * 4.0 / 3.0 * 3.14159265358979 * 1e-9 * 9.81;
+  EXPECT_NEAR(-f.back(), weight, 1e-3 * weight);  // 0.1 %: at rest, the floor carries both
+  EXPECT_LT(ke.back(), 1e-12);
+}
