@@ -19,6 +19,7 @@ namespace {
 struct SimOptions {
   std::string spec;
   std::string out = ".";
+  std::uint64_t stop_after_steps = 0;
 };
 
 nlohmann::json read_json(const std::string& path) {
@@ -34,7 +35,12 @@ nlohmann::json read_json(const std::string& path) {
 void run_scene_file(const nlohmann::json& j, const SimOptions& o) {
   const std::string base = std::filesystem::path(o.spec).parent_path().string();
   const engine::Scene scene = scene_from_json(j, o.spec, base.empty() ? "." : base);
-  const engine::SceneSummary r = engine::run_scene(scene, o.out);
+  const engine::SceneSummary r = engine::run_scene(scene, o.out, o.stop_after_steps);
+  if (r.interrupted) {
+    std::cout << "shearlab sim: " << scene.name << ": stopped at step " << r.steps << "; "
+              << (std::filesystem::path(o.out) / "checkpoint.h5").string() << " written (run again to continue)\n";
+    return;
+  }
   nlohmann::json summary = {
       {"name", scene.name},
       {"engine_version", version_string()},
@@ -46,6 +52,7 @@ void run_scene_file(const nlohmann::json& j, const SimOptions& o) {
       {"wall_time_s", r.wall_time_s},
       {"threads", r.threads},
       {"records", r.records},
+      {"resumed", r.resumed},
       {"density_scaling", scene.settings.density_scaling},
       {"local_damping", scene.settings.local_damping},
       {"contacts", r.contacts},
@@ -72,6 +79,9 @@ void register_sim(CLI::App& app, Context&) {
   cmd->add_option("spec", opts->spec, "scene file (docs/scene-format.md) or test spec (docs/test-spec.md)")
       ->required();
   cmd->add_option("--out", opts->out, "output folder (created if missing)")->capture_default_str();
+  cmd->add_option("--stop-after-steps", opts->stop_after_steps,
+                  "stop at the first record at or after this step, leaving DIR/checkpoint.h5; "
+                  "running again continues from it");
   cmd->callback([opts] {
     const nlohmann::json j = read_json(opts->spec);
     if (j.is_object() && j.contains("protocol")) {

@@ -8,6 +8,7 @@
 
 #include "core/errors.h"
 #include "core/version.h"
+#include "engine/io/checkpoint.h"
 #include "engine/io/hdf5_file.h"
 #include "engine/io/particle_csv.h"
 
@@ -78,18 +79,44 @@ void record(const Simulation& sim, Series& s, io::Hdf5File& h5, const SceneOutpu
   }
 }
 
-void write_series(const Series& s, const Simulation& sim, io::Hdf5File& h5) {
-  for (std::size_t k = 0; k < s.names.size(); ++k) h5.write("/series/" + s.names[k], s.columns[k]);
+void write_series(const Series& s, const Simulation& sim, io::Hdf5File& h5, const std::string& root = "/series") {
+  for (std::size_t k = 0; k < s.names.size(); ++k) h5.write(root + "/" + s.names[k], s.columns[k]);
   const std::size_t rows = s.columns[0].size();
-  if (!s.stress.empty()) h5.write("/series/stress_tensor_Pa", s.stress, {rows, 9});
+  if (!s.stress.empty()) h5.write(root + "/stress_tensor_Pa", s.stress, {rows, 9});
   for (std::size_t w = 0; w < sim.wall_count(); ++w) {
-    const std::string g = "/series/walls/" + std::to_string(w);
+    const std::string g = root + "/walls/" + std::to_string(w);
     h5.write(g + "/position_m", s.wall_position[w], {rows, 3});
     h5.write(g + "/normal", s.wall_normal[w], {rows, 3});
     h5.write(g + "/force_N", s.wall_force[w], {rows, 3});
     h5.write(g + "/torque_N_m", s.wall_torque[w], {rows, 3});
     h5.set_attribute(g, "name", sim.wall(w).name);
   }
+}
+
+// The series so far, back from a checkpoint (written there by write_series).
+Series read_series(const io::Hdf5File& h5, std::size_t walls, const std::string& root) {
+  Series s;
+  for (std::size_t k = 0; k < s.names.size(); ++k) h5.read(root + "/" + s.names[k], s.columns[k]);
+  if (h5.exists(root + "/stress_tensor_Pa")) h5.read(root + "/stress_tensor_Pa", s.stress);
+  s.wall_position.resize(walls);
+  s.wall_normal.resize(walls);
+  s.wall_force.resize(walls);
+  s.wall_torque.resize(walls);
+  for (std::size_t w = 0; w < walls; ++w) {
+    const std::string g = root + "/walls/" + std::to_string(w);
+    h5.read(g + "/position_m", s.wall_position[w]);
+    h5.read(g + "/normal", s.wall_normal[w]);
+    h5.read(g + "/force_N", s.wall_force[w]);
+    h5.read(g + "/torque_N_m", s.wall_torque[w]);
+  }
+  return s;
+}
+
+Simulation fresh_simulation(const Scene& scene) {
+  Simulation sim(scene.settings, scene.cell);
+  for (const ParticleSpec& p : scene.particles) sim.add_particle(p);
+  for (const Wall& w : scene.walls) sim.add_wall(w);
+  return sim;
 }
 
 void write_series_csv(const Series& s, const Simulation& sim, const std::filesystem::path& path) {
@@ -110,11 +137,13 @@ void write_series_csv(const Series& s, const Simulation& sim, const std::filesys
 
 }  // namespace
 
-SceneSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir) {
+SceneSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir, std::uint64_t stop_after_steps) {
   std::filesystem::create_directories(out_dir);
-  Simulation sim(scene.settings, scene.cell);
-  for (const ParticleSpec& p : scene.particles) sim.add_particle(p);
-  for (const Wall& w : scene.walls) sim.add_wall(w);
+  const std::string checkpoint = (out_dir / "checkpoint.h5").string();
+  const bool resumed = std::filesystem::exists(checkpoint);
+  if (resumed && !std::filesystem::exists(out_dir / "scene.h5"))
+    throw RuntimeError(checkpoint + " exists but scene.h5 does not: remove the checkpoint to start afresh");
+  Simulation sim = resumed ? load_checkpoint(checkpoint) : fresh_simulation(scene);
   const double dt = sim.timestep();
   const auto total = static_cast<std::uint64_t>(std::ceil(scene.duration_s / dt - 1e-9));
   const double interval = scene.output.interval_s > 0.0 ? scene.output.interval_s : scene.duration_s / 100.0;
@@ -122,7 +151,7 @@ SceneSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir)
   const auto intervals = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(scene.duration_s / interval)));
   const std::uint64_t every = std::max<std::uint64_t>(1, (total + intervals - 1) / intervals);
 
-  io::Hdf5File h5((out_dir / "scene.h5").string(), io::Hdf5File::Mode::create);
+  io::Hdf5File h5((out_dir / "scene.h5").string(), resumed ? io::Hdf5File::Mode::append : io::Hdf5File::Mode::create);
   h5.set_attribute("/", "name", scene.name);
   h5.set_attribute("/", "engine_version", std::string(version_string()));
   h5.set_attribute("/", "spec", scene.spec_text);
@@ -139,19 +168,34 @@ SceneSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir)
   Series series;
   const auto start = std::chrono::steady_clock::now();
   std::size_t records = 0;
-  record(sim, series, h5, scene.output, records++);
+  if (resumed) {
+    const io::Hdf5File cp(checkpoint, io::Hdf5File::Mode::read);
+    series = read_series(cp, sim.wall_count(), "/scene_series");
+    records = series.columns[0].size();
+  } else {
+    record(sim, series, h5, scene.output, records++);
+  }
+  SceneSummary out;
+  out.resumed = resumed;
   while (sim.step_count() < total) {
     const std::uint64_t n = std::min(every, total - sim.step_count());
     sim.step(n);
     record(sim, series, h5, scene.output, records++);
+    if (stop_after_steps > 0 && sim.step_count() >= stop_after_steps && sim.step_count() < total) {
+      save_checkpoint(sim, checkpoint);
+      io::Hdf5File cp(checkpoint, io::Hdf5File::Mode::append);
+      write_series(series, sim, cp, "/scene_series");
+      out.interrupted = true;
+      break;
+    }
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!out.interrupted && resumed) std::filesystem::remove(checkpoint);
   write_series(series, sim, h5);
-  if (scene.output.csv) {
+  if (scene.output.csv && !out.interrupted) {
     write_series_csv(series, sim, out_dir / "series.csv");
     io::write_particle_csv((out_dir / "final_particles.csv").string(), sim.particles());
   }
-  SceneSummary out;
   out.steps = sim.step_count();
   out.time_s = sim.time();
   out.timestep_s = dt;

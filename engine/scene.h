@@ -36,9 +36,14 @@ struct SceneSummary {
   int threads = 1;
   EnergyReport energy;
   std::size_t contacts = 0;
+  bool interrupted = false;  // stopped at stop_after_steps with out_dir/checkpoint.h5 written
+  bool resumed = false;      // continued from out_dir/checkpoint.h5
 };
 
-// Runs the scene and writes out_dir/scene.h5 (and CSV files on request).
-SceneSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir);
+// Runs the scene and writes out_dir/scene.h5 (and CSV files on request). If
+// out_dir/checkpoint.h5 exists the run continues from it (bit for bit as if it had
+// never stopped). With stop_after_steps > 0 it stops at the first record at or after
+// that step, leaving checkpoint.h5 (a scheduler's time limit, or a restart test).
+SceneSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir, std::uint64_t stop_after_steps = 0);
 
 }  // namespace shearlab::engine

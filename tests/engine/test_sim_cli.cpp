@@ -93,3 +93,26 @@ TEST(SimCommand, worked_example_of_the_scene_format_settles_both_spheres_on_the_
   EXPECT_NEAR(-f.back(), weight, 1e-3 * weight);  // 0.1 %: at rest, the floor carries both
   EXPECT_LT(ke.back(), 1e-12);
 }
+
+namespace {
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+}  // namespace
+
+TEST(SimCommand, run_split_at_a_checkpoint_and_resumed_in_a_new_process_equals_the_whole_run) {
+  TempDir dir;
+  const std::string scene = std::string(SHEARLAB_SOURCE_DIR) + "/tests/engine/data/two_spheres_on_a_floor.json";
+  const auto whole = run_shearlab("sim '" + scene + "' --out '" + (dir / "whole").string() + "'");
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+  const auto first = run_shearlab("sim '" + scene + "' --out '" + (dir / "split").string() + "' --stop-after-steps 50000");
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  ASSERT_TRUE(std::filesystem::exists(dir / "split" / "checkpoint.h5"));
+  const auto second = run_shearlab("sim '" + scene + "' --out '" + (dir / "split").string() + "'");
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "split" / "checkpoint.h5"));
+  // Every digit (%.17g) of every particle, and the whole series, are the same.
+  EXPECT_EQ(slurp(dir / "whole" / "final_particles.csv"), slurp(dir / "split" / "final_particles.csv"));
+  EXPECT_EQ(slurp(dir / "whole" / "series.csv"), slurp(dir / "split" / "series.csv"));
+}
