@@ -10,9 +10,16 @@ namespace {
 constexpr std::size_t kChunk = 512;  // fixed, so sums do not depend on the thread count
 }
 
-EnergyIncrement compute_pair_forces(const Particles& p, const PeriodicCell& cell, const ContactModel& model,
-                                    double dt, PairList& pairs, std::vector<EnergyIncrement>& chunks,
-                                    int threads) {
+namespace {
+
+// Scatter = true (one thread): each pair adds its force and torques to its two particles
+// straight away, in ascending pair order. That is exactly the order in which the
+// per-particle gather of the threaded path sums them (ascending pair index, from
+// zero), so both paths give the same bits; the serial one skips storing the torques
+// and reading everything back.
+template <bool Scatter>
+EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell, const ContactModel& model, double dt,
+                            PairList& pairs, std::vector<EnergyIncrement>& chunks, int threads) {
   const std::size_t m = pairs.size();
   const std::size_t nchunks = (m + kChunk - 1) / kChunk;
   if (chunks.size() < nchunks) chunks.resize(nchunks);
@@ -22,8 +29,17 @@ EnergyIncrement compute_pair_forces(const Particles& p, const PeriodicCell& cell
   const double* __restrict r = p.radius.data();
   const double* __restrict mass = p.mass.data();
   const double* __restrict mu_r = p.rolling_friction.data();
+  Vec3* __restrict fsum = p.force.data();
+  Vec3* __restrict tsum = p.torque.data();
+  if constexpr (Scatter) {
+    (void)threads;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      fsum[i].setZero();
+      tsum[i].setZero();
+    }
+  }
 
-#pragma omp parallel for schedule(static) num_threads(threads) if (nchunks > 1)
+#pragma omp parallel for schedule(static) num_threads(threads) if (!Scatter && nchunks > 1)
   for (std::size_t c = 0; c < nchunks; ++c) {
     EnergyIncrement sum;
     const std::size_t end = std::min(m, (c + 1) * kChunk);
@@ -65,8 +81,15 @@ EnergyIncrement compute_pair_forces(const Particles& p, const PeriodicCell& cell
       const Vec3 nxf = kin.normal.cross(o.force);
       PairLoad& out = pairs.load[k];
       out.force = o.force;
-      out.torque[0] = o.rolling_moment - li * nxf;
-      out.torque[1] = -o.rolling_moment - lj * nxf;
+      if constexpr (Scatter) {
+        fsum[i] -= o.force;
+        tsum[i] += o.rolling_moment - li * nxf;
+        fsum[j] += o.force;
+        tsum[j] += -o.rolling_moment - lj * nxf;
+      } else {
+        out.torque[0] = o.rolling_moment - li * nxf;
+        out.torque[1] = -o.rolling_moment - lj * nxf;
+      }
       pairs.state[k] = static_cast<std::uint8_t>(kTouching | (o.sliding ? kSliding : 0) |
                                                  (o.rolling_slip ? kRollingSlip : 0));
       sum.friction += o.slip_dissipation;
@@ -80,6 +103,14 @@ EnergyIncrement compute_pair_forces(const Particles& p, const PeriodicCell& cell
   EnergyIncrement total;
   for (std::size_t c = 0; c < nchunks; ++c) total += chunks[c];
   return total;
+}
+
+}  // namespace
+
+EnergyIncrement compute_pair_forces(Particles& p, const PeriodicCell& cell, const ContactModel& model, double dt,
+                                    PairList& pairs, std::vector<EnergyIncrement>& chunks, int threads) {
+  return threads <= 1 ? pair_forces<true>(p, cell, model, dt, pairs, chunks, 1)
+                      : pair_forces<false>(p, cell, model, dt, pairs, chunks, threads);
 }
 
 EnergyIncrement compute_wall_forces(const Particles& p, const std::vector<Wall>& walls, const ContactModel& model,

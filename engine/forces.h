@@ -28,11 +28,12 @@ struct EnergyIncrement {
   }
 };
 
-// Fills pairs.force/torque_*/state/history for every pair.
+// Fills pairs.load/state/history for every pair. With one thread it also sums the pair
+// forces and torques into p.force / p.torque (bit for bit what the gather of
+// advance_particles computes with more threads; see forces.cpp).
 // `chunks` is scratch (kept by the caller so that the step allocates nothing).
-EnergyIncrement compute_pair_forces(const Particles& p, const PeriodicCell& cell, const ContactModel& model,
-                                    double dt, PairList& pairs, std::vector<EnergyIncrement>& chunks,
-                                    int threads);
+EnergyIncrement compute_pair_forces(Particles& p, const PeriodicCell& cell, const ContactModel& model, double dt,
+                                    PairList& pairs, std::vector<EnergyIncrement>& chunks, int threads);
 
 // Fills the wall contact list and each wall's load (serial: walls touch few particles).
 EnergyIncrement compute_wall_forces(const Particles& p, const std::vector<Wall>& walls, const ContactModel& model,

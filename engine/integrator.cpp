@@ -22,7 +22,7 @@ inline Vec3 local_damping(const Vec3& f, const Vec3& rate, double alpha) {
 
 MotionIncrement advance_particles(Particles& p, const PairList& pairs, const WallContactList& walls,
                                   const MotionSettings& s, const std::vector<Vec3>& reference,
-                                  MotionScratch& scratch, int threads) {
+                                  MotionScratch& scratch, int threads, bool pairs_summed) {
   const std::size_t n = p.size();
   const std::size_t nchunks = (n + kChunk - 1) / kChunk;
   if (scratch.chunks.size() < nchunks) scratch.chunks.resize(nchunks);
@@ -38,10 +38,10 @@ MotionIncrement advance_particles(Particles& p, const PairList& pairs, const Wal
     MotionScratch::Chunk sum;
     const std::size_t end = std::min(n, (c + 1) * kChunk);
     for (std::size_t i = c * kChunk; i < end; ++i) {
-      Vec3 f = Vec3::Zero();
-      Vec3 t = Vec3::Zero();
+      Vec3 f = pairs_summed ? p.force[i] : Vec3(Vec3::Zero());
+      Vec3 t = pairs_summed ? p.torque[i] : Vec3(Vec3::Zero());
       // Branch-free: the entry's low bit says whether i is the pair's second body.
-      for (std::uint32_t e = goff[i]; e < goff[i + 1]; ++e) {
+      for (std::uint32_t e = pairs_summed ? goff[i + 1] : goff[i]; e < goff[i + 1]; ++e) {
         const std::uint32_t entry = gent[e];
         const std::uint32_t side = entry & 1u;
         const PairLoad& pl = load[entry >> 1];

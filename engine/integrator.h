@@ -31,9 +31,11 @@ struct MotionScratch {
   std::vector<Chunk> chunks;
 };
 
+// pairs_summed: p.force / p.torque already hold the pair sums (the one-thread path of
+// compute_pair_forces), so only the wall contacts are added.
 MotionIncrement advance_particles(Particles& p, const PairList& pairs, const WallContactList& walls,
                                   const MotionSettings& s, const std::vector<Vec3>& reference,
-                                  MotionScratch& scratch, int threads);
+                                  MotionScratch& scratch, int threads, bool pairs_summed = false);
 
 // dt = safety * min over particles sqrt(m / (kn + ks)), with the stiffest contact a
 // particle of that size could have (a wall if there are walls). Density scaling enters
