@@ -79,3 +79,41 @@ TEST(SimCommand, test_spec_with_protocol_goes_to_the_apparatus) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("specimen.e0"), std::string::npos) << r.output;
 }
+
+TEST(SimCommand, worked_example_of_the_scene_format_settles_both_spheres_on_the_floor) {
+  // tests/engine/data/two_spheres_on_a_floor.json is the example of docs/scene-format.md.
+  TempDir dir;
+  const std::string scene = std::string(SHEARLAB_SOURCE_DIR) + "/tests/engine/data/two_spheres_on_a_floor.json";
+  const auto r = run_shearlab("sim '" + scene + "' --out '" + (dir / "out").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  shearlab::engine::io::Hdf5File h5((dir / "out" / "scene.h5").string(), shearlab::engine::io::Hdf5File::Mode::read);
+  std::vector<double> f, ke;
+  h5.read("/series/walls/0/force_N", f);
+  h5.read("/series/kinetic_J", ke);
+  const double weight = 2 * 2650 * 4.0 / 3.0 * 3.14159265358979 * 1e-9 * 9.81;
+  EXPECT_NEAR(-f.back(), weight, 1e-3 * weight);  // 0.1 %: at rest, the floor carries both
+  EXPECT_LT(ke.back(), 1e-12);
+}
+
+namespace {
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+}  // namespace
+
+TEST(SimCommand, run_split_at_a_checkpoint_and_resumed_in_a_new_process_equals_the_whole_run) {
+  TempDir dir;
+  const std::string scene = std::string(SHEARLAB_SOURCE_DIR) + "/tests/engine/data/two_spheres_on_a_floor.json";
+  const auto whole = run_shearlab("sim '" + scene + "' --out '" + (dir / "whole").string() + "'");
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+  const auto first = run_shearlab("sim '" + scene + "' --out '" + (dir / "split").string() + "' --stop-after-steps 50000");
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  ASSERT_TRUE(std::filesystem::exists(dir / "split" / "checkpoint.h5"));
+  const auto second = run_shearlab("sim '" + scene + "' --out '" + (dir / "split").string() + "'");
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "split" / "checkpoint.h5"));
+  // Every digit (%.17g) of every particle, and the whole series, are the same.
+  EXPECT_EQ(slurp(dir / "whole" / "final_particles.csv"), slurp(dir / "split" / "final_particles.csv"));
+  EXPECT_EQ(slurp(dir / "whole" / "series.csv"), slurp(dir / "split" / "series.csv"));
+}
