@@ -104,7 +104,7 @@ std::vector<ParticleSpec> load_or_make(const BenchOptions& o, double& side) {
   // An equivalent packing: d uniform in [1, 2] mm, compressed to solid fraction 0.6 with
   // friction 0.2 (as the peers' prep.lmp), then at rest.
   auto gas = random_periodic_gas(o.particles, 1e-3, 2e-3, 0.3, 2650, o.seed, side);
-  SimulationSettings s = workload_settings(false, 0, o.skin);
+  SimulationSettings s = workload_settings(false, 1, o.skin);
   s.contact.friction = 0.2;
   s.local_damping = 0.7;
   PeriodicCell cell;
