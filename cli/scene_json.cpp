@@ -180,7 +180,7 @@ engine::Scene scene_from_json(const json& j, const std::string& source, const st
       s.settings.local_damping = n.number("local_damping", 0.0, 0, 0.999999);
       s.settings.density_scaling = n.number("density_scaling", 1.0, 1, 1e12);
       s.settings.skin = n.number("skin_m", 0.0, 0, kInf);
-      s.settings.threads = static_cast<int>(n.number("threads", 0, 0, 1024));
+      s.settings.threads = static_cast<int>(n.number("threads", 1, 0, 1024));
       s.settings.seed = static_cast<std::uint64_t>(n.number("seed", 1, 0, 9e15));
       n.finish();
     } else {

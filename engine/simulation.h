@@ -26,7 +26,8 @@ struct SimulationSettings {
   Vec3 gravity = Vec3::Zero();    // m/s^2
   double density_scaling = 1.0;   // >= 1, multiplies every mass and inertia; recorded
   double skin = 0.0;              // m, Verlet skin; 0 = 0.4 * smallest radius
-  int threads = 0;                // OpenMP threads; 0 = the OpenMP default
+  int threads = 1;                // OpenMP threads; 0 = the OpenMP default. One by default: on
+                                  // shared cores spinning barriers can cost 10x (docs/performance.md)
   std::uint64_t seed = 1;         // seeds rng() (used by callers, saved in checkpoints)
 
   void validate(const std::string& source = "simulation settings") const;
