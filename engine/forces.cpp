@@ -18,9 +18,19 @@ namespace {
 // zero), so both paths give the same bits; the serial one skips storing the torques
 // and reading everything back.
 template <bool Scatter>
-EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell, const ContactModel& model, double dt,
+EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell_in, const ContactModel& model_in, double dt,
                             PairList& pairs, std::vector<EnergyIncrement>& chunks, int threads) {
+  // Local copies and raw pointers: the byte-sized state stores may alias anything, which
+  // would otherwise make the compiler reload every parameter and array after each one.
+  const ContactModel model = model_in;
+  const PeriodicCell cell = cell_in;
   const std::size_t m = pairs.size();
+  const std::uint32_t* __restrict first = pairs.first.data();
+  const std::uint32_t* __restrict second = pairs.second.data();
+  const Image* __restrict image = pairs.image.data();
+  contact::History* __restrict history = pairs.history.data();
+  std::uint8_t* __restrict state = pairs.state.data();
+  PairLoad* __restrict load = pairs.load.data();
   const std::size_t nchunks = (m + kChunk - 1) / kChunk;
   if (chunks.size() < nchunks) chunks.resize(nchunks);
   const Vec3* __restrict x = p.position.data();
@@ -44,9 +54,9 @@ EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell, const Contac
     EnergyIncrement sum;
     const std::size_t end = std::min(m, (c + 1) * kChunk);
     for (std::size_t k = c * kChunk; k < end; ++k) {
-      const std::uint32_t i = pairs.first[k];
-      const std::uint32_t j = pairs.second[k];
-      const Image im = pairs.image[k];
+      const std::uint32_t i = first[k];
+      const std::uint32_t j = second[k];
+      const Image im = image[k];
       const bool imaged = (im[0] | im[1] | im[2]) != 0;
       const Vec3 shift = imaged ? cell.image_shift(im) : Vec3(Vec3::Zero());
       const Vec3 d = x[j] + shift - x[i];
@@ -55,10 +65,10 @@ EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell, const Contac
       if (dist2 >= rsum * rsum) {
         // Apart: the contact (and its memory) ends, as in PFC and LAMMPS. A pair that
         // was apart already holds zeros: no need to write them again.
-        if (pairs.state[k] == 0) continue;
-        pairs.state[k] = 0;
-        pairs.history[k] = contact::History{};
-        pairs.load[k] = PairLoad{};
+        if (state[k] == 0) continue;
+        state[k] = 0;
+        history[k] = contact::History{};
+        load[k] = PairLoad{};
         continue;
       }
       const double dist = std::sqrt(dist2);
@@ -75,11 +85,11 @@ EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell, const Contac
       if (imaged) kin.relative_velocity += cell.image_velocity(im);
       kin.relative_spin = w[i] - w[j];
       const contact::Params prm = ball_ball_params(model, r[i], r[j], mass[i], mass[j], mu_r[i], mu_r[j]);
-      const contact::Outcome o = contact::evaluate(prm, kin, pairs.history[k]);
-      pairs.history[k] = o.history;
+      const contact::Outcome o = contact::evaluate(prm, kin, history[k]);
+      history[k] = o.history;
       // T_i = a_i x (-F) + M = -l_i (n x F) + M;  T_j = a_j x F - M = -l_j (n x F) - M.
       const Vec3 nxf = kin.normal.cross(o.force);
-      PairLoad& out = pairs.load[k];
+      PairLoad& out = load[k];
       out.force = o.force;
       if constexpr (Scatter) {
         fsum[i] -= o.force;
@@ -90,7 +100,7 @@ EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell, const Contac
         out.torque[0] = o.rolling_moment - li * nxf;
         out.torque[1] = -o.rolling_moment - lj * nxf;
       }
-      pairs.state[k] = static_cast<std::uint8_t>(kTouching | (o.sliding ? kSliding : 0) |
+      state[k] = static_cast<std::uint8_t>(kTouching | (o.sliding ? kSliding : 0) |
                                                  (o.rolling_slip ? kRollingSlip : 0));
       sum.friction += o.slip_dissipation;
       sum.rolling += o.rolling_dissipation;
