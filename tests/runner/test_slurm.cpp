@@ -10,6 +10,7 @@
 #include "db/database.h"
 #include "db/queue.h"
 #include "db/results.h"
+#include "runner/campaign.h"
 #include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
 
@@ -60,6 +61,9 @@ TEST(Slurm, demo_campaign_runs_as_a_job_array_through_the_same_queue) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   setenv("SLURM_CONF", (slurm_dir / "slurm.conf").c_str(), 1);
 
+  const auto campaign_file = fs::path(SHEARLAB_SOURCE_DIR) / "campaigns" / "demo.json";
+  const auto n_jobs = static_cast<int>(shearlab::runner::load_campaign(campaign_file).jobs.size());
+  ASSERT_GT(n_jobs, 1);
   const auto db = dir / "q.db";
   const std::string pre = "--db " + quoted(db) + " ";
   r = test::run_shearlab(pre + "campaign submit " +
@@ -77,17 +81,17 @@ TEST(Slurm, demo_campaign_runs_as_a_job_array_through_the_same_queue) {
   db::Database d(db, db::Database::Mode::read_only);
   const auto counts = db::state_counts(d);
   ASSERT_EQ(counts.size(), 1u);
-  EXPECT_EQ(counts[0].done, 5) << r.output;
+  EXPECT_EQ(counts[0].done, n_jobs) << r.output;
   // every job was claimed by its own array task (one process each)
   db::Statement s(d, "SELECT COUNT(DISTINCT owner), COUNT(*) FROM events WHERE kind = 'done'");
   s.step();
-  EXPECT_EQ(s.column_int(0), 5);
-  EXPECT_EQ(s.column_int(1), 5);
-  EXPECT_EQ(db::campaign_results(d, "demo").size(), 5u);
+  EXPECT_EQ(s.column_int(0), n_jobs);
+  EXPECT_EQ(s.column_int(1), n_jobs);
+  EXPECT_EQ(db::campaign_results(d, "demo").size(), static_cast<size_t>(n_jobs));
 
   // status shows Slurm's view beside the database's
   r = test::run_shearlab(pre + "status");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("5 COMPLETED"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(std::to_string(n_jobs) + " COMPLETED"), std::string::npos) << r.output;
   unsetenv("SLURM_CONF");
 }
