@@ -73,11 +73,14 @@ TEST(Campaign, demo_is_small_and_covers_every_protocol_it_needs) {
   std::map<std::string, int> protocols;
   for (const auto& j : c.jobs) {
     ++protocols[j.protocol];
-    EXPECT_LE(j.spec["specimen"]["length_mm"].get<double>(), 10.0) << j.test_id;
+    // a few hundred particles: a specimen a few grain sizes across
+    EXPECT_LE(j.spec["specimen"]["length_mm"].get<double>(), 25.0) << j.test_id;
+    EXPECT_LE(j.spec["specimen"]["height_mm"].get<double>(), 10.0) << j.test_id;
   }
   EXPECT_EQ(protocols["drained_monotonic"], 2);
   EXPECT_EQ(protocols["undrained_monotonic"], 1);
-  EXPECT_GE(protocols["undrained_cyclic"], 1);
+  EXPECT_EQ(protocols["periodic_simple_shear"], 1);
+  EXPECT_GE(protocols["undrained_cyclic"], 2);  // two CSRs: a CSR-N curve
 }
 
 TEST(Campaign, matrix_expands_the_cartesian_product_with_generated_ids) {
@@ -238,17 +241,22 @@ TEST(CampaignCli, resubmission_is_idempotent_and_a_changed_parameter_adds_only_t
   shearlab::test::TempDir dir;
   const auto db = "--db '" + (dir / "q.db").string() + "' ";
   auto doc = json::parse(slurp(kCampaigns / "demo.json"));
+  // the campaign's data files travel with it (paths resolve relative to the campaign)
+  fs::copy(kCampaigns / "data", dir / "data", fs::copy_options::recursive);
   std::ofstream(dir / "demo.json") << doc.dump();
+  const auto n = std::to_string(load_campaign(dir / "demo.json").jobs.size());
+  const auto n_minus_1 = std::to_string(load_campaign(dir / "demo.json").jobs.size() - 1);
   auto r =
       shearlab::test::run_shearlab(db + "campaign submit '" + (dir / "demo.json").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("5 new jobs"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(n + " new jobs"), std::string::npos) << r.output;
   r = shearlab::test::run_shearlab(db + "campaign submit '" + (dir / "demo.json").string() + "'");
-  EXPECT_NE(r.output.find("0 new jobs, 5 already known"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("0 new jobs, " + n + " already known"), std::string::npos) << r.output;
   doc["tests"][0]["consolidation"]["sigma_z0_kPa"] = 150;
   std::ofstream(dir / "demo.json") << doc.dump();
   r = shearlab::test::run_shearlab(db + "campaign submit '" + (dir / "demo.json").string() + "'");
-  EXPECT_NE(r.output.find("1 new jobs, 4 already known, 1 superseded"), std::string::npos)
+  EXPECT_NE(r.output.find("1 new jobs, " + n_minus_1 + " already known, 1 superseded"),
+            std::string::npos)
       << r.output;
 }
 
