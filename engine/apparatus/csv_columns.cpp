@@ -48,3 +48,15 @@ std::pair<std::vector<double>, std::vector<double>> read_two_column_csv(
 }
 
 }  // namespace shearlab::engine
+
+namespace shearlab::engine {
+
+// Built by appending: GCC 12 warns (-Wrestrict, a false positive) on "[" + s + "]".
+std::string index_suffix(std::size_t i) {
+  std::string s(1, '[');
+  s += std::to_string(i);
+  s += ']';
+  return s;
+}
+
+}  // namespace shearlab::engine

@@ -1,4 +1,5 @@
 #pragma once
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
@@ -9,5 +10,8 @@ namespace shearlab::engine {
 // Throws InputError naming the file and line on anything else.
 std::pair<std::vector<double>, std::vector<double>> read_two_column_csv(
     const std::string& path, const std::string& first, const std::string& second);
+
+// "[i]", the JSON-path suffix of an array element in error messages.
+std::string index_suffix(std::size_t i);
 
 }  // namespace shearlab::engine

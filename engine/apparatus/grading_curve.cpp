@@ -10,16 +10,6 @@
 
 namespace shearlab::engine {
 
-namespace {
-// "[i]" built by appending: GCC 12 warns (-Wrestrict, a false positive) on "[" + s + "]".
-std::string index_suffix(std::size_t i) {
-  std::string s(1, '[');
-  s += std::to_string(i);
-  s += ']';
-  return s;
-}
-}  // namespace
-
 GradingCurve GradingCurve::uniform_by_mass(double d_min_m, double d_max_m) {
   return GradingCurve{{d_min_m, d_max_m}, {0.0, 1.0}};
 }

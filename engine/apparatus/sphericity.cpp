@@ -9,16 +9,6 @@
 
 namespace shearlab::engine {
 
-namespace {
-// "[i]" built by appending: GCC 12 warns (-Wrestrict, a false positive) on "[" + s + "]".
-std::string index_suffix(std::size_t i) {
-  std::string s(1, '[');
-  s += std::to_string(i);
-  s += ']';
-  return s;
-}
-}  // namespace
-
 SphericityDistribution SphericityDistribution::constant(double value) {
   return SphericityDistribution{{value}, {1.0}};
 }
