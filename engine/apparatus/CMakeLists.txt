@@ -14,6 +14,5 @@ add_library(shearlab_apparatus STATIC
   ../io/xdmf.cpp)
 add_library(shearlab::apparatus ALIAS shearlab_apparatus)
 target_include_directories(shearlab_apparatus PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(shearlab_apparatus PUBLIC shearlab::engine shearlab::core Eigen3::Eigen
-  hdf5::hdf5_cpp hdf5::hdf5)
+target_link_libraries(shearlab_apparatus PUBLIC shearlab::engine shearlab::core Eigen3::Eigen)
 shearlab_target_defaults(shearlab_apparatus)

@@ -1,20 +1,23 @@
 #pragma once
-#include <H5Cpp.h>
-
 #include <filesystem>
+#include <string>
 #include <vector>
 
+#include "engine/io/hdf5_file.h"
 #include "engine/io/test_record.h"
 
 namespace shearlab::engine {
 
-// The /series group: one 1-D float64 dataset per column plus stress_tensor_kPa (n x 9).
-void write_series(H5::Group& group, const std::vector<SeriesRow>& rows);
-std::vector<SeriesRow> read_series(const H5::Group& group);
+// Groups are addressed by slash paths in an open file (the engine's one HDF5 layer,
+// io::Hdf5File), so that test.h5 and the checkpoint's test_run group share one writer.
 
-// One /snapshots/NNNN group (attributes gamma, cycle, time_s; particles/, contacts/, top_wall/).
-void write_snapshot(H5::Group& group, const Snapshot& snapshot);
-Snapshot read_snapshot(const H5::Group& group);
+// A series group: one 1-D float64 dataset per column plus stress_tensor_kPa (n x 9).
+void write_series(io::Hdf5File& file, const std::string& group, const std::vector<SeriesRow>& rows);
+std::vector<SeriesRow> read_series(const io::Hdf5File& file, const std::string& group);
+
+// One snapshot group (attributes gamma, cycle, time_s; particles/, contacts/, top_wall/).
+void write_snapshot(io::Hdf5File& file, const std::string& group, const Snapshot& snapshot);
+Snapshot read_snapshot(const io::Hdf5File& file, const std::string& group);
 
 // "0000", "0001", ...: the group name of the index-th snapshot.
 std::string snapshot_name(std::size_t index);
@@ -23,19 +26,5 @@ std::string snapshot_name(std::size_t index);
 // Written to a temporary name and renamed, so a reader never sees half a file.
 void write_test_file(const std::filesystem::path& path, const TestIdentity& identity,
                      const std::vector<SeriesRow>& rows, const std::vector<Snapshot>& snapshots);
-
-// Small typed helpers shared with the checkpoint code.
-namespace h5 {
-void write_doubles(H5::Group& g, const std::string& name, const std::vector<double>& v,
-                   std::size_t columns = 1);
-std::vector<double> read_doubles(const H5::Group& g, const std::string& name);
-void write_int64s(H5::Group& g, const std::string& name, const std::vector<std::int64_t>& v,
-                  std::size_t columns = 1);
-std::vector<std::int64_t> read_int64s(const H5::Group& g, const std::string& name);
-void write_attribute(H5::H5Object& o, const std::string& name, double value);
-void write_attribute(H5::H5Object& o, const std::string& name, const std::string& value);
-double read_double_attribute(const H5::H5Object& o, const std::string& name);
-std::string read_string_attribute(const H5::H5Object& o, const std::string& name);
-}  // namespace h5
 
 }  // namespace shearlab::engine

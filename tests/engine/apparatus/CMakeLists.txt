@@ -3,7 +3,7 @@ shearlab_add_test(NAME test_apparatus_unit LABELS unit
   SOURCES test_grading_curve.cpp test_sphericity.cpp test_loading_rate.cpp
           test_love_weber.cpp test_liquefaction.cpp test_test_output.cpp
           test_box_pieces.cpp
-  LIBS shearlab::apparatus)
+  LIBS shearlab::apparatus hdf5::hdf5_cpp)
 shearlab_add_test(NAME test_apparatus_protocols LABELS integration
   SOURCES test_protocols.cpp
   LIBS shearlab::apparatus)

@@ -15,8 +15,8 @@ using namespace shearlab::engine;
 
 namespace {
 std::vector<SeriesRow> series_of(const std::filesystem::path& dir) {
-  H5::H5File f((dir / "test.h5").string(), H5F_ACC_RDONLY);
-  return read_series(f.openGroup("series"));
+  const io::Hdf5File f((dir / "test.h5").string(), io::Hdf5File::Mode::read);
+  return read_series(f, "/series");
 }
 RunOptions options(const test::TempDir& dir) {
   RunOptions o;

@@ -17,8 +17,8 @@ namespace {
 struct Stop {};  // thrown from the checkpoint hook: the run dies there, as if killed
 
 std::vector<SeriesRow> series_of(const std::filesystem::path& dir) {
-  H5::H5File f((dir / "test.h5").string(), H5F_ACC_RDONLY);
-  return read_series(f.openGroup("series"));
+  const io::Hdf5File f((dir / "test.h5").string(), io::Hdf5File::Mode::read);
+  return read_series(f, "/series");
 }
 
 void expect_identical(const std::vector<SeriesRow>& a, const std::vector<SeriesRow>& b) {

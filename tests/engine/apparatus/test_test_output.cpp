@@ -1,3 +1,4 @@
+#include <H5Cpp.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -11,6 +12,14 @@ using namespace shearlab;
 using namespace shearlab::engine;
 
 namespace {
+
+// Read back with the HDF5 C++ API, not the writer's own layer: what any reader sees.
+std::string string_attribute(const H5::H5Object& o, const std::string& name) {
+  auto a = o.openAttribute(name);
+  std::string v;
+  a.read(a.getStrType(), v);
+  return v;
+}
 Snapshot two_particle_snapshot() {
   Snapshot s;
   s.gamma = 0.1;
@@ -44,16 +53,17 @@ TEST(TestOutput, test_file_has_the_documented_layout_and_reads_back) {
   write_test_file(path, {"T-1", "drained_monotonic", "0.1.0", "Release", "{\"a\":1}"}, rows,
                   {two_particle_snapshot()});
   H5::H5File file(path.string(), H5F_ACC_RDONLY);
-  EXPECT_EQ(h5::read_string_attribute(file, "test_id"), "T-1");
-  EXPECT_EQ(h5::read_string_attribute(file, "spec"), "{\"a\":1}");
+  EXPECT_EQ(string_attribute(file, "test_id"), "T-1");
+  EXPECT_EQ(string_attribute(file, "spec"), "{\"a\":1}");
   auto series = file.openGroup("series");
   for (const char* name : series_column_names) EXPECT_TRUE(series.nameExists(name)) << name;
-  const auto back = read_series(series);
+  const io::Hdf5File ours(path.string(), io::Hdf5File::Mode::read);
+  const auto back = read_series(ours, "/series");
   ASSERT_EQ(back.size(), 3u);
   EXPECT_EQ(back[2].gamma, 0.02);
   EXPECT_EQ(back[2].stress_tensor_kPa[8], 202);
   auto snap = file.openGroup("snapshots/0000");
-  const auto s = read_snapshot(snap);
+  const auto s = read_snapshot(ours, "/snapshots/0000");
   EXPECT_EQ(s.gamma, 0.1);
   EXPECT_EQ(s.position, two_particle_snapshot().position);
   EXPECT_EQ(s.pair, (std::vector<std::int64_t>{0, 1}));
