@@ -17,4 +17,8 @@ target_include_directories(shearlab_engine PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(shearlab_engine PUBLIC shearlab::core Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE hdf5::hdf5)
 shearlab_target_defaults(shearlab_engine)
+# The batched force loop vectorises only if sqrt need not set errno and a select may
+# evaluate both sides (neither changes a result). No FMA contraction: a build for a CPU
+# with FMA then gives the same bits as the generic one.
+target_compile_options(shearlab_engine PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)
 add_subdirectory(apparatus)

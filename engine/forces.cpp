@@ -2,27 +2,127 @@
 
 #include <cmath>
 
+#include "engine/contact/lane_vec.h"
 #include "engine/contact/law.h"
 
 namespace shearlab::engine {
 
 namespace {
 constexpr std::size_t kChunk = 512;  // fixed, so sums do not depend on the thread count
+
+// The pair loop runs in three passes over batches of touching contacts:
+//  1. screen: each listed pair's distance; a touching one has its particles' data copied
+//     into the batch (one lane per contact), in ascending pair order;
+//  2. law: the contact law on every lane, written so that the compiler vectorises it
+//     across contacts (lane_vec.h, linear.h: no branches, no gathers);
+//  3. write back: history, state and loads, and the sums into the particles, in ascending
+//     pair order as before.
+// Profiled: one contact at a time, each contact's chain of dependent operations (square
+// root, divisions, the slip tests) left the core waiting; lanes keep it busy.
+constexpr int kLanes = 64;
+
+struct Batch {
+  int n = 0;
+  alignas(64) std::uint32_t pair[kLanes];
+  alignas(64) double dx[kLanes], dy[kLanes], dz[kLanes], dist2[kLanes];
+  alignas(64) double ri[kLanes], rj[kLanes], mi[kLanes], mj[kLanes], mui[kLanes], muj[kLanes];
+  alignas(64) double vx[kLanes], vy[kLanes], vz[kLanes];  // v_j - v_i
+  alignas(64) double ux[kLanes], uy[kLanes], uz[kLanes];  // velocity of j's image (0 if not imaged)
+  alignas(64) double wix[kLanes], wiy[kLanes], wiz[kLanes], wjx[kLanes], wjy[kLanes], wjz[kLanes];
+  // History in, new history out.
+  alignas(64) double sx[kLanes], sy[kLanes], sz[kLanes], mx[kLanes], my[kLanes], mz[kLanes];
+  // Results.
+  alignas(64) double fx[kLanes], fy[kLanes], fz[kLanes];
+  alignas(64) double tix[kLanes], tiy[kLanes], tiz[kLanes], tjx[kLanes], tjy[kLanes], tjz[kLanes];
+  alignas(64) double slip[kLanes], roll[kLanes], dash[kLanes];
+  alignas(64) double sliding[kLanes], rolling_slip[kLanes];  // 1 or 0
+};
+
+using contact::LaneVec;
+
+// Pass 2 over one batch. Rolling is decided once per step (ContactModel).
+template <bool Rolling, bool RatioDamping>
+SHEARLAB_INLINE void evaluate_lanes(Batch& b, const PairMixing& mix, double dt) {
+  const int n = b.n;
+#pragma GCC ivdep
+  for (int c = 0; c < n; ++c) {
+    const double dist = std::sqrt(b.dist2[c]);
+    const LaneVec d{b.dx[c], b.dy[c], b.dz[c]};
+    contact::KinematicsT<LaneVec> kin;
+    kin.normal = d * (1.0 / dist);
+    kin.overlap = b.ri[c] + b.rj[c] - dist;
+    kin.dt = dt;
+    // Lever arms a_i = l_i n and a_j = -l_j n to the contact point at the middle of the
+    // overlap: keeps angular momentum exact (the torques balance the pair's couple).
+    const double li = b.ri[c] - 0.5 * kin.overlap;
+    const double lj = b.rj[c] - 0.5 * kin.overlap;
+    const LaneVec wi{b.wix[c], b.wiy[c], b.wiz[c]};
+    const LaneVec wj{b.wjx[c], b.wjy[c], b.wjz[c]};
+    // v_rel = v_j + w_j x a_j - v_i - w_i x a_i = v_j - v_i - (l_i w_i + l_j w_j) x n
+    kin.relative_velocity = LaneVec{b.vx[c], b.vy[c], b.vz[c]} - (li * wi + lj * wj).cross(kin.normal) +
+                            LaneVec{b.ux[c], b.uy[c], b.uz[c]};
+    kin.relative_spin = wi - wj;
+    const contact::Params prm =
+        mix_ball_ball<RatioDamping>(mix, b.ri[c], b.rj[c], b.mi[c], b.mj[c], b.mui[c], b.muj[c]);
+    contact::HistoryT<LaneVec> h;
+    h.shear_force = {b.sx[c], b.sy[c], b.sz[c]};
+    h.rolling_moment = {b.mx[c], b.my[c], b.mz[c]};
+    const contact::OutcomeT<LaneVec> o = contact::evaluate_law<Rolling>(prm, kin, h);
+    // T_i = a_i x (-F) + M = -l_i (n x F) + M;  T_j = a_j x F - M = -l_j (n x F) - M.
+    const LaneVec nxf = kin.normal.cross(o.force);
+    const LaneVec ti = o.rolling_moment - li * nxf;
+    const LaneVec tj = -o.rolling_moment - lj * nxf;
+    b.fx[c] = o.force.vx, b.fy[c] = o.force.vy, b.fz[c] = o.force.vz;
+    b.tix[c] = ti.vx, b.tiy[c] = ti.vy, b.tiz[c] = ti.vz;
+    b.tjx[c] = tj.vx, b.tjy[c] = tj.vy, b.tjz[c] = tj.vz;
+    b.sx[c] = o.history.shear_force.vx, b.sy[c] = o.history.shear_force.vy, b.sz[c] = o.history.shear_force.vz;
+    b.mx[c] = o.history.rolling_moment.vx, b.my[c] = o.history.rolling_moment.vy;
+    b.mz[c] = o.history.rolling_moment.vz;
+    b.slip[c] = o.slip_dissipation;
+    b.roll[c] = o.rolling_dissipation;
+    b.dash[c] = o.dashpot_dissipation;
+    b.sliding[c] = o.sliding ? 1.0 : 0.0;
+    b.rolling_slip[c] = o.rolling_slip ? 1.0 : 0.0;
+  }
 }
 
-namespace {
+// Compiled twice: for CPUs with AVX2 (4 lanes) and for any x86-64 (SSE2, 2 lanes); the
+// loader picks one at start-up. Lane arithmetic is IEEE either way and nothing is
+// contracted into FMAs (CMakeLists.txt), so both give the same bits.
+#define SHEARLAB_LANES_CLONES [[gnu::target_clones("avx2", "default")]]
+SHEARLAB_LANES_CLONES void evaluate_batch_rolling(Batch& b, const PairMixing& mix, double dt) {
+  evaluate_lanes<true, false>(b, mix, dt);
+}
+SHEARLAB_LANES_CLONES void evaluate_batch_rolling_ratio(Batch& b, const PairMixing& mix, double dt) {
+  evaluate_lanes<true, true>(b, mix, dt);
+}
+SHEARLAB_LANES_CLONES void evaluate_batch_plain(Batch& b, const PairMixing& mix, double dt) {
+  evaluate_lanes<false, false>(b, mix, dt);
+}
+SHEARLAB_LANES_CLONES void evaluate_batch_ratio(Batch& b, const PairMixing& mix, double dt) {
+  evaluate_lanes<false, true>(b, mix, dt);
+}
+
+template <bool Rolling>
+void evaluate_batch(Batch& b, const PairMixing& mix, bool ratio_damping, double dt) {
+  if constexpr (Rolling)
+    ratio_damping ? evaluate_batch_rolling_ratio(b, mix, dt) : evaluate_batch_rolling(b, mix, dt);
+  else
+    ratio_damping ? evaluate_batch_ratio(b, mix, dt) : evaluate_batch_plain(b, mix, dt);
+}
 
 // Scatter = true (one thread): each pair adds its force and torques to its two particles
 // straight away, in ascending pair order. That is exactly the order in which the
 // per-particle gather of the threaded path sums them (ascending pair index, from
 // zero), so both paths give the same bits; the serial one skips storing the torques
 // and reading everything back.
-template <bool Scatter>
+template <bool Scatter, bool Rolling>
 EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell_in, const ContactModel& model_in, double dt,
                             PairList& pairs, std::vector<EnergyIncrement>& chunks, int threads) {
   // Local copies and raw pointers: the byte-sized state stores may alias anything, which
   // would otherwise make the compiler reload every parameter and array after each one.
-  const ContactModel model = model_in;
+  const PairMixing mix(model_in);
+  const bool ratio_damping = mix.ratio_damping();
   const PeriodicCell cell = cell_in;
   const std::size_t m = pairs.size();
   const std::uint32_t* __restrict first = pairs.first.data();
@@ -49,66 +149,86 @@ EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell_in, const Con
     }
   }
 
-#pragma omp parallel for schedule(static) num_threads(threads) if (!Scatter && nchunks > 1)
-  for (std::size_t c = 0; c < nchunks; ++c) {
+#pragma omp parallel num_threads(threads) if (!Scatter && nchunks > 1)
+  {
+    Batch b;  // per thread, on its stack: the step allocates nothing
     EnergyIncrement sum;
-    const std::size_t end = std::min(m, (c + 1) * kChunk);
-    for (std::size_t k = c * kChunk; k < end; ++k) {
-      const std::uint32_t i = first[k];
-      const std::uint32_t j = second[k];
-      const Image im = image[k];
-      const bool imaged = (im[0] | im[1] | im[2]) != 0;
-      const Vec3 shift = imaged ? cell.image_shift(im) : Vec3(Vec3::Zero());
-      const Vec3 d = x[j] + shift - x[i];
-      const double rsum = r[i] + r[j];
-      const double dist2 = d.squaredNorm();
-      if (dist2 >= rsum * rsum) {
-        // Apart: the contact (and its memory) ends, as in PFC and LAMMPS. A pair that
-        // was apart already holds zeros: no need to write them again.
-        if (state[k] == 0) continue;
-        state[k] = 0;
-        history[k] = contact::History{};
-        load[k] = PairLoad{};
-        continue;
+    // Passes 2 and 3 for the lanes filled so far.
+    auto flush = [&]() {
+      evaluate_batch<Rolling>(b, mix, ratio_damping, dt);
+      for (int c = 0; c < b.n; ++c) {
+        const std::uint32_t k = b.pair[c];
+        const Vec3 f(b.fx[c], b.fy[c], b.fz[c]);
+        history[k].shear_force = Vec3(b.sx[c], b.sy[c], b.sz[c]);
+        history[k].rolling_moment = Vec3(b.mx[c], b.my[c], b.mz[c]);
+        state[k] = static_cast<std::uint8_t>(kTouching | (b.sliding[c] != 0.0 ? kSliding : 0) |
+                                             (b.rolling_slip[c] != 0.0 ? kRollingSlip : 0));
+        PairLoad& out = load[k];
+        out.force = f;
+        const Vec3 ti(b.tix[c], b.tiy[c], b.tiz[c]);
+        const Vec3 tj(b.tjx[c], b.tjy[c], b.tjz[c]);
+        if constexpr (Scatter) {
+          const std::uint32_t i = first[k], j = second[k];
+          fsum[i] -= f;
+          tsum[i] += ti;
+          fsum[j] += f;
+          tsum[j] += tj;
+        } else {
+          out.torque[0] = ti;
+          out.torque[1] = tj;
+        }
+        sum.friction += b.slip[c];
+        sum.rolling += b.roll[c];
+        sum.dashpot += b.dash[c];
+        // Work of the sheared boundary: the image moves with the shear velocity.
+        const Image im = image[k];
+        if (im[2] != 0) sum.boundary -= f.dot(cell.image_velocity(im)) * dt;
       }
-      const double dist = std::sqrt(dist2);
-      contact::Kinematics kin;
-      kin.normal = d * (1.0 / dist);
-      kin.overlap = rsum - dist;
-      kin.dt = dt;
-      // Lever arms a_i = l_i n and a_j = -l_j n to the contact point at the middle of the
-      // overlap: keeps angular momentum exact (the torques balance the pair's couple).
-      const double li = r[i] - 0.5 * kin.overlap;
-      const double lj = r[j] - 0.5 * kin.overlap;
-      // v_rel = v_j + w_j x a_j - v_i - w_i x a_i = v_j - v_i - (l_i w_i + l_j w_j) x n
-      kin.relative_velocity = v[j] - v[i] - (li * w[i] + lj * w[j]).cross(kin.normal);
-      if (imaged) kin.relative_velocity += cell.image_velocity(im);
-      kin.relative_spin = w[i] - w[j];
-      const contact::Params prm = ball_ball_params(model, r[i], r[j], mass[i], mass[j], mu_r[i], mu_r[j]);
-      const contact::Outcome o = contact::evaluate(prm, kin, history[k]);
-      history[k] = o.history;
-      // T_i = a_i x (-F) + M = -l_i (n x F) + M;  T_j = a_j x F - M = -l_j (n x F) - M.
-      const Vec3 nxf = kin.normal.cross(o.force);
-      PairLoad& out = load[k];
-      out.force = o.force;
-      if constexpr (Scatter) {
-        fsum[i] -= o.force;
-        tsum[i] += o.rolling_moment - li * nxf;
-        fsum[j] += o.force;
-        tsum[j] += -o.rolling_moment - lj * nxf;
-      } else {
-        out.torque[0] = o.rolling_moment - li * nxf;
-        out.torque[1] = -o.rolling_moment - lj * nxf;
+      b.n = 0;
+    };
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < nchunks; ++c) {
+      sum = EnergyIncrement{};
+      const std::size_t end = std::min(m, (c + 1) * kChunk);
+      for (std::size_t k = c * kChunk; k < end; ++k) {
+        const std::uint32_t i = first[k];
+        const std::uint32_t j = second[k];
+        const Image im = image[k];
+        const bool imaged = (im[0] | im[1] | im[2]) != 0;
+        const Vec3 shift = imaged ? cell.image_shift(im) : Vec3(Vec3::Zero());
+        const Vec3 d = x[j] + shift - x[i];
+        const double rsum = r[i] + r[j];
+        const double dist2 = d.squaredNorm();
+        if (dist2 >= rsum * rsum) {
+          // Apart: the contact (and its memory) ends, as in PFC and LAMMPS. A pair that
+          // was apart already holds zeros: no need to write them again.
+          if (state[k] == 0) continue;
+          state[k] = 0;
+          history[k] = contact::History{};
+          load[k] = PairLoad{};
+          continue;
+        }
+        const int l = b.n++;
+        b.pair[l] = static_cast<std::uint32_t>(k);
+        b.dx[l] = d.x(), b.dy[l] = d.y(), b.dz[l] = d.z();
+        b.dist2[l] = dist2;
+        b.ri[l] = r[i], b.rj[l] = r[j];
+        b.mi[l] = mass[i], b.mj[l] = mass[j];
+        b.mui[l] = mu_r[i], b.muj[l] = mu_r[j];
+        const Vec3 dv = v[j] - v[i];
+        const Vec3 u = imaged ? cell.image_velocity(im) : Vec3(Vec3::Zero());
+        b.vx[l] = dv.x(), b.vy[l] = dv.y(), b.vz[l] = dv.z();
+        b.ux[l] = u.x(), b.uy[l] = u.y(), b.uz[l] = u.z();
+        b.wix[l] = w[i].x(), b.wiy[l] = w[i].y(), b.wiz[l] = w[i].z();
+        b.wjx[l] = w[j].x(), b.wjy[l] = w[j].y(), b.wjz[l] = w[j].z();
+        const contact::History& h = history[k];
+        b.sx[l] = h.shear_force.x(), b.sy[l] = h.shear_force.y(), b.sz[l] = h.shear_force.z();
+        b.mx[l] = h.rolling_moment.x(), b.my[l] = h.rolling_moment.y(), b.mz[l] = h.rolling_moment.z();
+        if (b.n == kLanes) flush();
       }
-      state[k] = static_cast<std::uint8_t>(kTouching | (o.sliding ? kSliding : 0) |
-                                                 (o.rolling_slip ? kRollingSlip : 0));
-      sum.friction += o.slip_dissipation;
-      sum.rolling += o.rolling_dissipation;
-      sum.dashpot += o.dashpot_dissipation;
-      // Work of the sheared boundary: the image moves with the shear velocity.
-      if (im[2] != 0) sum.boundary -= o.force.dot(cell.image_velocity(im)) * dt;
+      flush();
+      chunks[c] = sum;
     }
-    chunks[c] = sum;
   }
   EnergyIncrement total;
   for (std::size_t c = 0; c < nchunks; ++c) total += chunks[c];
@@ -119,8 +239,12 @@ EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell_in, const Con
 
 EnergyIncrement compute_pair_forces(Particles& p, const PeriodicCell& cell, const ContactModel& model, double dt,
                                     PairList& pairs, std::vector<EnergyIncrement>& chunks, int threads) {
-  return threads <= 1 ? pair_forces<true>(p, cell, model, dt, pairs, chunks, 1)
-                      : pair_forces<false>(p, cell, model, dt, pairs, chunks, threads);
+  const bool rolling = model.rolling_resistance;
+  if (threads <= 1)
+    return rolling ? pair_forces<true, true>(p, cell, model, dt, pairs, chunks, 1)
+                   : pair_forces<true, false>(p, cell, model, dt, pairs, chunks, 1);
+  return rolling ? pair_forces<false, true>(p, cell, model, dt, pairs, chunks, threads)
+                 : pair_forces<false, false>(p, cell, model, dt, pairs, chunks, threads);
 }
 
 EnergyIncrement compute_wall_forces(const Particles& p, const std::vector<Wall>& walls, const ContactModel& model,

@@ -7,10 +7,11 @@
 
 namespace shearlab::engine::contact {
 
-struct Outcome {
-  Vec3 force = Vec3::Zero();           // on body 2 (body 1 gets the opposite)
-  Vec3 rolling_moment = Vec3::Zero();  // on body 1 (body 2 gets the opposite)
-  History history;
+template <class V>
+struct OutcomeT {
+  V force = V::Zero();           // on body 2 (body 1 gets the opposite)
+  V rolling_moment = V::Zero();  // on body 1 (body 2 gets the opposite)
+  HistoryT<V> history;
   double normal_force = 0.0;
   bool sliding = false;
   bool rolling_slip = false;
@@ -18,23 +19,33 @@ struct Outcome {
   double rolling_dissipation = 0.0;  // J this step
   double dashpot_dissipation = 0.0;  // J this step
 };
+using Outcome = OutcomeT<Vec3>;
 
-SHEARLAB_INLINE Outcome evaluate(const Params& p, const Kinematics& k, const History& h) {
-  Outcome o;
+// Rolling = false leaves the rolling part out at compile time (the batched loop decides
+// once per step); true with kr = 0 gives the same result.
+template <bool Rolling, class V>
+SHEARLAB_INLINE OutcomeT<V> evaluate_law(const Params& p, const KinematicsT<V>& k, const HistoryT<V>& h) {
+  OutcomeT<V> o;
   const NormalResult n = normal_force(p, k);
-  const ShearResult s = shear_force(p, k, n.force, h.shear_force);
-  const RollingResult r = rolling_moment(p, k, n.force, h.rolling_moment);
+  const ShearResultT<V> s = shear_force(p, k, n.force, h.shear_force);
   o.force = n.force * k.normal + s.total;
-  o.rolling_moment = r.moment;
   o.history.shear_force = s.elastic;
-  o.history.rolling_moment = r.moment;
   o.normal_force = n.force;
   o.sliding = s.sliding;
-  o.rolling_slip = r.slipping;
   o.slip_dissipation = s.slip_dissipation;
-  o.rolling_dissipation = r.dissipation;
   o.dashpot_dissipation = (n.dashpot_power + s.dashpot_power) * k.dt;
+  if constexpr (Rolling) {
+    const RollingResultT<V> r = rolling_moment(p, k, n.force, h.rolling_moment);
+    o.rolling_moment = r.moment;
+    o.history.rolling_moment = r.moment;
+    o.rolling_slip = r.slipping;
+    o.rolling_dissipation = r.dissipation;
+  }
   return o;
+}
+
+SHEARLAB_INLINE Outcome evaluate(const Params& p, const Kinematics& k, const History& h) {
+  return p.kr > 0.0 ? evaluate_law<true>(p, k, h) : evaluate_law<false>(p, k, h);
 }
 
 // Elastic energy held by one contact (for the energy balance).
