@@ -35,55 +35,60 @@ struct Batch {
   alignas(64) double fx[kLanes], fy[kLanes], fz[kLanes];
   alignas(64) double tix[kLanes], tiy[kLanes], tiz[kLanes], tjx[kLanes], tjy[kLanes], tjz[kLanes];
   alignas(64) double slip[kLanes], roll[kLanes], dash[kLanes];
-  alignas(64) double sliding[kLanes], rolling_slip[kLanes];  // 1 or 0
+  alignas(64) double sliding[kLanes], rolling_slip[kLanes], large_turn[kLanes];  // 1 or 0
 };
 
 using contact::LaneVec;
 
-// Pass 2 over one batch. Rolling is decided once per step (ContactModel).
+// The law on lane c of the batch: reads the lane's inputs, writes its results (the new
+// history over the old).
+template <bool Rolling, bool RatioDamping, bool Exact>
+SHEARLAB_INLINE void evaluate_lane(Batch& b, int c, const PairMixing& mix, double dt) {
+  const double dist = std::sqrt(b.dist2[c]);
+  const LaneVec d{b.dx[c], b.dy[c], b.dz[c]};
+  contact::KinematicsT<LaneVec> kin;
+  kin.normal = d * (1.0 / dist);
+  kin.overlap = b.ri[c] + b.rj[c] - dist;
+  kin.dt = dt;
+  // Lever arms a_i = l_i n and a_j = -l_j n to the contact point at the middle of the
+  // overlap: keeps angular momentum exact (the torques balance the pair's couple).
+  const double li = b.ri[c] - 0.5 * kin.overlap;
+  const double lj = b.rj[c] - 0.5 * kin.overlap;
+  const LaneVec wi{b.wix[c], b.wiy[c], b.wiz[c]};
+  const LaneVec wj{b.wjx[c], b.wjy[c], b.wjz[c]};
+  // v_rel = v_j + w_j x a_j - v_i - w_i x a_i = v_j - v_i - (l_i w_i + l_j w_j) x n
+  kin.relative_velocity = LaneVec{b.vx[c], b.vy[c], b.vz[c]} - (li * wi + lj * wj).cross(kin.normal) +
+                          LaneVec{b.ux[c], b.uy[c], b.uz[c]};
+  kin.relative_spin = wi - wj;
+  const contact::Params prm = mix_ball_ball<RatioDamping>(mix, b.ri[c], b.rj[c], b.mi[c], b.mj[c], b.mui[c], b.muj[c]);
+  contact::HistoryT<LaneVec> h;
+  h.shear_force = {b.sx[c], b.sy[c], b.sz[c]};
+  h.rolling_moment = {b.mx[c], b.my[c], b.mz[c]};
+  const contact::OutcomeT<LaneVec> o = contact::evaluate_law<Rolling, Exact>(prm, kin, h);
+  // T_i = a_i x (-F) + M = -l_i (n x F) + M;  T_j = a_j x F - M = -l_j (n x F) - M.
+  const LaneVec nxf = kin.normal.cross(o.force);
+  const LaneVec ti = o.rolling_moment - li * nxf;
+  const LaneVec tj = -o.rolling_moment - lj * nxf;
+  b.fx[c] = o.force.vx, b.fy[c] = o.force.vy, b.fz[c] = o.force.vz;
+  b.tix[c] = ti.vx, b.tiy[c] = ti.vy, b.tiz[c] = ti.vz;
+  b.tjx[c] = tj.vx, b.tjy[c] = tj.vy, b.tjz[c] = tj.vz;
+  b.sx[c] = o.history.shear_force.vx, b.sy[c] = o.history.shear_force.vy, b.sz[c] = o.history.shear_force.vz;
+  b.mx[c] = o.history.rolling_moment.vx, b.my[c] = o.history.rolling_moment.vy;
+  b.mz[c] = o.history.rolling_moment.vz;
+  b.slip[c] = o.slip_dissipation;
+  b.roll[c] = o.rolling_dissipation;
+  b.dash[c] = o.dashpot_dissipation;
+  b.sliding[c] = o.sliding ? 1.0 : 0.0;
+  b.rolling_slip[c] = o.rolling_slip ? 1.0 : 0.0;
+  b.large_turn[c] = o.large_turn ? 1.0 : 0.0;
+}
+
+// Pass 2 over one batch, without the exact rescale of a large turn (redone per lane).
 template <bool Rolling, bool RatioDamping>
 SHEARLAB_INLINE void evaluate_lanes(Batch& b, const PairMixing& mix, double dt) {
   const int n = b.n;
 #pragma GCC ivdep
-  for (int c = 0; c < n; ++c) {
-    const double dist = std::sqrt(b.dist2[c]);
-    const LaneVec d{b.dx[c], b.dy[c], b.dz[c]};
-    contact::KinematicsT<LaneVec> kin;
-    kin.normal = d * (1.0 / dist);
-    kin.overlap = b.ri[c] + b.rj[c] - dist;
-    kin.dt = dt;
-    // Lever arms a_i = l_i n and a_j = -l_j n to the contact point at the middle of the
-    // overlap: keeps angular momentum exact (the torques balance the pair's couple).
-    const double li = b.ri[c] - 0.5 * kin.overlap;
-    const double lj = b.rj[c] - 0.5 * kin.overlap;
-    const LaneVec wi{b.wix[c], b.wiy[c], b.wiz[c]};
-    const LaneVec wj{b.wjx[c], b.wjy[c], b.wjz[c]};
-    // v_rel = v_j + w_j x a_j - v_i - w_i x a_i = v_j - v_i - (l_i w_i + l_j w_j) x n
-    kin.relative_velocity = LaneVec{b.vx[c], b.vy[c], b.vz[c]} - (li * wi + lj * wj).cross(kin.normal) +
-                            LaneVec{b.ux[c], b.uy[c], b.uz[c]};
-    kin.relative_spin = wi - wj;
-    const contact::Params prm =
-        mix_ball_ball<RatioDamping>(mix, b.ri[c], b.rj[c], b.mi[c], b.mj[c], b.mui[c], b.muj[c]);
-    contact::HistoryT<LaneVec> h;
-    h.shear_force = {b.sx[c], b.sy[c], b.sz[c]};
-    h.rolling_moment = {b.mx[c], b.my[c], b.mz[c]};
-    const contact::OutcomeT<LaneVec> o = contact::evaluate_law<Rolling>(prm, kin, h);
-    // T_i = a_i x (-F) + M = -l_i (n x F) + M;  T_j = a_j x F - M = -l_j (n x F) - M.
-    const LaneVec nxf = kin.normal.cross(o.force);
-    const LaneVec ti = o.rolling_moment - li * nxf;
-    const LaneVec tj = -o.rolling_moment - lj * nxf;
-    b.fx[c] = o.force.vx, b.fy[c] = o.force.vy, b.fz[c] = o.force.vz;
-    b.tix[c] = ti.vx, b.tiy[c] = ti.vy, b.tiz[c] = ti.vz;
-    b.tjx[c] = tj.vx, b.tjy[c] = tj.vy, b.tjz[c] = tj.vz;
-    b.sx[c] = o.history.shear_force.vx, b.sy[c] = o.history.shear_force.vy, b.sz[c] = o.history.shear_force.vz;
-    b.mx[c] = o.history.rolling_moment.vx, b.my[c] = o.history.rolling_moment.vy;
-    b.mz[c] = o.history.rolling_moment.vz;
-    b.slip[c] = o.slip_dissipation;
-    b.roll[c] = o.rolling_dissipation;
-    b.dash[c] = o.dashpot_dissipation;
-    b.sliding[c] = o.sliding ? 1.0 : 0.0;
-    b.rolling_slip[c] = o.rolling_slip ? 1.0 : 0.0;
-  }
+  for (int c = 0; c < n; ++c) evaluate_lane<Rolling, RatioDamping, false>(b, c, mix, dt);
 }
 
 // Compiled twice: for CPUs with AVX2 (4 lanes) and for any x86-64 (SSE2, 2 lanes); the
@@ -158,6 +163,15 @@ EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell_in, const Con
       evaluate_batch<Rolling>(b, mix, ratio_damping, dt);
       for (int c = 0; c < b.n; ++c) {
         const std::uint32_t k = b.pair[c];
+        if (b.large_turn[c] != 0.0) {  // rare: redo this lane with the exact rescale
+          const contact::History& h = history[k];
+          b.sx[c] = h.shear_force.x(), b.sy[c] = h.shear_force.y(), b.sz[c] = h.shear_force.z();
+          b.mx[c] = h.rolling_moment.x(), b.my[c] = h.rolling_moment.y(), b.mz[c] = h.rolling_moment.z();
+          if (ratio_damping)
+            evaluate_lane<Rolling, true, true>(b, c, mix, dt);
+          else
+            evaluate_lane<Rolling, false, true>(b, c, mix, dt);
+        }
         const Vec3 f(b.fx[c], b.fy[c], b.fz[c]);
         history[k].shear_force = Vec3(b.sx[c], b.sy[c], b.sz[c]);
         history[k].rolling_moment = Vec3(b.mx[c], b.my[c], b.mz[c]);

@@ -15,6 +15,7 @@ struct OutcomeT {
   double normal_force = 0.0;
   bool sliding = false;
   bool rolling_slip = false;
+  bool large_turn = false;  // computed with Exact = false and must be redone exactly
   double slip_dissipation = 0.0;     // J this step
   double rolling_dissipation = 0.0;  // J this step
   double dashpot_dissipation = 0.0;  // J this step
@@ -22,23 +23,25 @@ struct OutcomeT {
 using Outcome = OutcomeT<Vec3>;
 
 // Rolling = false leaves the rolling part out at compile time (the batched loop decides
-// once per step); true with kr = 0 gives the same result.
-template <bool Rolling, class V>
+// once per step); true with kr = 0 gives the same result. Exact: see rotate_into_plane.
+template <bool Rolling, bool Exact = true, class V>
 SHEARLAB_INLINE OutcomeT<V> evaluate_law(const Params& p, const KinematicsT<V>& k, const HistoryT<V>& h) {
   OutcomeT<V> o;
   const NormalResult n = normal_force(p, k);
-  const ShearResultT<V> s = shear_force(p, k, n.force, h.shear_force);
+  const ShearResultT<V> s = shear_force<Exact>(p, k, n.force, h.shear_force);
   o.force = n.force * k.normal + s.total;
   o.history.shear_force = s.elastic;
   o.normal_force = n.force;
   o.sliding = s.sliding;
+  o.large_turn = s.large_turn;
   o.slip_dissipation = s.slip_dissipation;
   o.dashpot_dissipation = (n.dashpot_power + s.dashpot_power) * k.dt;
   if constexpr (Rolling) {
-    const RollingResultT<V> r = rolling_moment(p, k, n.force, h.rolling_moment);
+    const RollingResultT<V> r = rolling_moment<Exact>(p, k, n.force, h.rolling_moment);
     o.rolling_moment = r.moment;
     o.history.rolling_moment = r.moment;
     o.rolling_slip = r.slipping;
+    o.large_turn = o.large_turn | r.large_turn;
     o.rolling_dissipation = r.dissipation;
   }
   return o;

@@ -70,14 +70,29 @@ SHEARLAB_INLINE NormalResult normal_force(const Params& p, const KinematicsT<V>&
 // The normal turns by ~1e-5 rad per step, so the rescale sqrt(|s|^2 / |t|^2) is taken to
 // second order, 1 + (s.n)^2 / (2 |s|^2): exact to 1e-20 and without a square root.
 // (sn = 0, an untouched or zero vector, gives back the stored vector exactly.)
-template <class V>
-SHEARLAB_INLINE V rotate_into_plane(const V& stored, const V& normal) {
+// A turn with tilt > 0.25 (never seen in a stable run) is rescaled exactly: with
+// Exact = false (the batched force loop) that costs nothing in the common case, and
+// `large` tells the caller to redo the contact with Exact = true.
+template <bool Exact, class V>
+SHEARLAB_INLINE V rotate_into_plane(const V& stored, const V& normal, bool& large) {
   const double sn = stored.dot(normal);
   const double m2 = stored.squaredNorm();
   const double tilt = sn * sn / (m2 > 0.0 ? m2 : 1.0);
   const V t = stored - sn * normal;
-  // A large turn (not seen in practice) is rescaled exactly.
-  return t * (1.0 + 0.5 * tilt);
+  large = tilt > 0.25;
+  if constexpr (Exact) {
+    const double t2 = t.squaredNorm();
+    const double exact = std::sqrt(m2 / (t2 > 0.0 ? t2 : 1.0));
+    return t * (large ? (t2 > 0.0 ? exact : 0.0) : 1.0 + 0.5 * tilt);
+  } else {
+    return t * (1.0 + 0.5 * tilt);
+  }
+}
+
+template <class V>
+SHEARLAB_INLINE V rotate_into_plane(const V& stored, const V& normal) {
+  bool large = false;
+  return rotate_into_plane<true>(stored, normal, large);
 }
 
 template <class V>
@@ -85,16 +100,17 @@ struct ShearResultT {
   V elastic = V::Zero();  // new stored shear force (history)
   V total = V::Zero();    // elastic + dashpot, acting on body 2
   bool sliding = false;
+  bool large_turn = false;        // the contact plane turned by more than 30 degrees
   double slip_dissipation = 0.0;  // J this step, >= 0
   double dashpot_power = 0.0;     // W, >= 0
 };
 
 // Incremental shear: rotate, add -ks * tangential displacement increment, cap at mu Fn.
-template <class V>
+template <bool Exact = true, class V>
 SHEARLAB_INLINE ShearResultT<V> shear_force(const Params& p, const KinematicsT<V>& k, double fn, const V& stored) {
   ShearResultT<V> r;
   const V vt = k.relative_velocity - k.relative_velocity.dot(k.normal) * k.normal;
-  const V old = rotate_into_plane(stored, k.normal);
+  const V old = rotate_into_plane<Exact>(stored, k.normal, r.large_turn);
   const V trial = old - (p.ks * k.dt) * vt;
   // |Fn|: fn < 0 only when the dashpot pulls (no_tension off), and then the limit is
   // taken on its magnitude, as LAMMPS gran/hooke/history does (the peer comparison).

@@ -14,17 +14,18 @@ template <class V>
 struct RollingResultT {
   V moment = V::Zero();      // on body 1 (its opposite acts on body 2); also the history
   bool slipping = false;     // |M| reached the limit mu_r Fn R_bar
+  bool large_turn = false;   // see rotate_into_plane
   double dissipation = 0.0;  // J this step, >= 0
 };
 
 // Branch-free like the rest of the law (linear.h). With kr = 0 the moment stays zero.
-template <class V>
+template <bool Exact = true, class V>
 SHEARLAB_INLINE RollingResultT<V> rolling_moment(const Params& p, const KinematicsT<V>& k, double fn,
                                                  const V& stored) {
   RollingResultT<V> r;
   // Bending only: the twisting component (along the normal) is removed.
   const V spin = k.relative_spin - k.relative_spin.dot(k.normal) * k.normal;
-  const V old = rotate_into_plane(stored, k.normal);
+  const V old = rotate_into_plane<Exact>(stored, k.normal, r.large_turn);
   const V trial = old - (p.kr * k.dt) * spin;
   const double limit = p.rolling_limit_per_fn * std::abs(fn);  // as for sliding
   const double t2 = trial.squaredNorm();

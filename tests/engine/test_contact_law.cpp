@@ -112,3 +112,21 @@ TEST(Mixing, deformability_rule_gives_the_pfc_stiffnesses) {
   EXPECT_DOUBLE_EQ(bb.ks, bb.kn / 2);
   EXPECT_DOUBLE_EQ(ball_wall_params(m, 1e-3, 1, 0, 0.5, -1).kn, std::numbers::pi * 1e-3 * 4e8);
 }
+
+TEST(ContactLaw, a_large_turn_of_the_contact_plane_is_rescaled_exactly_and_flagged_for_the_batched_loop) {
+  // 60 degrees in one step (tilt = sin^2 60 = 0.75 > 0.25): the second-order rescale
+  // would be 25 % off; the exact one keeps the magnitude.
+  const Vec3 stored(0.01, 0, 0);
+  const double angle = std::numbers::pi / 3.0;
+  const Vec3 n(std::sin(angle), 0, std::cos(angle));
+  bool large = false;
+  const Vec3 exact = contact::rotate_into_plane<true>(stored, n, large);
+  EXPECT_TRUE(large);
+  EXPECT_NEAR(exact.dot(n), 0.0, 1e-17);
+  EXPECT_NEAR(exact.norm(), 0.01, 1e-15);
+  // The fast variant says it needs redoing; a small turn does not.
+  contact::rotate_into_plane<false>(stored, n, large);
+  EXPECT_TRUE(large);
+  contact::rotate_into_plane<false>(stored, Vec3(std::sin(1e-3), 0, std::cos(1e-3)), large);
+  EXPECT_FALSE(large);
+}
