@@ -18,10 +18,9 @@ enum ContactFlag : std::uint8_t {
   kRollingSlip = 4,   // |M| reached mu_r Fn R_bar
 };
 
-// Force and torques of one pair, side by side: the gather reads them together.
-struct PairLoad {
-  Vec3 force = Vec3::Zero();                    // on `second` (first gets the opposite), N
-  Vec3 torque[2] = {Vec3::Zero(), Vec3::Zero()};  // on first, on second, N m
+// Torques of one pair on its two particles, N m (threaded runs only, see PairList).
+struct PairTorques {
+  Vec3 on[2] = {Vec3::Zero(), Vec3::Zero()};  // on first, on second
 };
 
 // Half list: first < second; sorted by first, then by discovery order (deterministic).
@@ -30,12 +29,16 @@ struct PairList {
   std::vector<Image> image;  // which image of `second` interacts with `first`
   std::vector<contact::History> history;
   std::vector<std::uint8_t> state;
-  std::vector<PairLoad> load;       // what the force loop computed for the pair this step
+  std::vector<Vec3> force;  // on `second` this step (first gets the opposite), N
   std::vector<std::uint32_t> first_offset;  // pairs of particle i as first: [off[i], off[i+1])
-  // Per particle, its pairs in ascending pair order: entry = 2 * pair + (1 if it is second).
-  // Summing in this fixed order is what makes forces independent of the thread count.
+  // With more than one thread only (one thread adds each pair into its particles at once):
+  // the pair's torques, and per particle its pairs in ascending pair order, entry =
+  // 2 * pair + (1 if it is second). Summing in this fixed order is what makes forces
+  // independent of the thread count. Empty otherwise (200 bytes per particle saved).
+  std::vector<PairTorques> torque;
   std::vector<std::uint32_t> gather_offset;
   std::vector<std::uint32_t> gather_entry;
+  bool threaded() const { return !gather_offset.empty(); }
 
   std::size_t size() const { return first.size(); }
   void resize(std::size_t n) {
@@ -44,7 +47,7 @@ struct PairList {
     image.resize(n);
     history.resize(n);
     state.resize(n);
-    load.resize(n);
+    force.resize(n);
   }
 };
 

@@ -135,7 +135,8 @@ EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell_in, const Con
   const Image* __restrict image = pairs.image.data();
   contact::History* __restrict history = pairs.history.data();
   std::uint8_t* __restrict state = pairs.state.data();
-  PairLoad* __restrict load = pairs.load.data();
+  Vec3* __restrict pair_force = pairs.force.data();
+  PairTorques* __restrict pair_torque = pairs.torque.data();
   const std::size_t nchunks = (m + kChunk - 1) / kChunk;
   if (chunks.size() < nchunks) chunks.resize(nchunks);
   const Vec3* __restrict x = p.position.data();
@@ -177,8 +178,7 @@ EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell_in, const Con
         history[k].rolling_moment = Vec3(b.mx[c], b.my[c], b.mz[c]);
         state[k] = static_cast<std::uint8_t>(kTouching | (b.sliding[c] != 0.0 ? kSliding : 0) |
                                              (b.rolling_slip[c] != 0.0 ? kRollingSlip : 0));
-        PairLoad& out = load[k];
-        out.force = f;
+        pair_force[k] = f;
         const Vec3 ti(b.tix[c], b.tiy[c], b.tiz[c]);
         const Vec3 tj(b.tjx[c], b.tjy[c], b.tjz[c]);
         if constexpr (Scatter) {
@@ -188,8 +188,8 @@ EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell_in, const Con
           fsum[j] += f;
           tsum[j] += tj;
         } else {
-          out.torque[0] = ti;
-          out.torque[1] = tj;
+          pair_torque[k].on[0] = ti;
+          pair_torque[k].on[1] = tj;
         }
         sum.friction += b.slip[c];
         sum.rolling += b.roll[c];
@@ -219,7 +219,8 @@ EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell_in, const Con
           if (state[k] == 0) continue;
           state[k] = 0;
           history[k] = contact::History{};
-          load[k] = PairLoad{};
+          pair_force[k] = Vec3::Zero();
+          if constexpr (!Scatter) pair_torque[k] = PairTorques{};
           continue;
         }
         const int l = b.n++;

@@ -28,7 +28,7 @@ struct EnergyIncrement {
   }
 };
 
-// Fills pairs.load/state/history for every pair. With one thread it also sums the pair
+// Fills pairs.force/torque/state/history for every pair. With one thread it also sums the pair
 // forces and torques into p.force / p.torque (bit for bit what the gather of
 // advance_particles computes with more threads; see forces.cpp).
 // `chunks` is scratch (kept by the caller so that the step allocates nothing).

@@ -31,7 +31,8 @@ MotionIncrement advance_particles(Particles& p, const PairList& pairs, const Wal
   const bool has_gravity = s.gravity.squaredNorm() > 0.0;
   const std::uint32_t* __restrict goff = pairs.gather_offset.data();
   const std::uint32_t* __restrict gent = pairs.gather_entry.data();
-  const PairLoad* __restrict load = pairs.load.data();
+  const Vec3* __restrict pair_force = pairs.force.data();
+  const PairTorques* __restrict pair_torque = pairs.torque.data();
 
 #pragma omp parallel for schedule(static) num_threads(threads) if (nchunks > 1)
   for (std::size_t c = 0; c < nchunks; ++c) {
@@ -41,12 +42,14 @@ MotionIncrement advance_particles(Particles& p, const PairList& pairs, const Wal
       Vec3 f = pairs_summed ? p.force[i] : Vec3(Vec3::Zero());
       Vec3 t = pairs_summed ? p.torque[i] : Vec3(Vec3::Zero());
       // Branch-free: the entry's low bit says whether i is the pair's second body.
-      for (std::uint32_t e = pairs_summed ? goff[i + 1] : goff[i]; e < goff[i + 1]; ++e) {
-        const std::uint32_t entry = gent[e];
-        const std::uint32_t side = entry & 1u;
-        const PairLoad& pl = load[entry >> 1];
-        f += (side ? 1.0 : -1.0) * pl.force;
-        t += pl.torque[side];
+      if (!pairs_summed) {
+        for (std::uint32_t e = goff[i]; e < goff[i + 1]; ++e) {
+          const std::uint32_t entry = gent[e];
+          const std::uint32_t side = entry & 1u;
+          const std::uint32_t k = entry >> 1;
+          f += (side ? 1.0 : -1.0) * pair_force[k];
+          t += pair_torque[k].on[side];
+        }
       }
       for (std::uint32_t k = walls.particle_offset[i]; k < walls.particle_offset[i + 1]; ++k) {
         f += walls.force[k];

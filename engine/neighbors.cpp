@@ -193,8 +193,11 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
     out.image.reserve(room);
     out.history.reserve(room);
     out.state.reserve(room);
-    out.load.reserve(room);
-    out.gather_entry.reserve(2 * room);
+    out.force.reserve(room);
+    if (threaded_) {
+      out.torque.reserve(room);
+      out.gather_entry.reserve(2 * room);
+    }
   }
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 xi = p.position[i];
@@ -257,8 +260,31 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
     const contact::History& h = out.history[k];
     out.state[k] = (h.shear_force.squaredNorm() > 0.0 || h.rolling_moment.squaredNorm() > 0.0) ? kTouching : 0;
   }
-  out.load.assign(m, PairLoad{});
-  build_gather(n, out, cursor_);
+  out.force.assign(m, Vec3::Zero());
+  size_threaded_storage();
+}
+
+void NeighborList::set_threaded(bool threaded) {
+  if (threaded == threaded_) return;
+  threaded_ = threaded;
+  if (built_) size_threaded_storage();
+}
+
+void NeighborList::size_threaded_storage() {
+  PairList& l = pairs_;
+  if (threaded_) {
+    l.torque.assign(l.size(), PairTorques{});
+    build_gather(l.first_offset.empty() ? 0 : l.first_offset.size() - 1, l, cursor_);
+  } else {
+    l.torque.clear();
+    l.torque.shrink_to_fit();
+    l.gather_offset.clear();
+    l.gather_offset.shrink_to_fit();
+    l.gather_entry.clear();
+    l.gather_entry.shrink_to_fit();
+    cursor_.clear();
+    cursor_.shrink_to_fit();
+  }
 }
 
 void NeighborList::build_gather(std::size_t n, PairList& list, std::vector<std::uint32_t>& cursor) {
@@ -330,8 +356,8 @@ void NeighborList::restore(const State& s, PairList pairs, WallContactList walls
   builds_ = s.builds;
   pairs_ = std::move(pairs);
   walls_ = std::move(walls);
-  build_gather(reference_.size(), pairs_, cursor_);
   built_ = true;
+  size_threaded_storage();
 }
 
 }  // namespace shearlab::engine
@@ -344,9 +370,8 @@ std::size_t bytes(const std::vector<T>& v) {
   return v.capacity() * sizeof(T);
 }
 std::size_t list_bytes(const PairList& l) {
-  return bytes(l.first) + bytes(l.second) + bytes(l.image) + bytes(l.history) + bytes(l.state) + bytes(l.load) +
-         bytes(l.first_offset) + bytes(l.gather_offset) +
-         bytes(l.gather_entry);
+  return bytes(l.first) + bytes(l.second) + bytes(l.image) + bytes(l.history) + bytes(l.state) + bytes(l.force) +
+         bytes(l.torque) + bytes(l.first_offset) + bytes(l.gather_offset) + bytes(l.gather_entry);
 }
 std::size_t list_bytes(const WallContactList& l) {
   return bytes(l.particle) + bytes(l.wall) + bytes(l.history) + bytes(l.state) + bytes(l.force) + bytes(l.torque) +

@@ -24,6 +24,11 @@ class NeighborList {
   bool stale(double max_displacement, const PeriodicCell& cell, const std::vector<Wall>& walls,
              double skin) const;
 
+  // Whether the force loop runs on more than one thread: only then do the pairs keep
+  // their torques and the per-particle gather lists (allocated or freed here, at once
+  // if the lists exist, else at the next build).
+  void set_threaded(bool threaded);
+
   PairList& pairs() { return pairs_; }
   const PairList& pairs() const { return pairs_; }
   WallContactList& wall_contacts() { return walls_; }
@@ -59,6 +64,7 @@ class NeighborList {
   void build_pairs(const Particles& p, const PeriodicCell& cell, double skin);
   void build_wall_candidates(const Particles& p, const std::vector<Wall>& walls, double skin);
   static void build_gather(std::size_t n, PairList& list, std::vector<std::uint32_t>& cursor);
+  void size_threaded_storage();
 
   PairList pairs_;
   WallContactList walls_;
@@ -74,6 +80,7 @@ class NeighborList {
   double affine_slack_ = 0.0;
   std::uint64_t builds_ = 0;
   bool built_ = false;
+  bool threaded_ = false;
 };
 
 }  // namespace shearlab::engine

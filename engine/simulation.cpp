@@ -178,6 +178,7 @@ double Simulation::timestep() const {
 void Simulation::prepare() {
   resolve_timestep();
   threads_ = settings_.threads > 0 ? settings_.threads : omp_get_max_threads();
+  neighbors_.set_threaded(threads_ > 1);
   if (settings_.skin > 0.0) {
     skin_ = settings_.skin;
   } else {
@@ -258,7 +259,7 @@ ContactRecord Simulation::pair_record(std::size_t k) const {
   ContactRecord c;
   c.first = pl.first[k];
   c.second = pl.second[k];
-  c.force = pl.load[k].force;
+  c.force = pl.force[k];
   c.branch = p.position[c.second] + cell_.image_shift(pl.image[k]) - p.position[c.first];
   const double dist = c.branch.norm();
   const Vec3 n = c.branch / dist;

@@ -143,8 +143,8 @@ void save_checkpoint(const Simulation& sim, const std::string& path) {
     put_images(f, "/neighbors/pairs/image", pl.image);
     put_history(f, "/neighbors/pairs/history", pl.history);
     f.write("/neighbors/pairs/state", pl.state.data(), pl.state.size());
-    f.write("/neighbors/pairs/load", pl.load.empty() ? nullptr : pl.load.data()->force.data(), 9 * pl.load.size(),
-            {pl.load.size(), 9});
+    f.write("/neighbors/pairs/force", pl.force.empty() ? nullptr : pl.force.data()->data(), 3 * pl.force.size(),
+            {pl.force.size(), 3});
     f.write("/neighbors/pairs/first_offset", pl.first_offset.data(), pl.first_offset.size());
     const WallContactList& wl = sim.neighbors_.wall_contacts();
     f.write("/neighbors/walls/particle", wl.particle.data(), wl.particle.size());
@@ -266,14 +266,14 @@ Simulation load_checkpoint(const std::string& path) {
     get_history(f, "/neighbors/pairs/history", pl.history);
     f.read("/neighbors/pairs/state", pl.state);
     {
+      // Checkpoints before the per-pair torques became optional kept force and both
+      // torques per pair ("load", 9 values); only the force is state worth reading.
       std::vector<double> raw;
-      f.read("/neighbors/pairs/load", raw);
-      pl.load.resize(raw.size() / 9);
-      for (std::size_t k = 0; k < pl.load.size(); ++k) {
-        pl.load[k].force = vec_of(raw, 9 * k);
-        pl.load[k].torque[0] = vec_of(raw, 9 * k + 3);
-        pl.load[k].torque[1] = vec_of(raw, 9 * k + 6);
-      }
+      const bool old_layout = !f.exists("/neighbors/pairs/force");
+      f.read(old_layout ? "/neighbors/pairs/load" : "/neighbors/pairs/force", raw);
+      const std::size_t stride = old_layout ? 9 : 3;
+      pl.force.resize(raw.size() / stride);
+      for (std::size_t k = 0; k < pl.force.size(); ++k) pl.force[k] = vec_of(raw, stride * k);
     }
     f.read("/neighbors/pairs/first_offset", pl.first_offset);
     WallContactList wl;
