@@ -23,57 +23,47 @@ constexpr int kLanes = 64;
 
 struct Batch {
   int n = 0;
-  alignas(64) std::uint32_t pair[kLanes], first[kLanes], second[kLanes];
+  alignas(64) std::uint32_t pair[kLanes];
   alignas(64) double dx[kLanes], dy[kLanes], dz[kLanes], dist2[kLanes];
+  alignas(64) double ri[kLanes], rj[kLanes], mi[kLanes], mj[kLanes], mui[kLanes], muj[kLanes];
+  alignas(64) double vx[kLanes], vy[kLanes], vz[kLanes];  // v_j - v_i
   alignas(64) double ux[kLanes], uy[kLanes], uz[kLanes];  // velocity of j's image (0 if not imaged)
-  // Results: new history, force, torques.
+  alignas(64) double wix[kLanes], wiy[kLanes], wiz[kLanes], wjx[kLanes], wjy[kLanes], wjz[kLanes];
+  // History in, new history out.
   alignas(64) double sx[kLanes], sy[kLanes], sz[kLanes], mx[kLanes], my[kLanes], mz[kLanes];
+  // Results.
   alignas(64) double fx[kLanes], fy[kLanes], fz[kLanes];
   alignas(64) double tix[kLanes], tiy[kLanes], tiz[kLanes], tjx[kLanes], tjy[kLanes], tjz[kLanes];
   alignas(64) double slip[kLanes], roll[kLanes], dash[kLanes];
   alignas(64) double sliding[kLanes], rolling_slip[kLanes], large_turn[kLanes];  // 1 or 0
 };
 
-// What the lanes read of the particles (3 doubles per vector) and of the pair histories
-// (6 doubles per pair), through the lanes' indices: the vector loop gathers them. Plain
-// restrict pointers as arguments: through a struct the compiler gives up the gathers.
-#define SHEARLAB_LANE_SOURCES                                                                \
-  const double *__restrict v, const double *__restrict w, const double *__restrict r,        \
-      const double *__restrict m, const double *__restrict mu_r, const double *__restrict history
-#define SHEARLAB_LANE_SOURCE_ARGS v, w, r, m, mu_r, history
-
-static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(contact::History) == 6 * sizeof(double),
-              "the lanes read particles and histories as flat arrays of doubles");
-
 using contact::LaneVec;
 
 // The law on lane c of the batch: reads the lane's inputs, writes its results (the new
 // history over the old).
 template <bool Rolling, bool RatioDamping, bool Exact>
-SHEARLAB_INLINE void evaluate_lane(Batch& b, int c, SHEARLAB_LANE_SOURCES, const PairMixing& mix, double dt) {
-  const std::size_t i = b.first[c], j = b.second[c], k = b.pair[c];
-  const double ri = r[i], rj = r[j];
+SHEARLAB_INLINE void evaluate_lane(Batch& b, int c, const PairMixing& mix, double dt) {
   const double dist = std::sqrt(b.dist2[c]);
   const LaneVec d{b.dx[c], b.dy[c], b.dz[c]};
   contact::KinematicsT<LaneVec> kin;
   kin.normal = d * (1.0 / dist);
-  kin.overlap = ri + rj - dist;
+  kin.overlap = b.ri[c] + b.rj[c] - dist;
   kin.dt = dt;
   // Lever arms a_i = l_i n and a_j = -l_j n to the contact point at the middle of the
   // overlap: keeps angular momentum exact (the torques balance the pair's couple).
-  const double li = ri - 0.5 * kin.overlap;
-  const double lj = rj - 0.5 * kin.overlap;
-  const LaneVec wi{w[3 * i], w[3 * i + 1], w[3 * i + 2]};
-  const LaneVec wj{w[3 * j], w[3 * j + 1], w[3 * j + 2]};
-  const LaneVec dv{v[3 * j] - v[3 * i], v[3 * j + 1] - v[3 * i + 1], v[3 * j + 2] - v[3 * i + 2]};
+  const double li = b.ri[c] - 0.5 * kin.overlap;
+  const double lj = b.rj[c] - 0.5 * kin.overlap;
+  const LaneVec wi{b.wix[c], b.wiy[c], b.wiz[c]};
+  const LaneVec wj{b.wjx[c], b.wjy[c], b.wjz[c]};
   // v_rel = v_j + w_j x a_j - v_i - w_i x a_i = v_j - v_i - (l_i w_i + l_j w_j) x n
-  kin.relative_velocity = dv - (li * wi + lj * wj).cross(kin.normal) +
+  kin.relative_velocity = LaneVec{b.vx[c], b.vy[c], b.vz[c]} - (li * wi + lj * wj).cross(kin.normal) +
                           LaneVec{b.ux[c], b.uy[c], b.uz[c]};
   kin.relative_spin = wi - wj;
-  const contact::Params prm = mix_ball_ball<RatioDamping>(mix, ri, rj, m[i], m[j], mu_r[i], mu_r[j]);
+  const contact::Params prm = mix_ball_ball<RatioDamping>(mix, b.ri[c], b.rj[c], b.mi[c], b.mj[c], b.mui[c], b.muj[c]);
   contact::HistoryT<LaneVec> h;
-  h.shear_force = {history[6 * k], history[6 * k + 1], history[6 * k + 2]};
-  h.rolling_moment = {history[6 * k + 3], history[6 * k + 4], history[6 * k + 5]};
+  h.shear_force = {b.sx[c], b.sy[c], b.sz[c]};
+  h.rolling_moment = {b.mx[c], b.my[c], b.mz[c]};
   const contact::OutcomeT<LaneVec> o = contact::evaluate_law<Rolling, Exact>(prm, kin, h);
   // T_i = a_i x (-F) + M = -l_i (n x F) + M;  T_j = a_j x F - M = -l_j (n x F) - M.
   const LaneVec nxf = kin.normal.cross(o.force);
@@ -95,42 +85,35 @@ SHEARLAB_INLINE void evaluate_lane(Batch& b, int c, SHEARLAB_LANE_SOURCES, const
 
 // Pass 2 over one batch, without the exact rescale of a large turn (redone per lane).
 template <bool Rolling, bool RatioDamping>
-SHEARLAB_INLINE void evaluate_lanes(Batch& b, SHEARLAB_LANE_SOURCES, const PairMixing& mix, double dt) {
+SHEARLAB_INLINE void evaluate_lanes(Batch& b, const PairMixing& mix, double dt) {
   const int n = b.n;
 #pragma GCC ivdep
-  for (int c = 0; c < n; ++c) evaluate_lane<Rolling, RatioDamping, false>(b, c, SHEARLAB_LANE_SOURCE_ARGS, mix, dt);
+  for (int c = 0; c < n; ++c) evaluate_lane<Rolling, RatioDamping, false>(b, c, mix, dt);
 }
 
 // Compiled twice: for CPUs with AVX2 (4 lanes) and for any x86-64 (SSE2, 2 lanes); the
 // loader picks one at start-up. Lane arithmetic is IEEE either way and nothing is
 // contracted into FMAs (CMakeLists.txt), so both give the same bits.
 #define SHEARLAB_LANES_CLONES [[gnu::target_clones("avx2", "default")]]
-SHEARLAB_LANES_CLONES void evaluate_batch_rolling(Batch& b, SHEARLAB_LANE_SOURCES, const PairMixing& mix, double dt) {
-  evaluate_lanes<true, false>(b, SHEARLAB_LANE_SOURCE_ARGS, mix, dt);
+SHEARLAB_LANES_CLONES void evaluate_batch_rolling(Batch& b, const PairMixing& mix, double dt) {
+  evaluate_lanes<true, false>(b, mix, dt);
 }
-SHEARLAB_LANES_CLONES void evaluate_batch_rolling_ratio(Batch& b, SHEARLAB_LANE_SOURCES, const PairMixing& mix, double dt) {
-  evaluate_lanes<true, true>(b, SHEARLAB_LANE_SOURCE_ARGS, mix, dt);
+SHEARLAB_LANES_CLONES void evaluate_batch_rolling_ratio(Batch& b, const PairMixing& mix, double dt) {
+  evaluate_lanes<true, true>(b, mix, dt);
 }
-SHEARLAB_LANES_CLONES void evaluate_batch_plain(Batch& b, SHEARLAB_LANE_SOURCES, const PairMixing& mix, double dt) {
-  evaluate_lanes<false, false>(b, SHEARLAB_LANE_SOURCE_ARGS, mix, dt);
+SHEARLAB_LANES_CLONES void evaluate_batch_plain(Batch& b, const PairMixing& mix, double dt) {
+  evaluate_lanes<false, false>(b, mix, dt);
 }
-SHEARLAB_LANES_CLONES void evaluate_batch_ratio(Batch& b, SHEARLAB_LANE_SOURCES, const PairMixing& mix, double dt) {
-  evaluate_lanes<false, true>(b, SHEARLAB_LANE_SOURCE_ARGS, mix, dt);
+SHEARLAB_LANES_CLONES void evaluate_batch_ratio(Batch& b, const PairMixing& mix, double dt) {
+  evaluate_lanes<false, true>(b, mix, dt);
 }
 
 template <bool Rolling>
-void evaluate_batch(Batch& b, SHEARLAB_LANE_SOURCES, const PairMixing& mix, bool ratio_damping, double dt) {
-  if constexpr (Rolling) {
-    if (ratio_damping)
-      evaluate_batch_rolling_ratio(b, SHEARLAB_LANE_SOURCE_ARGS, mix, dt);
-    else
-      evaluate_batch_rolling(b, SHEARLAB_LANE_SOURCE_ARGS, mix, dt);
-  } else {
-    if (ratio_damping)
-      evaluate_batch_ratio(b, SHEARLAB_LANE_SOURCE_ARGS, mix, dt);
-    else
-      evaluate_batch_plain(b, SHEARLAB_LANE_SOURCE_ARGS, mix, dt);
-  }
+void evaluate_batch(Batch& b, const PairMixing& mix, bool ratio_damping, double dt) {
+  if constexpr (Rolling)
+    ratio_damping ? evaluate_batch_rolling_ratio(b, mix, dt) : evaluate_batch_rolling(b, mix, dt);
+  else
+    ratio_damping ? evaluate_batch_ratio(b, mix, dt) : evaluate_batch_plain(b, mix, dt);
 }
 
 // Scatter = true (one thread): each pair adds its force and torques to its two particles
@@ -175,20 +158,20 @@ EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell_in, const Con
 #pragma omp parallel num_threads(threads) if (!Scatter && nchunks > 1)
   {
     Batch b;  // per thread, on its stack: the step allocates nothing
-    const double* vd = v->data();
-    const double* wd = w->data();
-    const double* hd = history->shear_force.data();
     EnergyIncrement sum;
     // Passes 2 and 3 for the lanes filled so far.
     auto flush = [&]() {
-      evaluate_batch<Rolling>(b, vd, wd, r, mass, mu_r, hd, mix, ratio_damping, dt);
+      evaluate_batch<Rolling>(b, mix, ratio_damping, dt);
       for (int c = 0; c < b.n; ++c) {
         const std::uint32_t k = b.pair[c];
         if (b.large_turn[c] != 0.0) {  // rare: redo this lane with the exact rescale
+          const contact::History& h = history[k];
+          b.sx[c] = h.shear_force.x(), b.sy[c] = h.shear_force.y(), b.sz[c] = h.shear_force.z();
+          b.mx[c] = h.rolling_moment.x(), b.my[c] = h.rolling_moment.y(), b.mz[c] = h.rolling_moment.z();
           if (ratio_damping)
-            evaluate_lane<Rolling, true, true>(b, c, vd, wd, r, mass, mu_r, hd, mix, dt);
+            evaluate_lane<Rolling, true, true>(b, c, mix, dt);
           else
-            evaluate_lane<Rolling, false, true>(b, c, vd, wd, r, mass, mu_r, hd, mix, dt);
+            evaluate_lane<Rolling, false, true>(b, c, mix, dt);
         }
         const Vec3 f(b.fx[c], b.fy[c], b.fz[c]);
         history[k].shear_force = Vec3(b.sx[c], b.sy[c], b.sz[c]);
@@ -199,7 +182,7 @@ EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell_in, const Con
         const Vec3 ti(b.tix[c], b.tiy[c], b.tiz[c]);
         const Vec3 tj(b.tjx[c], b.tjy[c], b.tjz[c]);
         if constexpr (Scatter) {
-          const std::uint32_t i = b.first[c], j = b.second[c];
+          const std::uint32_t i = first[k], j = second[k];
           fsum[i] -= f;
           tsum[i] += ti;
           fsum[j] += f;
@@ -242,11 +225,20 @@ EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell_in, const Con
         }
         const int l = b.n++;
         b.pair[l] = static_cast<std::uint32_t>(k);
-        b.first[l] = i, b.second[l] = j;
         b.dx[l] = d.x(), b.dy[l] = d.y(), b.dz[l] = d.z();
         b.dist2[l] = dist2;
+        b.ri[l] = r[i], b.rj[l] = r[j];
+        b.mi[l] = mass[i], b.mj[l] = mass[j];
+        b.mui[l] = mu_r[i], b.muj[l] = mu_r[j];
+        const Vec3 dv = v[j] - v[i];
         const Vec3 u = imaged ? cell.image_velocity(im) : Vec3(Vec3::Zero());
+        b.vx[l] = dv.x(), b.vy[l] = dv.y(), b.vz[l] = dv.z();
         b.ux[l] = u.x(), b.uy[l] = u.y(), b.uz[l] = u.z();
+        b.wix[l] = w[i].x(), b.wiy[l] = w[i].y(), b.wiz[l] = w[i].z();
+        b.wjx[l] = w[j].x(), b.wjy[l] = w[j].y(), b.wjz[l] = w[j].z();
+        const contact::History& h = history[k];
+        b.sx[l] = h.shear_force.x(), b.sy[l] = h.shear_force.y(), b.sz[l] = h.shear_force.z();
+        b.mx[l] = h.rolling_moment.x(), b.my[l] = h.rolling_moment.y(), b.mz[l] = h.rolling_moment.z();
         if (b.n == kLanes) flush();
       }
       flush();
