@@ -123,7 +123,7 @@ void evaluate_batch(Batch& b, const PairMixing& mix, bool ratio_damping, double 
 // and reading everything back.
 template <bool Scatter, bool Rolling>
 EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell_in, const ContactModel& model_in, double dt,
-                            PairList& pairs, std::vector<EnergyIncrement>& chunks, int threads) {
+                            PairList& pairs, std::vector<EnergyIncrement>& chunks, int threads, bool record) {
   // Local copies and raw pointers: the byte-sized state stores may alias anything, which
   // would otherwise make the compiler reload every parameter and array after each one.
   const PairMixing mix(model_in);
@@ -178,7 +178,7 @@ EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell_in, const Con
         history[k].rolling_moment = Vec3(b.mx[c], b.my[c], b.mz[c]);
         state[k] = static_cast<std::uint8_t>(kTouching | (b.sliding[c] != 0.0 ? kSliding : 0) |
                                              (b.rolling_slip[c] != 0.0 ? kRollingSlip : 0));
-        pair_force[k] = f;
+        if (!Scatter || record) pair_force[k] = f;
         const Vec3 ti(b.tix[c], b.tiy[c], b.tiz[c]);
         const Vec3 tj(b.tjx[c], b.tjy[c], b.tjz[c]);
         if constexpr (Scatter) {
@@ -219,7 +219,7 @@ EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell_in, const Con
           if (state[k] == 0) continue;
           state[k] = 0;
           history[k] = contact::History{};
-          pair_force[k] = Vec3::Zero();
+          pair_force[k] = Vec3::Zero();  // also when not recording: apart means zero
           if constexpr (!Scatter) pair_torque[k] = PairTorques{};
           continue;
         }
@@ -253,13 +253,15 @@ EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell_in, const Con
 }  // namespace
 
 EnergyIncrement compute_pair_forces(Particles& p, const PeriodicCell& cell, const ContactModel& model, double dt,
-                                    PairList& pairs, std::vector<EnergyIncrement>& chunks, int threads) {
+                                    PairList& pairs, std::vector<EnergyIncrement>& chunks, int threads,
+                                    bool record_pair_forces) {
   const bool rolling = model.rolling_resistance;
+  const bool rec = record_pair_forces;
   if (threads <= 1)
-    return rolling ? pair_forces<true, true>(p, cell, model, dt, pairs, chunks, 1)
-                   : pair_forces<true, false>(p, cell, model, dt, pairs, chunks, 1);
-  return rolling ? pair_forces<false, true>(p, cell, model, dt, pairs, chunks, threads)
-                 : pair_forces<false, false>(p, cell, model, dt, pairs, chunks, threads);
+    return rolling ? pair_forces<true, true>(p, cell, model, dt, pairs, chunks, 1, rec)
+                   : pair_forces<true, false>(p, cell, model, dt, pairs, chunks, 1, rec);
+  return rolling ? pair_forces<false, true>(p, cell, model, dt, pairs, chunks, threads, true)
+                 : pair_forces<false, false>(p, cell, model, dt, pairs, chunks, threads, true);
 }
 
 EnergyIncrement compute_wall_forces(const Particles& p, const std::vector<Wall>& walls, const ContactModel& model,

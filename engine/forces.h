@@ -32,8 +32,13 @@ struct EnergyIncrement {
 // forces and torques into p.force / p.torque (bit for bit what the gather of
 // advance_particles computes with more threads; see forces.cpp).
 // `chunks` is scratch (kept by the caller so that the step allocates nothing).
+// record_pair_forces = false (one thread only) leaves pairs.force as it was: the forces
+// are read between calls to Simulation::step, so only its last step need store them
+// (24 bytes per contact per step less to write, which counts once the list leaves the
+// caches).
 EnergyIncrement compute_pair_forces(Particles& p, const PeriodicCell& cell, const ContactModel& model, double dt,
-                                    PairList& pairs, std::vector<EnergyIncrement>& chunks, int threads);
+                                    PairList& pairs, std::vector<EnergyIncrement>& chunks, int threads,
+                                    bool record_pair_forces = true);
 
 // Fills the wall contact list and each wall's load (serial: walls touch few particles).
 EnergyIncrement compute_wall_forces(const Particles& p, const std::vector<Wall>& walls, const ContactModel& model,

@@ -198,7 +198,7 @@ void Simulation::step(std::uint64_t n) {
       max_displacement_ = 0.0;
     }
     EnergyIncrement e = compute_pair_forces(particles_, cell_, settings_.contact, dt_, neighbors_.pairs(),
-                                            force_chunks_, threads_);
+                                            force_chunks_, threads_, /*record_pair_forces=*/s + 1 == n);
     if (!walls_.empty())
       e += compute_wall_forces(particles_, walls_, settings_.contact, dt_, neighbors_.wall_contacts(), wall_loads_);
     const MotionIncrement mi = advance_particles(particles_, neighbors_.pairs(), neighbors_.wall_contacts(), motion,
