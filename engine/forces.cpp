@@ -1,5 +1,6 @@
 #include "engine/forces.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/contact/lane_vec.h"
@@ -271,25 +272,22 @@ EnergyIncrement compute_wall_forces(const Particles& p, const std::vector<Wall>&
   for (std::size_t k = 0; k < contacts.size(); ++k) {
     const std::uint32_t i = contacts.particle[k];
     const Wall& wall = walls[contacts.wall[k]];
-    const Vec3 rel = p.position[i] - wall.point;
-    const double h = rel.dot(wall.normal);
     const double ri = p.radius[i];
-    const bool inside = std::abs(rel.dot(wall.axis_u)) <= wall.half_u &&
-                        std::abs(rel.dot(wall.axis_v())) <= wall.half_v;
-    if (h >= ri || h <= 0.0 || !inside) {
+    const WallGap g = wall_gap(wall, p.position[i]);
+    const Vec3& point = g.point;
+    if (g.gap >= ri || !g.in_front) {
       contacts.state[k] = 0;
       contacts.history[k] = contact::History{};
       contacts.force[k].setZero();
       contacts.torque[k].setZero();
-      contacts.point[k] = p.position[i] - h * wall.normal;
+      contacts.point[k] = point;
       continue;
     }
-    // Body 1 = the particle, body 2 = the wall; the normal points from ball to wall.
+    // Body 1 = the particle, body 2 = the wall.
     contact::Kinematics kin;
-    kin.normal = -wall.normal;
-    kin.overlap = ri - h;
+    kin.normal = g.normal;  // from ball to wall
+    kin.overlap = ri - g.gap;
     kin.dt = dt;
-    const Vec3 point = p.position[i] - h * wall.normal;
     const Vec3 arm = point - p.position[i];
     const Vec3 vwall = wall.velocity_at(point);
     kin.relative_velocity = vwall - (p.velocity[i] + p.angular_velocity[i].cross(arm));

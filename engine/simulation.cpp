@@ -245,7 +245,7 @@ EnergyReport Simulation::energy() const {
     if (!(wl.state[k] & kTouching)) continue;
     const std::uint32_t i = wl.particle[k];
     const Wall& w = walls_[wl.wall[k]];
-    const double overlap = std::max(0.0, p.radius[i] - (p.position[i] - w.point).dot(w.normal));
+    const double overlap = std::max(0.0, p.radius[i] - wall_gap(w, p.position[i]).gap);
     const contact::Params prm =
         ball_wall_params(m, p.radius[i], p.mass[i], p.rolling_friction[i], w.friction, w.rolling_friction);
     r.elastic += contact::elastic_energy(prm, overlap, wl.history[k]);
@@ -280,7 +280,8 @@ ContactRecord Simulation::wall_record(std::size_t k) const {
   c.force = -wl.force[k];
   c.point = wl.point[k];
   c.branch = c.point - particles_.position[c.first];
-  c.normal_force = std::max(0.0, -wl.force[k].dot(-walls_[c.second].normal));
+  // Along the line from the centre to the wall (the face normal, or towards an edge).
+  c.normal_force = std::max(0.0, c.force.dot(wall_gap(walls_[c.second], particles_.position[c.first]).normal));
   c.sliding = wl.state[k] & kSliding;
   c.rolling_slip = wl.state[k] & kRollingSlip;
   return c;

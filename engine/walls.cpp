@@ -1,11 +1,31 @@
 #include "engine/walls.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "core/errors.h"
 
 namespace shearlab::engine {
+
+WallGap wall_gap(const Wall& w, const Vec3& x) {
+  WallGap g;
+  const Vec3 rel = x - w.point;
+  const double h = rel.dot(w.normal);
+  const Vec3 axis_v = w.axis_v();
+  const double u = rel.dot(w.axis_u), v = rel.dot(axis_v);
+  g.in_front = h > 0.0;
+  g.point = x - h * w.normal;
+  g.normal = -w.normal;
+  g.gap = h;
+  if (std::abs(u) > w.half_u || std::abs(v) > w.half_v) {
+    g.point += (std::clamp(u, -w.half_u, w.half_u) - u) * w.axis_u + (std::clamp(v, -w.half_v, w.half_v) - v) * axis_v;
+    const Vec3 d = g.point - x;
+    g.gap = d.norm();
+    if (g.gap > 0.0) g.normal = d / g.gap;
+  }
+  return g;
+}
 
 void move_wall(Wall& w, double dt) {
   w.point += w.velocity * dt;

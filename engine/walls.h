@@ -29,6 +29,18 @@ struct Wall {
   Vec3 velocity_at(const Vec3& p) const { return velocity + angular_velocity.cross(p - hinge); }
 };
 
+// Where a sphere centred at x meets a finite wall: the nearest point of the rectangle
+// (on its face when x projects inside it, else on its nearest edge or corner), the unit
+// normal from the centre towards that point, and the distance to it. in_front is false
+// for a centre on or behind the plane (walls are one-sided).
+struct WallGap {
+  Vec3 point = Vec3::Zero();
+  Vec3 normal = Vec3::Zero();
+  double gap = 0.0;
+  bool in_front = false;
+};
+WallGap wall_gap(const Wall& w, const Vec3& x);
+
 // What the walls felt in the last step.
 struct WallLoad {
   Vec3 force = Vec3::Zero();   // N, total force of the particles on the wall

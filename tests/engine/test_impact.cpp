@@ -212,3 +212,38 @@ TEST(ObliqueImpact, sticking_contact_conserves_angular_momentum_and_reverses_con
   const double vc_after = w.velocity_after.x() - r * w.spin_after.y();
   EXPECT_NEAR(vc_after, -vt, 0.02 * vt);  // 2 %: the lever arm shrinks with the overlap
 }
+
+TEST(NormalImpact, sphere_hitting_the_edge_of_a_finite_wall_rebounds_along_the_line_to_the_edge) {
+  // A plate z = 0 ending at x = 5 R; the sphere comes at 45 degrees straight at that edge,
+  // from beyond it (its centre never projects onto the plate). Head-on against a line:
+  // contact time pi sqrt(m / kn) and rebound along the same line, within 0.5 %.
+  const double r = 1e-3, rho = 2650, v0 = 0.1, kn = 1e5;
+  const double m = sphere_mass(r, rho);
+  const double tc = std::numbers::pi * std::sqrt(m / kn);
+  SimulationSettings s = impact_settings(kn, kn / 2, 0.5);
+  s.timestep = tc / 2000;
+  Simulation sim(s);
+  const Vec3 dir = Vec3(1, 0, 1).normalized();
+  const Vec3 edge(5 * r, 0, 0);
+  sim.add_particle({.position = edge + 1.01 * r * dir, .radius = r, .density = rho, .velocity = -v0 * dir});
+  Wall w;
+  w.normal = Vec3::UnitZ();
+  w.half_u = 5 * r;
+  sim.add_wall(w);
+  bool started = false;
+  double t0 = 0.0, contact_time = 0.0;
+  for (int k = 0; k < 100000 && contact_time == 0.0; ++k) {
+    sim.step();
+    const bool touching = sim.wall_load(0).contacts > 0;
+    if (touching && !started) {
+      started = true;
+      t0 = sim.time() - s.timestep;
+    }
+    if (started && !touching) contact_time = sim.time() - s.timestep - t0;
+  }
+  ASSERT_TRUE(started) << "the edge was never touched";
+  EXPECT_NEAR(contact_time, tc, 0.005 * tc);
+  const Vec3 v = sim.particles().velocity[0];
+  EXPECT_NEAR(v.norm(), v0, 0.005 * v0);
+  EXPECT_NEAR(v.normalized().dot(dir), 1.0, 1e-6);
+}
