@@ -117,6 +117,115 @@ void evaluate_batch(Batch& b, const PairMixing& mix, bool ratio_damping, double 
     ratio_damping ? evaluate_batch_ratio(b, mix, dt) : evaluate_batch_plain(b, mix, dt);
 }
 
+// Pass 3 for the lanes of one batch. Every array is a restrict parameter: captured by a
+// lambda or shared into an OpenMP region, the same pointers lose that promise and the
+// compiler reloads them after every store (seen in the profile).
+template <bool Scatter, bool Rolling>
+SHEARLAB_INLINE void write_back(Batch& b, const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell,
+                                double dt, bool record, const std::uint32_t* __restrict first,
+                                const std::uint32_t* __restrict second, const Image* __restrict image,
+                                contact::History* __restrict history, std::uint8_t* __restrict state,
+                                Vec3* __restrict pair_force, PairTorques* __restrict pair_torque,
+                                Vec3* __restrict fsum, Vec3* __restrict tsum, EnergyIncrement& energy) {
+  evaluate_batch<Rolling>(b, mix, ratio_damping, dt);
+  double friction = energy.friction, rolling = energy.rolling, dashpot = energy.dashpot, boundary = energy.boundary;
+  for (int c = 0; c < b.n; ++c) {
+    const std::uint32_t k = b.pair[c];
+    if (b.large_turn[c] != 0.0) {  // rare: redo this lane with the exact rescale
+      const contact::History& h = history[k];
+      b.sx[c] = h.shear_force.x(), b.sy[c] = h.shear_force.y(), b.sz[c] = h.shear_force.z();
+      b.mx[c] = h.rolling_moment.x(), b.my[c] = h.rolling_moment.y(), b.mz[c] = h.rolling_moment.z();
+      if (ratio_damping)
+        evaluate_lane<Rolling, true, true>(b, c, mix, dt);
+      else
+        evaluate_lane<Rolling, false, true>(b, c, mix, dt);
+    }
+    const Vec3 f(b.fx[c], b.fy[c], b.fz[c]);
+    history[k].shear_force = Vec3(b.sx[c], b.sy[c], b.sz[c]);
+    history[k].rolling_moment = Vec3(b.mx[c], b.my[c], b.mz[c]);
+    state[k] = static_cast<std::uint8_t>(kTouching | (b.sliding[c] != 0.0 ? kSliding : 0) |
+                                         (b.rolling_slip[c] != 0.0 ? kRollingSlip : 0));
+    if (!Scatter || record) pair_force[k] = f;
+    const Vec3 ti(b.tix[c], b.tiy[c], b.tiz[c]);
+    const Vec3 tj(b.tjx[c], b.tjy[c], b.tjz[c]);
+    if constexpr (Scatter) {
+      const std::uint32_t i = first[k], j = second[k];
+      fsum[i] -= f;
+      tsum[i] += ti;
+      fsum[j] += f;
+      tsum[j] += tj;
+    } else {
+      (void)first, (void)second, (void)fsum, (void)tsum;
+      pair_torque[k].on[0] = ti;
+      pair_torque[k].on[1] = tj;
+    }
+    friction += b.slip[c];
+    rolling += b.roll[c];
+    dashpot += b.dash[c];
+    // Work of the sheared boundary: the image moves with the shear velocity.
+    const Image im = image[k];
+    if (im[2] != 0) boundary -= f.dot(cell.image_velocity(im)) * dt;
+  }
+  energy.friction = friction, energy.rolling = rolling, energy.dashpot = dashpot, energy.boundary = boundary;
+  b.n = 0;
+}
+
+// Passes 1 to 3 over the pairs [k0, k1) (one chunk), with the energy sums of the chunk.
+template <bool Scatter, bool Rolling>
+EnergyIncrement pair_chunk(std::size_t k0, std::size_t k1, Batch& b, const PairMixing& mix, bool ratio_damping,
+                           const PeriodicCell& cell, double dt, bool record, const std::uint32_t* __restrict first,
+                           const std::uint32_t* __restrict second, const Image* __restrict image,
+                           contact::History* __restrict history, std::uint8_t* __restrict state,
+                           Vec3* __restrict pair_force, PairTorques* __restrict pair_torque,
+                           const Vec3* __restrict x, const Vec3* __restrict v, const Vec3* __restrict w,
+                           const double* __restrict r, const double* __restrict mass,
+                           const double* __restrict mu_r, Vec3* __restrict fsum, Vec3* __restrict tsum) {
+  EnergyIncrement sum;
+  b.n = 0;
+  for (std::size_t k = k0; k < k1; ++k) {
+    const std::uint32_t i = first[k];
+    const std::uint32_t j = second[k];
+    const Image im = image[k];
+    const bool imaged = (im[0] | im[1] | im[2]) != 0;
+    const Vec3 shift = imaged ? cell.image_shift(im) : Vec3(Vec3::Zero());
+    const Vec3 d = x[j] + shift - x[i];
+    const double rsum = r[i] + r[j];
+    const double dist2 = d.squaredNorm();
+    if (dist2 >= rsum * rsum) {
+      // Apart: the contact (and its memory) ends, as in PFC and LAMMPS. A pair that
+      // was apart already holds zeros: no need to write them again.
+      if (state[k] == 0) continue;
+      state[k] = 0;
+      history[k] = contact::History{};
+      pair_force[k] = Vec3::Zero();  // also when not recording: apart means zero
+      if constexpr (!Scatter) pair_torque[k] = PairTorques{};
+      continue;
+    }
+    const int l = b.n++;
+    b.pair[l] = static_cast<std::uint32_t>(k);
+    b.dx[l] = d.x(), b.dy[l] = d.y(), b.dz[l] = d.z();
+    b.dist2[l] = dist2;
+    b.ri[l] = r[i], b.rj[l] = r[j];
+    b.mi[l] = mass[i], b.mj[l] = mass[j];
+    b.mui[l] = mu_r[i], b.muj[l] = mu_r[j];
+    const Vec3 dv = v[j] - v[i];
+    const Vec3 u = imaged ? cell.image_velocity(im) : Vec3(Vec3::Zero());
+    b.vx[l] = dv.x(), b.vy[l] = dv.y(), b.vz[l] = dv.z();
+    b.ux[l] = u.x(), b.uy[l] = u.y(), b.uz[l] = u.z();
+    b.wix[l] = w[i].x(), b.wiy[l] = w[i].y(), b.wiz[l] = w[i].z();
+    b.wjx[l] = w[j].x(), b.wjy[l] = w[j].y(), b.wjz[l] = w[j].z();
+    const contact::History& h = history[k];
+    b.sx[l] = h.shear_force.x(), b.sy[l] = h.shear_force.y(), b.sz[l] = h.shear_force.z();
+    b.mx[l] = h.rolling_moment.x(), b.my[l] = h.rolling_moment.y(), b.mz[l] = h.rolling_moment.z();
+    if (b.n == kLanes)
+      write_back<Scatter, Rolling>(b, mix, ratio_damping, cell, dt, record, first, second, image, history, state,
+                                   pair_force, pair_torque, fsum, tsum, sum);
+  }
+  write_back<Scatter, Rolling>(b, mix, ratio_damping, cell, dt, record, first, second, image, history, state,
+                               pair_force, pair_torque, fsum, tsum, sum);
+  return sum;
+}
+
 // Scatter = true (one thread): each pair adds its force and torques to its two particles
 // straight away, in ascending pair order. That is exactly the order in which the
 // per-particle gather of the threaded path sums them (ascending pair index, from
@@ -125,129 +234,48 @@ void evaluate_batch(Batch& b, const PairMixing& mix, bool ratio_damping, double 
 template <bool Scatter, bool Rolling>
 EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell_in, const ContactModel& model_in, double dt,
                             PairList& pairs, std::vector<EnergyIncrement>& chunks, int threads, bool record) {
-  // Local copies and raw pointers: the byte-sized state stores may alias anything, which
-  // would otherwise make the compiler reload every parameter and array after each one.
   const PairMixing mix(model_in);
   const bool ratio_damping = mix.ratio_damping();
   const PeriodicCell cell = cell_in;
   const std::size_t m = pairs.size();
-  const std::uint32_t* __restrict first = pairs.first.data();
-  const std::uint32_t* __restrict second = pairs.second.data();
-  const Image* __restrict image = pairs.image.data();
-  contact::History* __restrict history = pairs.history.data();
-  std::uint8_t* __restrict state = pairs.state.data();
-  Vec3* __restrict pair_force = pairs.force.data();
-  PairTorques* __restrict pair_torque = pairs.torque.data();
   const std::size_t nchunks = (m + kChunk - 1) / kChunk;
   if (chunks.size() < nchunks) chunks.resize(nchunks);
-  const Vec3* __restrict x = p.position.data();
-  const Vec3* __restrict v = p.velocity.data();
-  const Vec3* __restrict w = p.angular_velocity.data();
-  const double* __restrict r = p.radius.data();
-  const double* __restrict mass = p.mass.data();
-  const double* __restrict mu_r = p.rolling_friction.data();
-  Vec3* __restrict fsum = p.force.data();
-  Vec3* __restrict tsum = p.torque.data();
+  EnergyIncrement* chunk_sums = chunks.data();
   if constexpr (Scatter) {
     (void)threads;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      fsum[i].setZero();
-      tsum[i].setZero();
+      p.force[i].setZero();
+      p.torque[i].setZero();
     }
   }
+  const std::uint32_t* first = pairs.first.data();
+  const std::uint32_t* second = pairs.second.data();
+  const Image* image = pairs.image.data();
+  contact::History* history = pairs.history.data();
+  std::uint8_t* state = pairs.state.data();
+  Vec3* pair_force = pairs.force.data();
+  PairTorques* pair_torque = pairs.torque.data();
+  const Vec3* x = p.position.data();
+  const Vec3* v = p.velocity.data();
+  const Vec3* w = p.angular_velocity.data();
+  const double* r = p.radius.data();
+  const double* mass = p.mass.data();
+  const double* mu_r = p.rolling_friction.data();
+  Vec3* fsum = p.force.data();
+  Vec3* tsum = p.torque.data();
 
 #pragma omp parallel num_threads(threads) if (!Scatter && nchunks > 1)
   {
     Batch b;  // per thread, on its stack: the step allocates nothing
-    EnergyIncrement sum;
-    // Passes 2 and 3 for the lanes filled so far.
-    auto flush = [&]() {
-      evaluate_batch<Rolling>(b, mix, ratio_damping, dt);
-      for (int c = 0; c < b.n; ++c) {
-        const std::uint32_t k = b.pair[c];
-        if (b.large_turn[c] != 0.0) {  // rare: redo this lane with the exact rescale
-          const contact::History& h = history[k];
-          b.sx[c] = h.shear_force.x(), b.sy[c] = h.shear_force.y(), b.sz[c] = h.shear_force.z();
-          b.mx[c] = h.rolling_moment.x(), b.my[c] = h.rolling_moment.y(), b.mz[c] = h.rolling_moment.z();
-          if (ratio_damping)
-            evaluate_lane<Rolling, true, true>(b, c, mix, dt);
-          else
-            evaluate_lane<Rolling, false, true>(b, c, mix, dt);
-        }
-        const Vec3 f(b.fx[c], b.fy[c], b.fz[c]);
-        history[k].shear_force = Vec3(b.sx[c], b.sy[c], b.sz[c]);
-        history[k].rolling_moment = Vec3(b.mx[c], b.my[c], b.mz[c]);
-        state[k] = static_cast<std::uint8_t>(kTouching | (b.sliding[c] != 0.0 ? kSliding : 0) |
-                                             (b.rolling_slip[c] != 0.0 ? kRollingSlip : 0));
-        if (!Scatter || record) pair_force[k] = f;
-        const Vec3 ti(b.tix[c], b.tiy[c], b.tiz[c]);
-        const Vec3 tj(b.tjx[c], b.tjy[c], b.tjz[c]);
-        if constexpr (Scatter) {
-          const std::uint32_t i = first[k], j = second[k];
-          fsum[i] -= f;
-          tsum[i] += ti;
-          fsum[j] += f;
-          tsum[j] += tj;
-        } else {
-          pair_torque[k].on[0] = ti;
-          pair_torque[k].on[1] = tj;
-        }
-        sum.friction += b.slip[c];
-        sum.rolling += b.roll[c];
-        sum.dashpot += b.dash[c];
-        // Work of the sheared boundary: the image moves with the shear velocity.
-        const Image im = image[k];
-        if (im[2] != 0) sum.boundary -= f.dot(cell.image_velocity(im)) * dt;
-      }
-      b.n = 0;
-    };
 #pragma omp for schedule(static)
     for (std::size_t c = 0; c < nchunks; ++c) {
-      sum = EnergyIncrement{};
-      const std::size_t end = std::min(m, (c + 1) * kChunk);
-      for (std::size_t k = c * kChunk; k < end; ++k) {
-        const std::uint32_t i = first[k];
-        const std::uint32_t j = second[k];
-        const Image im = image[k];
-        const bool imaged = (im[0] | im[1] | im[2]) != 0;
-        const Vec3 shift = imaged ? cell.image_shift(im) : Vec3(Vec3::Zero());
-        const Vec3 d = x[j] + shift - x[i];
-        const double rsum = r[i] + r[j];
-        const double dist2 = d.squaredNorm();
-        if (dist2 >= rsum * rsum) {
-          // Apart: the contact (and its memory) ends, as in PFC and LAMMPS. A pair that
-          // was apart already holds zeros: no need to write them again.
-          if (state[k] == 0) continue;
-          state[k] = 0;
-          history[k] = contact::History{};
-          pair_force[k] = Vec3::Zero();  // also when not recording: apart means zero
-          if constexpr (!Scatter) pair_torque[k] = PairTorques{};
-          continue;
-        }
-        const int l = b.n++;
-        b.pair[l] = static_cast<std::uint32_t>(k);
-        b.dx[l] = d.x(), b.dy[l] = d.y(), b.dz[l] = d.z();
-        b.dist2[l] = dist2;
-        b.ri[l] = r[i], b.rj[l] = r[j];
-        b.mi[l] = mass[i], b.mj[l] = mass[j];
-        b.mui[l] = mu_r[i], b.muj[l] = mu_r[j];
-        const Vec3 dv = v[j] - v[i];
-        const Vec3 u = imaged ? cell.image_velocity(im) : Vec3(Vec3::Zero());
-        b.vx[l] = dv.x(), b.vy[l] = dv.y(), b.vz[l] = dv.z();
-        b.ux[l] = u.x(), b.uy[l] = u.y(), b.uz[l] = u.z();
-        b.wix[l] = w[i].x(), b.wiy[l] = w[i].y(), b.wiz[l] = w[i].z();
-        b.wjx[l] = w[j].x(), b.wjy[l] = w[j].y(), b.wjz[l] = w[j].z();
-        const contact::History& h = history[k];
-        b.sx[l] = h.shear_force.x(), b.sy[l] = h.shear_force.y(), b.sz[l] = h.shear_force.z();
-        b.mx[l] = h.rolling_moment.x(), b.my[l] = h.rolling_moment.y(), b.mz[l] = h.rolling_moment.z();
-        if (b.n == kLanes) flush();
-      }
-      flush();
-      chunks[c] = sum;
+      chunk_sums[c] = pair_chunk<Scatter, Rolling>(c * kChunk, std::min(m, (c + 1) * kChunk), b, mix, ratio_damping,
+                                                   cell, dt, record, first, second, image, history, state,
+                                                   pair_force, pair_torque, x, v, w, r, mass, mu_r, fsum, tsum);
     }
   }
   EnergyIncrement total;
-  for (std::size_t c = 0; c < nchunks; ++c) total += chunks[c];
+  for (std::size_t c = 0; c < nchunks; ++c) total += chunk_sums[c];
   return total;
 }
 
