@@ -267,7 +267,9 @@ EnergyIncrement pair_forces(Particles& p, const PeriodicCell& cell_in, const Con
 #pragma omp parallel num_threads(threads) if (!Scatter && nchunks > 1)
   {
     Batch b;  // per thread, on its stack: the step allocates nothing
-#pragma omp for schedule(static)
+    // Dynamic: the chunks' costs differ with their touching pairs; each chunk's results go
+    // to its own slots, so which thread computes it does not change a bit.
+#pragma omp for schedule(dynamic, 2)
     for (std::size_t c = 0; c < nchunks; ++c) {
       chunk_sums[c] = pair_chunk<Scatter, Rolling>(c * kChunk, std::min(m, (c + 1) * kChunk), b, mix, ratio_damping,
                                                    cell, dt, record, first, second, image, history, state,
