@@ -8,6 +8,13 @@ add_library(shearlab_apparatus STATIC
   ../protocols/progress.cpp
   ../protocols/specimen_generation.cpp
   ../protocols/simple_shear_test.cpp
+  ../protocols/test_run.cpp
+  ../protocols/generation_stage.cpp
+  ../protocols/consolidation_stage.cpp
+  ../protocols/shear_stage.cpp
+  ../protocols/cyclic_loading.cpp
+  ../protocols/measurement_step.cpp
+  ../protocols/test_summary.cpp
   ../protocols/test_checkpoint.cpp
   ../measure/liquefaction.cpp
   ../io/test_output.cpp

@@ -1,0 +1,102 @@
+// K0 consolidation to sigma_z0: side walls fixed and vertical with the top servo, or a periodic
+// cell shortened along z only.
+#include "engine/protocols/test_run.h"
+
+#include <cmath>
+#include "core/errors.h"
+#include "engine/apparatus/wall_servo.h"
+#include "engine/measure/void_ratio.h"
+#include "engine/protocols/loading_rate.h"
+#include "engine/protocols/specimen_generation.h"
+
+namespace shearlab::engine::detail {
+
+double TestRun::consolidation_speed_cap() const {
+  // Ten times the automatic drained shear rate: consolidation is not measured for I.
+  return 10.0 *
+         automatic_strain_rate(t_.shear.inertial_number_max, d_.d50, d_.rho, t_.sigma_z0, false) *
+         t_.specimen.height;
+}
+
+void TestRun::consolidate() {
+  const double target = t_.sigma_z0;
+  const int chunk = 200;
+  for (int k = 0; k < chunk; ++k) control_vertical_stress(target, consolidation_speed_cap());
+  s_.stage_steps += chunk;
+  const double sigma = vertical_stress();
+  const double h = current_height();
+  // The constrained modulus over the last fifth of the loading (a gas-like start would
+  // make an earlier secant far too soft); it sets the first cyclic period.
+  if (s_.sigma_half == 0 && sigma >= 0.8 * target) {
+    s_.sigma_half = sigma;
+    s_.height_half = h;
+  }
+  const double ratio = unbalanced_force_ratio(*sim_);
+  const bool shear_free =
+      is_periodic(t_.protocol) || std::abs(plate_stresses(*sim_, box_).tau_top) < 0.02 * target;
+  const bool close = std::abs(sigma / target - 1.0) < 0.01 && ratio < 5e-3 && shear_free;
+  s_.converged_checks = close ? s_.converged_checks + 1 : 0;
+  check_stability();
+  report("consolidation", 0.06 + 0.04 * std::clamp(sigma / target, 0.0, 1.0));
+  if (s_.converged_checks >= 3) {
+    const double strain = (s_.height_half - h) / h;
+    s_.constrained_modulus = strain > 0 ? (sigma - s_.sigma_half) / strain : 0.0;
+    s_.e_consolidated = void_ratio(volume(), d_.solids);
+    s_.sigma_consolidated = sigma;
+    if (std::abs(s_.e_consolidated - t_.specimen.e0) > 0.05)
+      throw InputError(
+          t_.source, "specimen.e0",
+          "unreachable: the specimen consolidates to e = " + std::to_string(s_.e_consolidated) +
+              " instead of " + std::to_string(t_.specimen.e0) +
+              " (tune specimen.generation_friction: lower for denser, higher for looser)");
+    start_shear();
+  } else if (s_.stage_steps > 5'000'000) {
+    throw RuntimeError("consolidation did not reach sigma_z0 within 5e6 steps (sigma_z = " +
+                       std::to_string(sigma * kPa) + " kPa)");
+  }
+}
+
+double TestRun::current_height() const {
+  return is_periodic(t_.protocol) ? sim_->cell().length().z() : box_.height(*sim_);
+}
+
+double TestRun::volume() const {
+  return is_periodic(t_.protocol) ? sim_->cell().volume() : box_.volume(*sim_);
+}
+
+// sigma_z at the top plate (box) or of the whole periodic cell [Pa].
+double TestRun::vertical_stress() const {
+  if (is_periodic(t_.protocol)) return love_weber_stress(*sim_, sim_->cell().volume())(2, 2);
+  return plate_stresses(*sim_, box_).sigma_top;
+}
+
+// One step under a vertical stress target (servo), the top not moving in x.
+void TestRun::control_vertical_stress(double target, double speed_cap) {
+  if (is_periodic(t_.protocol)) {
+    // Every 10 steps the cell's height is adjusted in proportion to the stress error.
+    if (sim_->step_count() % 10 == 0) {
+      const double error = std::clamp((target - vertical_stress()) / target, -1.0, 1.0);
+      const double rate = speed_cap / t_.specimen.height;
+      sim_->scale_box(2, 1.0 - error * rate * 10 * sim_->timestep());
+    }
+    sim_->step(1);
+    return;
+  }
+  // The top plate is also free of shear: a horizontal servo to tau = 0 releases the
+  // shear stress that consolidation between rough plates locks in (tens of kPa at
+  // 200 kPa), which would otherwise load the specimen at the start of shear.
+  const double applied = -sim_->wall_load(box_.top).force.x();
+  const double ks = wall_contact_stiffness(*sim_, box_.top, d_.r50) / t_.material.kratio;
+  const double vx = WallServo{0.5, speed_cap}.velocity(-applied, ks, sim_->timestep());
+  drive_top_plate(*sim_, box_, vx, vertical_servo_velocity(target, speed_cap));
+  sim_->step(1);
+}
+
+double TestRun::vertical_servo_velocity(double target, double speed_cap) const {
+  const WallServo servo{0.5, speed_cap};
+  const double force = sim_->wall_load(box_.top).force.z();
+  const double k = wall_contact_stiffness(*sim_, box_.top, d_.r50);
+  // Too little force: move down (-z).
+  return -servo.velocity(target * box_.area() - force, k, sim_->timestep());
+}
+}  // namespace shearlab::engine::detail

@@ -1,0 +1,140 @@
+#pragma once
+// The controller of one simple shear test (private to engine/protocols): its state, and
+// one member per step of the test. The stages live in their own files:
+//   test_run.cpp            the stage loop, checkpoints, progress, blow-up checks
+//   generation_stage.cpp    placement and radius expansion to e0
+//   consolidation_stage.cpp K0 consolidation to sigma_z0 (top servo or periodic cell)
+//   shear_stage.cpp         monotonic shear (drained / undrained / periodic), start of shear
+//   cyclic_loading.cpp      stress-controlled cyclic loading and its period
+//   measurement_step.cpp    the output rows, snapshots and the stop decision
+//   test_summary.cpp        summary.json scalars (peak, critical state, N_liq)
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "engine/apparatus/simple_shear_box.h"
+#include "engine/io/test_record.h"
+#include "engine/measure/liquefaction.h"
+#include "engine/protocols/progress.h"
+#include "engine/protocols/simple_shear_test.h"
+
+namespace shearlab::engine::detail {
+
+constexpr double kPa = 1e-3;  // Pa -> kPa
+constexpr int kProfileBins = 35;
+
+inline bool is_cyclic(Protocol p) { return p == Protocol::undrained_cyclic; }
+inline bool is_periodic(Protocol p) { return p == Protocol::periodic_simple_shear; }
+inline bool is_drained(Protocol p) { return p == Protocol::drained_monotonic; }
+
+// Everything the engine needs that follows from the definition alone (recomputed on resume).
+struct Derived {
+  std::vector<double> radii;  // final sampled radii
+  std::vector<double> sphericity, mu_r;
+  double d50 = 0, r50 = 0, d_max = 0;
+  double rho = 0;     // scaled grain density, for the inertial number
+  double solids = 0;  // solid volume
+  ShearBoxGeometry geometry;
+};
+
+Derived derive(const TestDefinition& t);
+
+// The contact model of the material with a given sliding friction (reduced while radii grow).
+ContactModel contact_model(const MaterialDefinition& m, double friction);
+
+class TestRun {
+ public:
+  TestRun(const TestDefinition& t, const RunOptions& o)
+      : t_(t),
+        o_(o),
+        d_(derive(t)),
+        progress_(o.out_dir / "progress.json", o.progress_out, o.terminal),
+        started_(std::chrono::steady_clock::now()),
+        last_checkpoint_(started_) {}
+
+  TestSummary run();
+
+ private:
+  enum class Stage : int { growth, settle, consolidation, shear, done };
+
+  // The controller's state: plain numbers only, so a checkpoint stores it as bytes.
+  struct State {
+    Stage stage = Stage::growth;
+    int growth_increment = 0;
+    std::int64_t stage_steps = 0;
+    int converged_checks = 0;
+    double sigma_half = 0, height_half = 0;  // consolidation: where sigma passed half the target
+    double constrained_modulus = 0;
+    double e_consolidated = 0, sigma_consolidated = 0;
+    double strain_rate = 0, period = 0;
+    // Cyclic: the loading phase (2 pi per cycle) and, with an automatic period, the
+    // largest strain rate seen in the current quarter cycle (half_cycle counts quarters).
+    double phase = 0, half_cycle_max_rate = 0, last_gamma = 0, last_time = 0;
+    int half_cycle = 0;
+    double shear_t0 = 0, top_x0 = 0;
+    double u0 = 0;  // top displacement at the start of shear (gamma counts from there)
+    double next_output = 0;
+    int next_snapshot = 0;
+    double max_inertial = 0;
+    double wall_time_s = 0;
+    char stop_reason[96] = {};
+  };
+
+  // ---- set-up and generation (generation_stage.cpp)
+  void build();
+  void restore_box();
+  void grow();
+  void settle();
+
+  // ---- K0 consolidation (consolidation_stage.cpp)
+  double consolidation_speed_cap() const;
+  void consolidate();
+  double current_height() const;
+  double volume() const;
+  double vertical_stress() const;
+  void control_vertical_stress(double target, double speed_cap);
+  double vertical_servo_velocity(double target, double speed_cap) const;
+
+  // ---- shear (shear_stage.cpp, cyclic_loading.cpp)
+  void start_shear();
+  double shortest_period() const;
+  double shear_time() const { return sim_->time() - s_.shear_t0; }
+  double gamma() const;
+  double cycles() const;
+  double cyclic_speed_cap() const;
+  double cyclic_servo_velocity() const;
+  void shear();
+  void shear_step();
+  void advance_phase();
+
+  // ---- measurements (measurement_step.cpp)
+  void output_if_due();
+  void set_stop_reason(const char* text);
+  SeriesRow measure() const;
+  void take_snapshot(bool listed = true);
+
+  // ---- bookkeeping (test_run.cpp, test_summary.cpp)
+  void check_stability() const;
+  void enter(Stage s);
+  void report(const char* phase, double fraction);
+  double wall_time() const;
+  void maybe_checkpoint();
+  void finish_outputs();
+  TestSummary summary() const;
+
+  const TestDefinition& t_;
+  const RunOptions& o_;
+  Derived d_;
+  std::unique_ptr<Simulation> sim_;
+  ShearBox box_;
+  State s_;
+  std::vector<SeriesRow> rows_;
+  std::vector<Snapshot> snapshots_;
+  LiquefactionTracker tracker_;
+  ProgressReporter progress_;
+  std::chrono::steady_clock::time_point started_, last_checkpoint_;
+  double wall_time_before_ = 0;
+};
+
+}  // namespace shearlab::engine::detail
