@@ -83,7 +83,7 @@ TestDefinition test_definition_from_json(const json& r, const std::string& sourc
   t.specimen.height = sp.at("height_mm").get<double>() * 1e-3;
   t.specimen.thickness_dmax = sp.at("thickness_dmax").get<double>();
   t.specimen.e0 = sp.at("e0").get<double>();
-  t.specimen.generation_friction = sp.at("generation_friction").get<double>();
+  t.specimen.generation_friction = number_or_null(sp.at("generation_friction"));
   t.sigma_z0 = r.at("consolidation").at("sigma_z0_kPa").get<double>() * 1e3;
 
   const json& sh = r.at("shear");
@@ -147,6 +147,10 @@ json summary_to_json(const TestSummary& s) {
         {"sigma_z_kPa", opt(s.critical_sigma_z_kPa)}}},
       {"n_liq", n_liq},
       {"stop_reason", s.stop_reason},
+      {"generation",
+       {{"automatic", s.generation_automatic}, {"friction", s.generation_friction},
+        {"friction_scale", s.generation_friction_scale}, {"e", s.generation_e}}},
+      {"failure_line_tan_phi", s.failure_line_tan_phi},
   };
 }
 

@@ -171,9 +171,10 @@ std::vector<SpecField> build_table() {
                    2.5));
   add(required(
       field("specimen.e0", T::number, "-", oo(0.3, 2), "target void ratio after consolidation")));
-  add(with_default(field("specimen.generation_friction", T::number, "-", cc(0, 10),
-                         "friction while the radii grow (dense states)"),
-                   0.0));
+  add(with_default(field("specimen.generation_friction", T::number_or_null, "-", cc(0, 10),
+                         "friction while the radii grow (null = automatic: lowered until the grown "
+                         "packing holds e0)"),
+                   nullptr));
 
   add(required(field("consolidation.sigma_z0_kPa", T::number, "kPa", oc(0, 1e5),
                      "vertical consolidation stress")));

@@ -74,6 +74,13 @@ struct TestSummary {
   std::optional<double> critical_stress_ratio, critical_e, critical_sigma_z_kPa;
   std::array<std::optional<double>, 4> n_liq{};  // in liquefaction_criterion_names order
   std::string stop_reason;                        // why the shear stage ended
+  // Generation: automatic (friction lowered until the grown packing held e0) or the
+  // spec's generation_friction; the sliding friction and the scale of both sliding and
+  // rolling friction when the radii reached their sizes; e of the box then (= e0 target).
+  bool generation_automatic = false;
+  double generation_friction = 0, generation_friction_scale = 1, generation_e = 0;
+  // The failure line's tan(phi) the failure_line criterion used (an ASSUMPTION, 0.6).
+  double failure_line_tan_phi = 0;
 };
 
 }  // namespace shearlab::engine

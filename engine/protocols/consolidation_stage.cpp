@@ -48,7 +48,9 @@ void TestRun::consolidate() {
           t_.source, "specimen.e0",
           "unreachable: the specimen consolidates to e = " + std::to_string(s_.e_consolidated) +
               " instead of " + std::to_string(t_.specimen.e0) +
-              " (tune specimen.generation_friction: lower for denser, higher for looser)");
+              (t_.specimen.generation_friction
+                   ? " (tune specimen.generation_friction: lower for denser, higher for looser)"
+                   : ""));
     start_shear();
   } else if (s_.stage_steps > 5'000'000) {
     throw RuntimeError("consolidation did not reach sigma_z0 within 5e6 steps (sigma_z = " +

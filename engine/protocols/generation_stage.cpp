@@ -2,6 +2,7 @@
 #include "engine/protocols/test_run.h"
 
 #include <cmath>
+#include <cstdio>
 #include "core/errors.h"
 #include "engine/measure/void_ratio.h"
 #include "engine/protocols/specimen_generation.h"
@@ -41,8 +42,16 @@ ContactModel contact_model(const MaterialDefinition& m, double friction) {
 }
 
 void TestRun::build() {
+  // Automatic generation starts at the material's own friction (the loosest packing that
+  // friction holds) and lowers it; a given generation friction is used throughout.
+  const bool automatic = !t_.specimen.generation_friction;
+  s_.generation_friction = automatic ? t_.material.friction : *t_.specimen.generation_friction;
+  s_.friction_scale = 1.0;
+  s_.radius_factor = o_.growth.initial_radius_factor;
+  s_.friction_log_step = std::log(o_.growth.friction_step);
+  if (automatic) s_.stage = Stage::pressure_growth;
   SimulationSettings s;
-  s.contact = contact_model(t_.material, t_.specimen.generation_friction);
+  s.contact = contact_model(t_.material, s_.generation_friction);
   s.timestep_safety = t_.numerics.timestep_safety;
   s.local_damping = t_.numerics.local_damping;
   s.density_scaling = t_.numerics.density_scaling;
@@ -60,8 +69,7 @@ void TestRun::build() {
   }
   sim_ = std::make_unique<Simulation>(s, cell);
   if (!periodic) {
-    box_ = add_shear_box_walls(*sim_, g, t_.specimen.generation_friction,
-                               t_.specimen.generation_friction);
+    box_ = add_shear_box_walls(*sim_, g, s_.generation_friction, s_.generation_friction);
     s_.top_x0 = box_.top_x0;  // the side walls follow u = x_top - top_x0 from the start
   }
   std::vector<double> small(d_.radii);
@@ -102,6 +110,106 @@ void TestRun::grow() {
   report("generation", 0.05 * s_.growth_increment / g.increments);
 }
 
+void TestRun::set_radius_factor(double f) {
+  s_.radius_factor = f;
+  for (std::size_t i = 0; i < d_.radii.size(); ++i) sim_->set_radius(i, d_.radii[i] * f);
+}
+
+void TestRun::set_generation_friction(double scale) {
+  // Sliding and rolling friction scaled together: rolling resistance alone (mu_r 0.5 for
+  // S = 0.9) keeps a frictionless packing far from dense.
+  s_.friction_scale = scale;
+  s_.generation_friction = scale * t_.material.friction;
+  sim_->set_contact_model(contact_model(t_.material, s_.generation_friction));
+  for (std::size_t i = 0; i < d_.mu_r.size(); ++i)
+    sim_->set_rolling_friction(i, scale * d_.mu_r[i]);
+  if (!is_periodic(t_.protocol))
+    for (std::size_t w : {box_.bottom, box_.top, box_.left, box_.right})
+      sim_->set_wall_friction(w, s_.generation_friction);
+}
+
+// Automatic generation (docs/apparatus.md): in the fixed box, the radii follow a servo on
+// the mean stress toward p_gen; at each friction level, once the packing is at p_gen and
+// quiet, the friction is lowered (the skeleton slides into a denser state, the servo grows
+// the radii to keep p_gen), until the radii reach their sampled sizes: e = e0 exactly.
+// Lowering is geometric, with steps shrunk as the radii near their sizes (a secant on the
+// last level's growth) so the last level does not overshoot much.
+void TestRun::grow_under_pressure() {
+  const GrowthSettings& g = o_.growth;
+  const double target = g.pressure_fraction * t_.sigma_z0;
+  // Radii stop at their sampled sizes, unless e0 was found out of reach: then the
+  // densest packing (which may be denser than e0) is measured too.
+  const double cap = s_.range_only ? 1.5 : 1.0;
+  constexpr int kUpdates = 10;
+  for (int k = 0; k < kUpdates; ++k) {
+    const GrowthResponse r = growth_response(*sim_, volume());
+    const double f = std::min(cap, s_.radius_factor * (1.0 + growth_step(r, target, g.servo_gain,
+                                                                         g.max_growth_per_update)));
+    if (f != s_.radius_factor) set_radius_factor(f);
+    sim_->step(static_cast<std::uint64_t>(g.servo_interval));
+  }
+  s_.stage_steps += kUpdates * g.servo_interval;
+  const double p = growth_response(*sim_, volume()).pressure;
+  const bool quiet = unbalanced_force_ratio(*sim_) < g.settle_ratio;
+  const bool at_pressure = std::abs(p / target - 1.0) < g.pressure_tolerance;
+  const bool at_cap = s_.radius_factor >= cap && p < target * (1.0 + g.pressure_tolerance);
+  // A level ends when the packing is at p_gen (or the radii at their cap) and quiet, or
+  // after level_max_steps once it carries at least half of p_gen.
+  const bool timed_out =
+      s_.stage_steps >= g.level_max_steps && (p > 0.5 * target || s_.radius_factor >= cap);
+  const double e = void_ratio_at_radius_factor(t_.specimen.e0, s_.radius_factor);
+  report("generation", 0.06 * std::clamp((s_.radius_factor - g.initial_radius_factor) /
+                                             (1.0 - g.initial_radius_factor),
+                                         0.0, 1.0));
+  if (!((quiet && (at_pressure || at_cap)) || timed_out)) return;
+  if (s_.friction_levels == 0 && !s_.range_only) {
+    if (at_cap && !at_pressure) {
+      // Even the material's friction does not hold p_gen at e0: looser than reachable.
+      s_.range_only = true;
+      s_.stage_steps = 0;
+      return;
+    }
+    s_.e_loosest = e;
+  }
+  if (s_.range_only && s_.friction_levels == 0) s_.e_loosest = e;
+  if (!s_.range_only && at_cap) {
+    // The radii have their sampled sizes: the box holds e0 (the pressure may be a little
+    // below p_gen after the last friction step; consolidation takes it to sigma_z0).
+    set_radius_factor(1.0);
+    enter(Stage::settle);
+    return;
+  }
+  if (s_.friction_scale == 0.0) {
+    s_.e_densest = e;
+    throw_unreachable_e0();
+  }
+  // Lower the friction. Near the end, aim the next level's growth at half the remaining
+  // gap, judged by how far the last level grew the radii.
+  if (!s_.range_only && s_.friction_levels > 0) {
+    const double grew = s_.radius_factor - s_.level_radius_factor;
+    if (grew > 0)
+      s_.friction_log_step *= std::clamp(0.5 * (1.0 - s_.radius_factor) / grew, 0.25, 2.0);
+    s_.friction_log_step = std::clamp(s_.friction_log_step, std::log(0.5), std::log(0.98));
+  }
+  double scale = s_.friction_scale * std::exp(s_.friction_log_step);
+  if (scale < 0.01) scale = 0.0;  // the last level: frictionless
+  s_.level_radius_factor = s_.radius_factor;
+  ++s_.friction_levels;
+  set_generation_friction(scale);
+  s_.stage_steps = 0;
+}
+
+void TestRun::throw_unreachable_e0() const {
+  char range[200];
+  std::snprintf(range, sizeof range,
+                "unreachable: these grains, grown to carry %.0f kPa, pack between e = %.3f "
+                "(frictionless) and "
+                "e = %.3f (the material's sliding and rolling friction); asked for e0 = %.3f",
+                o_.growth.pressure_fraction * t_.sigma_z0 * kPa, s_.e_densest, s_.e_loosest,
+                t_.specimen.e0);
+  throw InputError(t_.source, "specimen.e0", range);
+}
+
 void TestRun::settle() {
   sim_->step(200);
   s_.stage_steps += 200;
@@ -109,6 +217,7 @@ void TestRun::settle() {
   if (ratio < o_.growth.settle_ratio || s_.stage_steps >= o_.growth.settle_max_steps) {
     // The specimen's own friction from here on (it was reduced while the radii grew).
     sim_->set_contact_model(contact_model(t_.material, t_.material.friction));
+    for (std::size_t i = 0; i < d_.mu_r.size(); ++i) sim_->set_rolling_friction(i, d_.mu_r[i]);
     if (!is_periodic(t_.protocol)) {
       sim_->set_wall_friction(box_.bottom, t_.material.top_bottom_wall_friction);
       sim_->set_wall_friction(box_.top, t_.material.top_bottom_wall_friction);
@@ -116,6 +225,7 @@ void TestRun::settle() {
       sim_->set_wall_friction(box_.right, t_.material.side_wall_friction);
     }
     sim_->set_timestep(sim_->timestep());  // fixed from here: sizes no longer change
+    s_.e_generated = void_ratio(volume(), d_.solids);
     enter(Stage::consolidation);
   }
   report("generation", 0.06);

@@ -9,8 +9,8 @@
 
 namespace shearlab::engine {
 
-ProgressReporter::ProgressReporter(std::filesystem::path json_path, std::ostream* out, bool terminal,
-                                   double json_interval_s, double line_interval_s)
+ProgressReporter::ProgressReporter(std::filesystem::path json_path, std::ostream* out,
+                                   bool terminal, double json_interval_s, double line_interval_s)
     : json_path_(std::move(json_path)),
       out_(out),
       terminal_(terminal),
@@ -74,8 +74,8 @@ void ProgressReporter::update(const ProgressState& s, bool force) {
   if (terminal_ ? since_line < 0.25 && !force : since_line < line_interval_s_ && !force) return;
   last_line_ = now;
   char head[160];
-  std::snprintf(head, sizeof head, "%-13s gamma %7.4f  cycle %6.2f  %5.1f%%  ETA %s", s.phase.c_str(),
-                s.gamma, s.cycle, 100.0 * s.fraction, format_eta(eta).c_str());
+  std::snprintf(head, sizeof head, "%-13s gamma %7.4f  cycle %6.2f  %5.1f%%  ETA %s",
+                s.phase.c_str(), s.gamma, s.cycle, 100.0 * s.fraction, format_eta(eta).c_str());
   if (terminal_) {
     constexpr int width = 24;
     const int filled = static_cast<int>(std::clamp(s.fraction, 0.0, 1.0) * width);

@@ -8,11 +8,11 @@ namespace shearlab::engine {
 
 // Where a test stands, as progress.json and the terminal show it.
 struct ProgressState {
-  std::string phase;     // generation | consolidation | shear | cyclic | done
+  std::string phase;  // generation | consolidation | shear | cyclic | done
   double gamma = 0;
   double cycle = 0;
-  double fraction = 0;   // 0..1 of the whole test (estimated)
-  std::string detail;    // e.g. "sigma_z 180.2 kPa"
+  double fraction = 0;  // 0..1 of the whole test (estimated)
+  std::string detail;   // e.g. "sigma_z 180.2 kPa"
 };
 
 // Rewrites progress.json at most every `interval` (atomically: temporary file + rename) and

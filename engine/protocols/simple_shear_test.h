@@ -11,10 +11,11 @@ namespace shearlab::engine {
 
 // How a test runs (not what it is: that is the TestDefinition).
 struct RunOptions {
-  std::filesystem::path out_dir;   // test.h5, test.xmf, summary (by the caller), progress.json, checkpoint.h5
+  std::filesystem::path
+      out_dir;  // test.h5, test.xmf, summary (by the caller), progress.json, checkpoint.h5
   std::ostream* progress_out = nullptr;
-  bool terminal = false;           // draw a progress bar instead of plain lines
-  int threads = 0;                 // OpenMP threads, 0 = default
+  bool terminal = false;  // draw a progress bar instead of plain lines
+  int threads = 0;        // OpenMP threads, 0 = default
   GrowthSettings growth;
   // Tests only: called after each checkpoint is written (e.g. to stop a run there).
   std::function<void(std::uint64_t step)> after_checkpoint;

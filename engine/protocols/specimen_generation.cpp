@@ -8,8 +8,9 @@
 
 namespace shearlab::engine {
 
-std::vector<Vec3> place_without_overlap(const std::vector<double>& radii, const Vec3& lo, const Vec3& hi,
-                                        bool periodic_x, bool periodic_y, bool periodic_z, std::uint64_t seed) {
+std::vector<Vec3> place_without_overlap(const std::vector<double>& radii, const Vec3& lo,
+                                        const Vec3& hi, bool periodic_x, bool periodic_y,
+                                        bool periodic_z, std::uint64_t seed) {
   SeededRandom random(seed ^ 0x9E0A11CEull);
   const double rmax = radii.empty() ? 0.0 : *std::max_element(radii.begin(), radii.end());
   const Vec3 size = hi - lo;
@@ -47,7 +48,8 @@ std::vector<Vec3> place_without_overlap(const std::vector<double>& radii, const 
             }
             if (skip) continue;
             // With fewer than 3 cells along a periodic axis the same cell comes up twice: harmless.
-            for (std::uint32_t j : cells[(static_cast<std::size_t>(c[2]) * n[1] + c[1]) * n[0] + c[0]]) {
+            for (std::uint32_t j :
+                 cells[(static_cast<std::size_t>(c[2]) * n[1] + c[1]) * n[0] + c[0]]) {
               Vec3 d = out[j] - x;
               for (int a = 0; a < 3; ++a)
                 if (periodic[a]) d[a] -= size[a] * std::round(d[a] / size[a]);
@@ -58,7 +60,8 @@ std::vector<Vec3> place_without_overlap(const std::vector<double>& radii, const 
             }
           }
       if (free) {
-        cells[(static_cast<std::size_t>(cz) * n[1] + cy) * n[0] + cx].push_back(static_cast<std::uint32_t>(i));
+        cells[(static_cast<std::size_t>(cz) * n[1] + cy) * n[0] + cx].push_back(
+            static_cast<std::uint32_t>(i));
         out.push_back(x);
         placed = true;
       }
@@ -68,6 +71,21 @@ std::vector<Vec3> place_without_overlap(const std::vector<double>& radii, const 
                          " at the initial radius factor; lower it");
   }
   return out;
+}
+
+GrowthResponse growth_response(const Simulation& sim, double volume) {
+  const Particles& p = sim.particles();
+  const double e_star = sim.settings().contact.e_star;
+  double trace = 0, stiffness = 0;
+  sim.for_each_contact([&](const ContactRecord& c) {
+    trace += c.force.dot(c.branch);
+    const double l2 = c.branch.squaredNorm();
+    const double kn =
+        c.with_wall ? normal_stiffness_ball_wall(e_star, p.radius[c.first])
+                    : normal_stiffness_ball_ball(e_star, p.radius[c.first], p.radius[c.second]);
+    stiffness += kn * l2;
+  });
+  return {trace / (3.0 * volume), stiffness / (3.0 * volume)};
 }
 
 double unbalanced_force_ratio(const Simulation& sim) {
@@ -81,7 +99,8 @@ double unbalanced_force_ratio(const Simulation& sim) {
   if (contacts == 0 || contact_sum == 0) return 0.0;
   double unbalanced = 0;
   for (std::size_t i = 0; i < p.size(); ++i) unbalanced += p.force[i].norm();
-  return (unbalanced / static_cast<double>(p.size())) / (contact_sum / static_cast<double>(contacts));
+  return (unbalanced / static_cast<double>(p.size())) /
+         (contact_sum / static_cast<double>(contacts));
 }
 
 }  // namespace shearlab::engine

@@ -20,13 +20,16 @@ void write_run_checkpoint(const std::filesystem::path& path, const RunCheckpoint
     io::Hdf5File file(partial.string(), io::Hdf5File::Mode::append);
     file.ensure_group(kGroup);
     file.set_attribute(kGroup, "spec_hash", c.spec_hash);
-    file.write(kGroup + "/state", reinterpret_cast<const std::uint8_t*>(c.state.data()), c.state.size());
-    file.write(kGroup + "/tracker", reinterpret_cast<const std::uint8_t*>(&c.tracker), sizeof c.tracker);
+    file.write(kGroup + "/state", reinterpret_cast<const std::uint8_t*>(c.state.data()),
+               c.state.size());
+    file.write(kGroup + "/tracker", reinterpret_cast<const std::uint8_t*>(&c.tracker),
+               sizeof c.tracker);
     write_series(file, kGroup + "/series", c.rows);
     file.ensure_group(kGroup + "/snapshots");
     for (std::size_t i = 0; i < c.snapshots.size(); ++i)
       write_snapshot(file, kGroup + "/snapshots/" + snapshot_name(i), c.snapshots[i]);
-    file.set_attribute(kGroup + "/snapshots", "count", static_cast<std::int64_t>(c.snapshots.size()));
+    file.set_attribute(kGroup + "/snapshots", "count",
+                       static_cast<std::int64_t>(c.snapshots.size()));
   }
   std::filesystem::rename(partial, path);
 }

@@ -13,14 +13,19 @@ namespace shearlab::engine {
 
 // A test spec (docs/test-spec.md) as the engine receives it: typed, in SI units, checked
 // at the edge. The JSON text travels along only to be stored with the results.
-enum class Protocol { drained_monotonic, undrained_monotonic, undrained_cyclic, periodic_simple_shear };
+enum class Protocol {
+  drained_monotonic,
+  undrained_monotonic,
+  undrained_cyclic,
+  periodic_simple_shear
+};
 const char* protocol_name(Protocol p);
 
 struct MaterialDefinition {
-  double friction = 0.575;               // interparticle mu (Table 2)
-  double e_star = 4e8;                   // [Pa]
+  double friction = 0.575;  // interparticle mu (Table 2)
+  double e_star = 4e8;      // [Pa]
   double kratio = 2.0;
-  double particle_density = 2650;        // [kg/m^3], Gs 2.65
+  double particle_density = 2650;  // [kg/m^3], Gs 2.65
   RollingMixing rolling_mixing = RollingMixing::mean;
   std::optional<double> rolling_friction;  // nullopt: per particle from sphericity (paper eq. 3)
   double side_wall_friction = 0.15;
@@ -33,7 +38,10 @@ struct SpecimenDefinition {
   double length = 0.070, height = 0.030;  // [m], x and z
   double thickness_dmax = 2.5;            // periodic y thickness in d_max
   double e0 = 0.75;                       // target void ratio
-  double generation_friction = 0.0;       // friction while the radii grow
+  // Friction while the radii grow. nullopt: automatic (the radii grow under a stress
+  // servo and the friction is lowered until the box holds e0, docs/apparatus.md); a
+  // number: that friction, radii grown on a fixed schedule.
+  std::optional<double> generation_friction;
 };
 
 struct ShearDefinition {

@@ -36,6 +36,9 @@ TestSummary TestRun::run() {
       case Stage::growth:
         grow();
         break;
+      case Stage::pressure_growth:
+        grow_under_pressure();
+        break;
       case Stage::settle:
         settle();
         break;

@@ -56,12 +56,22 @@ class TestRun {
   TestSummary run();
 
  private:
-  enum class Stage : int { growth, settle, consolidation, shear, done };
+  enum class Stage : int { growth, pressure_growth, settle, consolidation, shear, done };
 
   // The controller's state: plain numbers only, so a checkpoint stores it as bytes.
   struct State {
     Stage stage = Stage::growth;
     int growth_increment = 0;
+    // Automatic generation: the radius factor, the friction while growing, the friction
+    // levels done, the radius factor at the last level, the log of the next friction
+    // reduction; e at the material's friction (the loosest) and at zero friction (the
+    // densest); range_only: e0 found out of reach, the run only measures the range.
+    double radius_factor = 0, generation_friction = 0, friction_scale = 1;
+    int friction_levels = 0;
+    double level_radius_factor = 0, friction_log_step = 0;
+    double e_loosest = 0, e_densest = 0;
+    double e_generated = 0;  // e of the box when generation ended
+    bool range_only = false;
     std::int64_t stage_steps = 0;
     int converged_checks = 0;
     double sigma_half = 0, height_half = 0;  // consolidation: where sigma passed half the target
@@ -85,6 +95,10 @@ class TestRun {
   void build();
   void restore_box();
   void grow();
+  void grow_under_pressure();
+  void set_radius_factor(double f);
+  void set_generation_friction(double scale);
+  [[noreturn]] void throw_unreachable_e0() const;
   void settle();
 
   // ---- K0 consolidation (consolidation_stage.cpp)

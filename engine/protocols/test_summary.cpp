@@ -19,6 +19,11 @@ TestSummary TestRun::summary() const {
   s.wall_time_s = wall_time();
   s.threads = o_.threads > 0 ? o_.threads : omp_get_max_threads();
   s.e0 = s_.e_consolidated;
+  s.generation_automatic = !t_.specimen.generation_friction;
+  s.generation_friction = s_.generation_friction;
+  s.generation_friction_scale = s.generation_automatic ? s_.friction_scale : 1.0;
+  s.generation_e = s_.e_generated;
+  s.failure_line_tan_phi = tracker_.thresholds().failure_stress_ratio;
   s.sigma_z0_kPa = s_.sigma_consolidated * kPa;
   if (is_cyclic(t_.protocol)) {
     s.csr = t_.shear.csr;

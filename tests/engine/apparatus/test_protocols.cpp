@@ -36,14 +36,14 @@ TEST(DrainedMonotonic, dense_specimen_peaks_then_holds_a_steady_stress_ratio) {
   std::vector<double> gammas;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     test::TempDir dir;
-    auto t = test::small_specimen(Protocol::drained_monotonic, 0.62);
+    auto t = test::small_specimen(Protocol::drained_monotonic, 0.70);
     t.seed = seed;
     t.specimen.length = 21 * 1e-3;  // as the CLI converts 21 mm
     t.specimen.height = 9 * 1e-3;
     t.numerics.output_points = 100;
     t.sphericity = SphericityDistribution::constant(1.0);
     const auto summary = run_simple_shear_test(t, options(dir));
-    EXPECT_NEAR(summary.e0, 0.62, 0.05);
+    EXPECT_NEAR(summary.e0, 0.70, 0.01);
     const auto rows = series_of(dir.path());
     ASSERT_GE(rows.size(), 100u);
     // sigma_z held by the servo all along; it lags in proportion to the dilation rate,
@@ -76,7 +76,7 @@ TEST(DrainedMonotonic, dense_specimen_peaks_then_holds_a_steady_stress_ratio) {
 
 TEST(UndrainedMonotonic, height_is_fixed_and_effective_stress_follows_dilation) {
   test::TempDir dir;
-  auto t = test::small_specimen(Protocol::undrained_monotonic, 0.62);
+  auto t = test::small_specimen(Protocol::undrained_monotonic, 0.70);
   t.shear.gamma_max = 0.05;
   run_simple_shear_test(t, options(dir));
   const auto rows = series_of(dir.path());
@@ -89,7 +89,7 @@ TEST(UndrainedMonotonic, height_is_fixed_and_effective_stress_follows_dilation) 
 
 TEST(UndrainedMonotonic, loose_specimen_contracts_then_turns_dilative) {
   test::TempDir dir;
-  auto t = test::small_specimen(Protocol::undrained_monotonic, 0.86);  // consolidates to ~0.845
+  auto t = test::small_specimen(Protocol::undrained_monotonic, 0.86);
   t.shear.gamma_max = 0.05;
   run_simple_shear_test(t, options(dir));
   const auto rows = series_of(dir.path());
@@ -106,7 +106,10 @@ TEST(UndrainedMonotonic, loose_specimen_contracts_then_turns_dilative) {
 
 TEST(UndrainedCyclic, effective_stress_falls_cycle_by_cycle_until_liquefaction) {
   test::TempDir dir;
-  auto t = test::small_specimen(Protocol::undrained_cyclic, 0.86);  // loose: consolidates to ~0.84
+  // Loose: 0.95 consolidates to about 0.93 (the grown skeleton, at the material's friction
+  // reduced to 0.3 of it, is far less contractive than an unjammed one: at 0.86 it does not
+  // liquefy within 15 cycles).
+  auto t = test::small_specimen(Protocol::undrained_cyclic, 0.95);
   t.shear.csr = 0.12;
   t.shear.n_cycles_max = 15;
   const auto summary = run_simple_shear_test(t, options(dir));
@@ -137,11 +140,11 @@ TEST(UndrainedCyclic, effective_stress_falls_cycle_by_cycle_until_liquefaction) 
 
 TEST(PeriodicSimpleShear, the_same_specimen_without_walls_shears_at_constant_volume) {
   test::TempDir dir;
-  auto t = test::small_specimen(Protocol::periodic_simple_shear, 0.62);
+  auto t = test::small_specimen(Protocol::periodic_simple_shear, 0.70);
   t.shear.gamma_max = 0.05;
   const auto summary = run_simple_shear_test(t, options(dir));
   const auto rows = series_of(dir.path());
-  EXPECT_EQ(summary.n_particles, 315);                 // the same grains as in the box
+  EXPECT_EQ(summary.n_particles, 297);                 // the same grains as in the box
   EXPECT_NEAR(rows.front().sigma_z_top_kPa, 200.0, 4.0);  // K0-consolidated cell
   for (const auto& r : rows) EXPECT_NEAR(r.e / rows.front().e, 1.0, 1e-12);
   EXPECT_NEAR(rows.back().gamma, 0.05, 1e-3);
@@ -157,5 +160,44 @@ TEST(SimpleShearTest, rejects_a_void_ratio_no_sphere_packing_reaches) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "specimen.e0");
+  }
+}
+
+TEST(SpecimenGeneration, reaches_the_target_void_ratio_by_itself_and_reproducibly) {
+  // No generation_friction: the engine lowers the friction until the grown packing holds
+  // e0 (then K0 consolidation to sigma_z0 compacts it a little more: within 0.01).
+  double first_e0 = 0;
+  std::int64_t first_steps = 0;
+  for (int run = 0; run < 2; ++run) {
+    test::TempDir dir;
+    auto t = test::small_specimen(Protocol::undrained_monotonic, 0.80);
+    t.shear.gamma_max = 0.005;
+    const auto s = run_simple_shear_test(t, options(dir));
+    EXPECT_TRUE(s.generation_automatic);
+    // The box holds e0 when the radii reach their sizes (to the sampling of the sizes, which
+    // fills the solid volume within half a grain).
+    EXPECT_NEAR(s.generation_e, 0.80, 0.005);
+    EXPECT_NEAR(s.e0, 0.80, 0.01);
+    EXPECT_LT(s.generation_friction, t.material.friction);  // lowered from the material's
+    EXPECT_NEAR(s.sigma_z0_kPa, 200.0, 2.0);
+    if (run == 0) {
+      first_e0 = s.e0;
+      first_steps = s.steps;
+    } else {
+      EXPECT_EQ(s.e0, first_e0);  // same seed: the same specimen, bit for bit
+      EXPECT_EQ(s.steps, first_steps);
+    }
+  }
+}
+
+TEST(SpecimenGeneration, a_void_ratio_denser_than_frictionless_grains_pack_names_e0_and_the_range) {
+  test::TempDir dir;
+  auto t = test::small_specimen(Protocol::drained_monotonic, 0.55);  // above the 0.5 pre-check
+  try {
+    run_simple_shear_test(t, options(dir));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "specimen.e0");
+    EXPECT_NE(std::string(e.what()).find("pack between e = "), std::string::npos) << e.what();
   }
 }

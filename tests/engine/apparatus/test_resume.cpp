@@ -33,7 +33,7 @@ void expect_identical(const std::vector<SeriesRow>& a, const std::vector<SeriesR
 }  // namespace
 
 TEST(Resume, a_run_stopped_after_a_checkpoint_resumes_to_the_identical_end) {
-  auto t = test::small_specimen(Protocol::undrained_monotonic, 0.62);
+  auto t = test::small_specimen(Protocol::undrained_monotonic, 0.70);
   t.shear.gamma_max = 0.03;
   t.numerics.checkpoint_interval_s = 0.0;  // a checkpoint after every chunk of steps
   test::TempDir reference, resumed;

@@ -17,7 +17,7 @@ namespace {
 json small_spec() {
   return json::parse(R"({
     "test_id": "cli-small", "protocol": "drained_monotonic",
-    "specimen": {"length_mm": 14, "height_mm": 10, "e0": 0.62},
+    "specimen": {"length_mm": 14, "height_mm": 10, "e0": 0.70},
     "consolidation": {"sigma_z0_kPa": 200},
     "shear": {"gamma_max": 0.08, "inertial_number_max": 1e-2},
     "numerics": {"output_points": 20, "snapshot_gammas": [0.0, 0.04]}
