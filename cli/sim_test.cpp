@@ -22,6 +22,7 @@ Protocol protocol_from(const std::string& name) {
   if (name == "drained_monotonic") return Protocol::drained_monotonic;
   if (name == "undrained_monotonic") return Protocol::undrained_monotonic;
   if (name == "undrained_cyclic") return Protocol::undrained_cyclic;
+  if (name == "periodic_drained_simple_shear") return Protocol::periodic_drained_simple_shear;
   return Protocol::periodic_simple_shear;  // the resolver allows nothing else
 }
 

@@ -68,7 +68,8 @@ std::vector<SpecField> build_table() {
   }
   add(required(choices(
       field("protocol", T::choice, "-", any(), "loading protocol"),
-      {"drained_monotonic", "undrained_monotonic", "undrained_cyclic", "periodic_simple_shear"})));
+      {"drained_monotonic", "undrained_monotonic", "undrained_cyclic", "periodic_simple_shear",
+       "periodic_drained_simple_shear"})));
   add(with_default(field("seed", T::integer, "-", ge(0), "random seed of specimen generation"), 1));
 
   // material: the `paper` set = Table 2

@@ -57,6 +57,12 @@ void TestRun::shear() {
 }
 
 void TestRun::shear_step() {
+  if (t_.protocol == Protocol::periodic_drained_simple_shear) {
+    // sigma_zz held by the cell height (as in consolidation), with a strain-rate cap of
+    // 10 times the shear rate: dilation rates stay far below it.
+    control_vertical_stress(t_.sigma_z0, 10.0 * s_.strain_rate * current_height());
+    return;
+  }
   if (is_periodic(t_.protocol)) {
     sim_->step(1);  // constant volume; the cell shears at s_.strain_rate
     return;
@@ -75,6 +81,7 @@ void TestRun::shear_step() {
       vx = cyclic_servo_velocity();
       break;
     case Protocol::periodic_simple_shear:
+    case Protocol::periodic_drained_simple_shear:
       break;
   }
   drive_top_plate(*sim_, box_, vx, vz);

@@ -15,6 +15,8 @@ const char* protocol_name(Protocol p) {
       return "undrained_cyclic";
     case Protocol::periodic_simple_shear:
       return "periodic_simple_shear";
+    case Protocol::periodic_drained_simple_shear:
+      return "periodic_drained_simple_shear";
   }
   return "?";
 }

@@ -17,7 +17,8 @@ enum class Protocol {
   drained_monotonic,
   undrained_monotonic,
   undrained_cyclic,
-  periodic_simple_shear
+  periodic_simple_shear,         // constant volume, Lees-Edwards, no walls
+  periodic_drained_simple_shear  // constant sigma_zz (cell height servo), Lees-Edwards, no walls
 };
 const char* protocol_name(Protocol p);
 

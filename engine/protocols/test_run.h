@@ -25,8 +25,12 @@ constexpr double kPa = 1e-3;  // Pa -> kPa
 constexpr int kProfileBins = 35;
 
 inline bool is_cyclic(Protocol p) { return p == Protocol::undrained_cyclic; }
-inline bool is_periodic(Protocol p) { return p == Protocol::periodic_simple_shear; }
-inline bool is_drained(Protocol p) { return p == Protocol::drained_monotonic; }
+inline bool is_periodic(Protocol p) {
+  return p == Protocol::periodic_simple_shear || p == Protocol::periodic_drained_simple_shear;
+}
+inline bool is_drained(Protocol p) {
+  return p == Protocol::drained_monotonic || p == Protocol::periodic_drained_simple_shear;
+}
 
 // Everything the engine needs that follows from the definition alone (recomputed on resume).
 struct Derived {

@@ -74,6 +74,54 @@ TEST(DrainedMonotonic, dense_specimen_peaks_then_holds_a_steady_stress_ratio) {
   EXPECT_LT(late_hi - late_lo, 0.2 * late) << "late range " << late_lo << " .. " << late_hi;
 }
 
+TEST(PeriodicDrainedSimpleShear, dense_specimen_peaks_then_reaches_a_critical_state) {
+  // The criterion: a peak, then stress ratio and void ratio flat over the last 5 %
+  // of strain. Tolerance (as summary.json's critical flag): over the last 5 % of strain
+  // tau/sigma_zz varies by less than 10 % of its mean and e by less than 0.01.
+  // The wall-free twin of drained_monotonic (sigma_zz held by the cell height): in the box,
+  // specimens a test can afford keep dilating, their layers next to the plates loosening
+  // (docs/apparatus.md, Critical state). 42 x 18 mm, 1620 grains (400 make tau/sigma jump
+  // by +-10 % from row to row), S = 1 (mu_r 0.196; S = 0.9 needs more strain), gamma_max 0.5
+  // (the paper's tests stop at 0.25: a dense specimen needs twice that to level off).
+  // Seeds 1-3 all meet it (e_cs 0.79-0.81, ratio 0.49-0.55, peak 0.67-0.70). About 30 s.
+  test::TempDir dir;
+  auto t = test::small_specimen(Protocol::periodic_drained_simple_shear, 0.70);
+  t.specimen.length = 42 * 1e-3;  // as the CLI converts 42 mm
+  t.specimen.height = 18 * 1e-3;
+  t.sphericity = SphericityDistribution::constant(1.0);
+  t.shear.gamma_max = 0.5;
+  t.numerics.output_points = 100;
+  const auto summary = run_simple_shear_test(t, options(dir));
+  EXPECT_NEAR(summary.e0, 0.70, 0.01);
+  const auto rows = series_of(dir.path());
+  ASSERT_GE(rows.size(), 100u);
+  // sigma_zz held by the cell's height servo (it lags with the dilation rate).
+  for (const auto& r : rows) EXPECT_NEAR(r.sigma_z_top_kPa, 200.0, 12.0) << "gamma " << r.gamma;
+  const double end = rows.back().gamma;
+  EXPECT_NEAR(end, 0.5, 1e-3);
+  double q_lo = 1e9, q_hi = -1e9, q_sum = 0, e_lo = 1e9, e_hi = -1e9, peak = 0, peak_gamma = 0;
+  int n = 0;
+  for (const auto& r : rows) {
+    if (ratio(r) > peak) peak = ratio(r), peak_gamma = r.gamma;
+    if (r.gamma < end - 0.05) continue;
+    q_lo = std::min(q_lo, ratio(r)), q_hi = std::max(q_hi, ratio(r)), q_sum += ratio(r);
+    e_lo = std::min(e_lo, r.e), e_hi = std::max(e_hi, r.e);
+    ++n;
+  }
+  ASSERT_GE(n, 10);
+  const double q_cs = q_sum / n;
+  EXPECT_LT(q_hi - q_lo, 0.1 * q_cs) << "stress ratio " << q_lo << " .. " << q_hi;
+  EXPECT_LT(e_hi - e_lo, 0.01) << "e " << e_lo << " .. " << e_hi;
+  // Dense: a peak early, at least 15 % above the critical stress ratio, and dilation to a
+  // critical void ratio well looser than e0.
+  EXPECT_LT(peak_gamma, 0.15);
+  EXPECT_GT(peak, 1.15 * q_cs) << "critical " << q_cs;
+  EXPECT_GT(e_lo, rows.front().e + 0.05);
+  EXPECT_TRUE(summary.critical_reached);  // summary.json says the same
+  ASSERT_TRUE(summary.critical_e.has_value());
+  EXPECT_NEAR(*summary.critical_e, 0.5 * (e_lo + e_hi), 0.01);
+}
+
 TEST(UndrainedMonotonic, height_is_fixed_and_effective_stress_follows_dilation) {
   test::TempDir dir;
   auto t = test::small_specimen(Protocol::undrained_monotonic, 0.70);
