@@ -137,9 +137,10 @@ void TestRun::set_generation_friction(double scale) {
 void TestRun::grow_under_pressure() {
   const GrowthSettings& g = o_.growth;
   const double target = g.pressure_fraction * t_.sigma_z0;
-  // Radii stop at their sampled sizes, unless e0 was found out of reach: then the
-  // densest packing (which may be denser than e0) is measured too.
-  const double cap = s_.range_only ? 1.5 : 1.0;
+  // Radii stop at their sampled sizes, unless e0 was found out of reach: then the range is
+  // measured, the radii growing beyond (while the largest still fits the periodic
+  // thickness twice over, with room for the neighbour skin).
+  const double cap = s_.range_only ? std::max(1.0, 0.45 * t_.specimen.thickness_dmax) : 1.0;
   constexpr int kUpdates = 10;
   for (int k = 0; k < kUpdates; ++k) {
     const GrowthResponse r = growth_response(*sim_, volume());
@@ -181,6 +182,7 @@ void TestRun::grow_under_pressure() {
   }
   if (s_.friction_scale == 0.0) {
     s_.e_densest = e;
+    s_.densest_is_bound = s_.radius_factor >= cap;  // the radii could not grow further
     throw_unreachable_e0();
   }
   // Lower the friction. Near the end, aim the next level's growth at half the remaining
@@ -200,13 +202,14 @@ void TestRun::grow_under_pressure() {
 }
 
 void TestRun::throw_unreachable_e0() const {
-  char range[200];
+  char range[320];
   std::snprintf(range, sizeof range,
-                "unreachable: these grains, grown to carry %.0f kPa, pack between e = %.3f "
-                "(frictionless) and "
-                "e = %.3f (the material's sliding and rolling friction); asked for e0 = %.3f",
-                o_.growth.pressure_fraction * t_.sigma_z0 * kPa, s_.e_densest, s_.e_loosest,
-                t_.specimen.e0);
+                "unreachable: these grains, grown to carry %.0f kPa, pack between e %s %.3f "
+                "(frictionless%s) and e = %.3f (the material's sliding and rolling friction); "
+                "asked for e0 = %.3f",
+                o_.growth.pressure_fraction * t_.sigma_z0 * kPa, s_.densest_is_bound ? "<" : "=",
+                s_.e_densest, s_.densest_is_bound ? ", as far as the radii may grow here" : "",
+                s_.e_loosest, t_.specimen.e0);
   throw InputError(t_.source, "specimen.e0", range);
 }
 

@@ -75,7 +75,7 @@ class TestRun {
     double level_radius_factor = 0, friction_log_step = 0;
     double e_loosest = 0, e_densest = 0;
     double e_generated = 0;  // e of the box when generation ended
-    bool range_only = false;
+    bool range_only = false, densest_is_bound = false;
     std::int64_t stage_steps = 0;
     int converged_checks = 0;
     double sigma_half = 0, height_half = 0;  // consolidation: where sigma passed half the target

@@ -249,3 +249,18 @@ TEST(SpecimenGeneration, a_void_ratio_denser_than_frictionless_grains_pack_names
     EXPECT_NE(std::string(e.what()).find("pack between e = "), std::string::npos) << e.what();
   }
 }
+
+TEST(SpecimenGeneration, a_void_ratio_looser_than_the_material_holds_names_e0_and_the_range) {
+  // The loosest packing the material's friction holds at p_gen is about e 1.2 (S = 0.9).
+  test::TempDir dir;
+  auto t = test::small_specimen(Protocol::undrained_monotonic, 1.6);
+  try {
+    run_simple_shear_test(t, options(dir));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "specimen.e0");
+    const std::string what = e.what();
+    EXPECT_NE(what.find("pack between e "), std::string::npos) << what;
+    EXPECT_NE(what.find("asked for e0 = 1.600"), std::string::npos) << what;
+  }
+}
