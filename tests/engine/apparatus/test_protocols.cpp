@@ -36,14 +36,14 @@ TEST(DrainedMonotonic, dense_specimen_peaks_then_holds_a_steady_stress_ratio) {
   std::vector<double> gammas;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     test::TempDir dir;
-    auto t = test::small_specimen(Protocol::drained_monotonic, 0.62);
+    auto t = test::small_specimen(Protocol::drained_monotonic, 0.70);
     t.seed = seed;
     t.specimen.length = 21 * 1e-3;  // as the CLI converts 21 mm
     t.specimen.height = 9 * 1e-3;
     t.numerics.output_points = 100;
     t.sphericity = SphericityDistribution::constant(1.0);
     const auto summary = run_simple_shear_test(t, options(dir));
-    EXPECT_NEAR(summary.e0, 0.62, 0.05);
+    EXPECT_NEAR(summary.e0, 0.70, 0.01);
     const auto rows = series_of(dir.path());
     ASSERT_GE(rows.size(), 100u);
     // sigma_z held by the servo all along; it lags in proportion to the dilation rate,
@@ -74,9 +74,57 @@ TEST(DrainedMonotonic, dense_specimen_peaks_then_holds_a_steady_stress_ratio) {
   EXPECT_LT(late_hi - late_lo, 0.2 * late) << "late range " << late_lo << " .. " << late_hi;
 }
 
+TEST(PeriodicDrainedSimpleShear, dense_specimen_peaks_then_reaches_a_critical_state) {
+  // The criterion: a peak, then stress ratio and void ratio flat over the last 5 %
+  // of strain. Tolerance (as summary.json's critical flag): over the last 5 % of strain
+  // tau/sigma_zz varies by less than 10 % of its mean and e by less than 0.01.
+  // The wall-free twin of drained_monotonic (sigma_zz held by the cell height): in the box,
+  // specimens a test can afford keep dilating, their layers next to the plates loosening
+  // (docs/apparatus.md, Critical state). 42 x 18 mm, 1620 grains (400 make tau/sigma jump
+  // by +-10 % from row to row), S = 1 (mu_r 0.196; S = 0.9 needs more strain), gamma_max 0.5
+  // (the paper's tests stop at 0.25: a dense specimen needs twice that to level off).
+  // Seeds 1-3 all meet it (e_cs 0.79-0.81, ratio 0.49-0.55, peak 0.67-0.70). About 30 s.
+  test::TempDir dir;
+  auto t = test::small_specimen(Protocol::periodic_drained_simple_shear, 0.70);
+  t.specimen.length = 42 * 1e-3;  // as the CLI converts 42 mm
+  t.specimen.height = 18 * 1e-3;
+  t.sphericity = SphericityDistribution::constant(1.0);
+  t.shear.gamma_max = 0.5;
+  t.numerics.output_points = 100;
+  const auto summary = run_simple_shear_test(t, options(dir));
+  EXPECT_NEAR(summary.e0, 0.70, 0.01);
+  const auto rows = series_of(dir.path());
+  ASSERT_GE(rows.size(), 100u);
+  // sigma_zz held by the cell's height servo (it lags with the dilation rate).
+  for (const auto& r : rows) EXPECT_NEAR(r.sigma_z_top_kPa, 200.0, 12.0) << "gamma " << r.gamma;
+  const double end = rows.back().gamma;
+  EXPECT_NEAR(end, 0.5, 1e-3);
+  double q_lo = 1e9, q_hi = -1e9, q_sum = 0, e_lo = 1e9, e_hi = -1e9, peak = 0, peak_gamma = 0;
+  int n = 0;
+  for (const auto& r : rows) {
+    if (ratio(r) > peak) peak = ratio(r), peak_gamma = r.gamma;
+    if (r.gamma < end - 0.05) continue;
+    q_lo = std::min(q_lo, ratio(r)), q_hi = std::max(q_hi, ratio(r)), q_sum += ratio(r);
+    e_lo = std::min(e_lo, r.e), e_hi = std::max(e_hi, r.e);
+    ++n;
+  }
+  ASSERT_GE(n, 10);
+  const double q_cs = q_sum / n;
+  EXPECT_LT(q_hi - q_lo, 0.1 * q_cs) << "stress ratio " << q_lo << " .. " << q_hi;
+  EXPECT_LT(e_hi - e_lo, 0.01) << "e " << e_lo << " .. " << e_hi;
+  // Dense: a peak early, at least 15 % above the critical stress ratio, and dilation to a
+  // critical void ratio well looser than e0.
+  EXPECT_LT(peak_gamma, 0.15);
+  EXPECT_GT(peak, 1.15 * q_cs) << "critical " << q_cs;
+  EXPECT_GT(e_lo, rows.front().e + 0.05);
+  EXPECT_TRUE(summary.critical_reached);  // summary.json says the same
+  ASSERT_TRUE(summary.critical_e.has_value());
+  EXPECT_NEAR(*summary.critical_e, 0.5 * (e_lo + e_hi), 0.01);
+}
+
 TEST(UndrainedMonotonic, height_is_fixed_and_effective_stress_follows_dilation) {
   test::TempDir dir;
-  auto t = test::small_specimen(Protocol::undrained_monotonic, 0.62);
+  auto t = test::small_specimen(Protocol::undrained_monotonic, 0.70);
   t.shear.gamma_max = 0.05;
   run_simple_shear_test(t, options(dir));
   const auto rows = series_of(dir.path());
@@ -89,7 +137,7 @@ TEST(UndrainedMonotonic, height_is_fixed_and_effective_stress_follows_dilation) 
 
 TEST(UndrainedMonotonic, loose_specimen_contracts_then_turns_dilative) {
   test::TempDir dir;
-  auto t = test::small_specimen(Protocol::undrained_monotonic, 0.86);  // consolidates to ~0.845
+  auto t = test::small_specimen(Protocol::undrained_monotonic, 0.86);
   t.shear.gamma_max = 0.05;
   run_simple_shear_test(t, options(dir));
   const auto rows = series_of(dir.path());
@@ -106,7 +154,10 @@ TEST(UndrainedMonotonic, loose_specimen_contracts_then_turns_dilative) {
 
 TEST(UndrainedCyclic, effective_stress_falls_cycle_by_cycle_until_liquefaction) {
   test::TempDir dir;
-  auto t = test::small_specimen(Protocol::undrained_cyclic, 0.86);  // loose: consolidates to ~0.84
+  // Loose: 0.95 consolidates to about 0.93 (the grown skeleton, at the material's friction
+  // reduced to 0.3 of it, is far less contractive than an unjammed one: at 0.86 it does not
+  // liquefy within 15 cycles).
+  auto t = test::small_specimen(Protocol::undrained_cyclic, 0.95);
   t.shear.csr = 0.12;
   t.shear.n_cycles_max = 15;
   const auto summary = run_simple_shear_test(t, options(dir));
@@ -137,11 +188,11 @@ TEST(UndrainedCyclic, effective_stress_falls_cycle_by_cycle_until_liquefaction) 
 
 TEST(PeriodicSimpleShear, the_same_specimen_without_walls_shears_at_constant_volume) {
   test::TempDir dir;
-  auto t = test::small_specimen(Protocol::periodic_simple_shear, 0.62);
+  auto t = test::small_specimen(Protocol::periodic_simple_shear, 0.70);
   t.shear.gamma_max = 0.05;
   const auto summary = run_simple_shear_test(t, options(dir));
   const auto rows = series_of(dir.path());
-  EXPECT_EQ(summary.n_particles, 315);                 // the same grains as in the box
+  EXPECT_EQ(summary.n_particles, 297);                 // the same grains as in the box
   EXPECT_NEAR(rows.front().sigma_z_top_kPa, 200.0, 4.0);  // K0-consolidated cell
   for (const auto& r : rows) EXPECT_NEAR(r.e / rows.front().e, 1.0, 1e-12);
   EXPECT_NEAR(rows.back().gamma, 0.05, 1e-3);
@@ -157,5 +208,59 @@ TEST(SimpleShearTest, rejects_a_void_ratio_no_sphere_packing_reaches) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "specimen.e0");
+  }
+}
+
+TEST(SpecimenGeneration, reaches_the_target_void_ratio_by_itself_and_reproducibly) {
+  // No generation_friction: the engine lowers the friction until the grown packing holds
+  // e0 (then K0 consolidation to sigma_z0 compacts it a little more: within 0.01).
+  double first_e0 = 0;
+  std::int64_t first_steps = 0;
+  for (int run = 0; run < 2; ++run) {
+    test::TempDir dir;
+    auto t = test::small_specimen(Protocol::undrained_monotonic, 0.80);
+    t.shear.gamma_max = 0.005;
+    const auto s = run_simple_shear_test(t, options(dir));
+    EXPECT_TRUE(s.generation_automatic);
+    // The box holds e0 when the radii reach their sizes (to the sampling of the sizes, which
+    // fills the solid volume within half a grain).
+    EXPECT_NEAR(s.generation_e, 0.80, 0.005);
+    EXPECT_NEAR(s.e0, 0.80, 0.01);
+    EXPECT_LT(s.generation_friction, t.material.friction);  // lowered from the material's
+    EXPECT_NEAR(s.sigma_z0_kPa, 200.0, 2.0);
+    if (run == 0) {
+      first_e0 = s.e0;
+      first_steps = s.steps;
+    } else {
+      EXPECT_EQ(s.e0, first_e0);  // same seed: the same specimen, bit for bit
+      EXPECT_EQ(s.steps, first_steps);
+    }
+  }
+}
+
+TEST(SpecimenGeneration, a_void_ratio_denser_than_frictionless_grains_pack_names_e0_and_the_range) {
+  test::TempDir dir;
+  auto t = test::small_specimen(Protocol::drained_monotonic, 0.55);  // above the 0.5 pre-check
+  try {
+    run_simple_shear_test(t, options(dir));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "specimen.e0");
+    EXPECT_NE(std::string(e.what()).find("pack between e = "), std::string::npos) << e.what();
+  }
+}
+
+TEST(SpecimenGeneration, a_void_ratio_looser_than_the_material_holds_names_e0_and_the_range) {
+  // The loosest packing the material's friction holds at p_gen is about e 1.2 (S = 0.9).
+  test::TempDir dir;
+  auto t = test::small_specimen(Protocol::undrained_monotonic, 1.6);
+  try {
+    run_simple_shear_test(t, options(dir));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "specimen.e0");
+    const std::string what = e.what();
+    EXPECT_NE(what.find("pack between e "), std::string::npos) << what;
+    EXPECT_NE(what.find("asked for e0 = 1.600"), std::string::npos) << what;
   }
 }
