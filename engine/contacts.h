@@ -34,11 +34,10 @@ struct PairList {
   // With more than one thread only (one thread adds each pair into its particles at once):
   // the pair's torques, and per particle its pairs in ascending pair order, entry =
   // 2 * pair + (1 if it is second). Summing in this fixed order is what makes forces
-  // independent of the thread count. Empty otherwise (200 bytes per particle saved).
+  // independent of the thread count. Empty otherwise (about 250 bytes per particle saved).
   std::vector<PairTorques> torque;
   std::vector<std::uint32_t> gather_offset;
   std::vector<std::uint32_t> gather_entry;
-  bool threaded() const { return !gather_offset.empty(); }
 
   std::size_t size() const { return first.size(); }
   void resize(std::size_t n) {
