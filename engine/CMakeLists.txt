@@ -4,6 +4,7 @@ add_library(shearlab_engine STATIC
   cell.cpp
   walls.cpp
   neighbors.cpp
+  thread_ranges.cpp
   forces.cpp
   integrator.cpp
   simulation.cpp

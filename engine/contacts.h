@@ -18,11 +18,6 @@ enum ContactFlag : std::uint8_t {
   kRollingSlip = 4,   // |M| reached mu_r Fn R_bar
 };
 
-// Torques of one pair on its two particles, N m (threaded runs only, see PairList).
-struct PairTorques {
-  Vec3 on[2] = {Vec3::Zero(), Vec3::Zero()};  // on first, on second
-};
-
 // Half list: first < second; sorted by first, then by discovery order (deterministic).
 struct PairList {
   std::vector<std::uint32_t> first, second;
@@ -31,13 +26,6 @@ struct PairList {
   std::vector<std::uint8_t> state;
   std::vector<Vec3> force;  // on `second` this step (first gets the opposite), N
   std::vector<std::uint32_t> first_offset;  // pairs of particle i as first: [off[i], off[i+1])
-  // With more than one thread only (one thread adds each pair into its particles at once):
-  // the pair's torques, and per particle its pairs in ascending pair order, entry =
-  // 2 * pair + (1 if it is second). Summing in this fixed order is what makes forces
-  // independent of the thread count. Empty otherwise (about 250 bytes per particle saved).
-  std::vector<PairTorques> torque;
-  std::vector<std::uint32_t> gather_offset;
-  std::vector<std::uint32_t> gather_entry;
 
   std::size_t size() const { return first.size(); }
   void resize(std::size_t n) {

@@ -1,7 +1,7 @@
 #pragma once
-// The force loop: one pass over the Verlet pairs and one over the wall candidates, each
-// contact written to its own slot (no shared accumulation, so no race and no
-// thread-count-dependent rounding). Energies are summed in fixed-size chunks.
+// The force loop: one pass over the Verlet pairs and one over the wall candidates. Sums
+// are taken in a fixed order (ascending pair order per particle, energies per block of
+// particles), so no thread-count-dependent rounding.
 #include <vector>
 
 #include "engine/cell.h"
@@ -9,6 +9,7 @@
 #include "engine/contacts.h"
 #include "engine/energy.h"
 #include "engine/particles.h"
+#include "engine/thread_ranges.h"
 #include "engine/walls.h"
 
 namespace shearlab::engine {
@@ -28,17 +29,17 @@ struct EnergyIncrement {
   }
 };
 
-// Fills pairs.force/torque/state/history for every pair. With one thread it also sums the pair
-// forces and torques into p.force / p.torque (bit for bit what the gather of
-// advance_particles computes with more threads; see forces.cpp).
+// Fills pairs.state/history for every pair and sums each particle's pair forces and
+// torques into p.force / p.torque, in ascending pair order whatever the thread count (with
+// more than one thread through `ranges`, built by the neighbour list; see forces.cpp).
 // `chunks` is scratch (kept by the caller so that the step allocates nothing).
-// record_pair_forces = false (one thread only) leaves pairs.force as it was: the forces
-// are read between calls to Simulation::step, so only its last step need store them
-// (24 bytes per contact per step less to write, which counts once the list leaves the
-// caches).
+// record_pair_forces = false leaves pairs.force as it was for pairs that touch (apart
+// ones are zeroed; crossing pairs of threaded runs are always written): the forces are
+// read between calls to Simulation::step, so only its last step need store them (24 bytes
+// per contact per step less to write, which counts once the list leaves the caches).
 EnergyIncrement compute_pair_forces(Particles& p, const PeriodicCell& cell, const ContactModel& model, double dt,
-                                    PairList& pairs, std::vector<EnergyIncrement>& chunks, int threads,
-                                    bool record_pair_forces = true);
+                                    PairList& pairs, ThreadRanges& ranges, std::vector<EnergyIncrement>& chunks,
+                                    int threads, bool record_pair_forces = true);
 
 // Fills the wall contact list and each wall's load (serial: walls touch few particles).
 EnergyIncrement compute_wall_forces(const Particles& p, const std::vector<Wall>& walls, const ContactModel& model,

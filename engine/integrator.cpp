@@ -20,37 +20,22 @@ inline Vec3 local_damping(const Vec3& f, const Vec3& rate, double alpha) {
 }
 }  // namespace
 
-MotionIncrement advance_particles(Particles& p, const PairList& pairs, const WallContactList& walls,
-                                  const MotionSettings& s, const std::vector<Vec3>& reference,
-                                  MotionScratch& scratch, int threads, bool pairs_summed) {
+MotionIncrement advance_particles(Particles& p, const WallContactList& walls, const MotionSettings& s,
+                                  const std::vector<Vec3>& reference, MotionScratch& scratch, int threads) {
   const std::size_t n = p.size();
   const std::size_t nchunks = (n + kChunk - 1) / kChunk;
   if (scratch.chunks.size() < nchunks) scratch.chunks.resize(nchunks);
   const double dt = s.dt;
   const double alpha = s.local_damping;
   const bool has_gravity = s.gravity.squaredNorm() > 0.0;
-  const std::uint32_t* __restrict goff = pairs.gather_offset.data();
-  const std::uint32_t* __restrict gent = pairs.gather_entry.data();
-  const Vec3* __restrict pair_force = pairs.force.data();
-  const PairTorques* __restrict pair_torque = pairs.torque.data();
 
 #pragma omp parallel for schedule(static) num_threads(threads) if (nchunks > 1)
   for (std::size_t c = 0; c < nchunks; ++c) {
     MotionScratch::Chunk sum;
     const std::size_t end = std::min(n, (c + 1) * kChunk);
     for (std::size_t i = c * kChunk; i < end; ++i) {
-      Vec3 f = pairs_summed ? p.force[i] : Vec3(Vec3::Zero());
-      Vec3 t = pairs_summed ? p.torque[i] : Vec3(Vec3::Zero());
-      // Branch-free: the entry's low bit says whether i is the pair's second body.
-      if (!pairs_summed) {
-        for (std::uint32_t e = goff[i]; e < goff[i + 1]; ++e) {
-          const std::uint32_t entry = gent[e];
-          const std::uint32_t side = entry & 1u;
-          const std::uint32_t k = entry >> 1;
-          f += (side ? 1.0 : -1.0) * pair_force[k];
-          t += pair_torque[k].on[side];
-        }
-      }
+      Vec3 f = p.force[i];  // the pair sums (compute_pair_forces), then the walls
+      Vec3 t = p.torque[i];
       for (std::uint32_t k = walls.particle_offset[i]; k < walls.particle_offset[i + 1]; ++k) {
         f += walls.force[k];
         t += walls.torque[k];

@@ -22,8 +22,8 @@ struct MotionIncrement {
   double max_displacement = 0.0;    // m, largest |x - x_ref|
 };
 
-// Sums each particle's contact forces in its fixed gather order (pairs, then walls),
-// stores them in particles.force/torque, and advances velocities and positions.
+// Adds each particle's wall contacts to its pair sums (already in particles.force/torque),
+// stores the totals there, and advances velocities and positions.
 struct MotionScratch {
   struct Chunk {
     double damping = 0.0, body = 0.0, max_d2 = 0.0;
@@ -31,11 +31,8 @@ struct MotionScratch {
   std::vector<Chunk> chunks;
 };
 
-// pairs_summed: p.force / p.torque already hold the pair sums (the one-thread path of
-// compute_pair_forces), so only the wall contacts are added.
-MotionIncrement advance_particles(Particles& p, const PairList& pairs, const WallContactList& walls,
-                                  const MotionSettings& s, const std::vector<Vec3>& reference,
-                                  MotionScratch& scratch, int threads, bool pairs_summed = false);
+MotionIncrement advance_particles(Particles& p, const WallContactList& walls, const MotionSettings& s,
+                                  const std::vector<Vec3>& reference, MotionScratch& scratch, int threads);
 
 // dt = safety * min over particles sqrt(m / (kn + ks)), with the stiffest contact a
 // particle of that size could have (a wall if there are walls). Density scaling enters

@@ -194,10 +194,6 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
     out.history.reserve(room);
     out.state.reserve(room);
     out.force.reserve(room);
-    if (threaded_) {
-      out.torque.reserve(room);
-      out.gather_entry.reserve(2 * room);
-    }
   }
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 xi = p.position[i];
@@ -261,46 +257,20 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
     out.state[k] = (h.shear_force.squaredNorm() > 0.0 || h.rolling_moment.squaredNorm() > 0.0) ? kTouching : 0;
   }
   out.force.assign(m, Vec3::Zero());
-  size_threaded_storage();
+  build_ranges();
 }
 
-void NeighborList::set_threaded(bool threaded) {
-  if (threaded == threaded_) return;
-  threaded_ = threaded;
-  if (built_) size_threaded_storage();
+void NeighborList::set_threads(int threads) {
+  if (threads == threads_) return;
+  threads_ = threads;
+  if (built_) build_ranges();
 }
 
-void NeighborList::size_threaded_storage() {
-  PairList& l = pairs_;
-  if (threaded_) {
-    l.torque.assign(l.size(), PairTorques{});
-    build_gather(l.first_offset.empty() ? 0 : l.first_offset.size() - 1, l, cursor_);
-  } else {
-    l.torque.clear();
-    l.torque.shrink_to_fit();
-    l.gather_offset.clear();
-    l.gather_offset.shrink_to_fit();
-    l.gather_entry.clear();
-    l.gather_entry.shrink_to_fit();
-    cursor_.clear();
-    cursor_.shrink_to_fit();
-  }
-}
-
-void NeighborList::build_gather(std::size_t n, PairList& list, std::vector<std::uint32_t>& cursor) {
-  list.gather_offset.assign(n + 1, 0);
-  for (std::size_t k = 0; k < list.size(); ++k) {
-    ++list.gather_offset[list.first[k] + 1];
-    ++list.gather_offset[list.second[k] + 1];
-  }
-  for (std::size_t i = 0; i < n; ++i) list.gather_offset[i + 1] += list.gather_offset[i];
-  list.gather_entry.resize(2 * list.size());
-  // A cursor per particle; pairs visited in ascending order keep each particle's entries sorted.
-  cursor.assign(list.gather_offset.begin(), list.gather_offset.end() - 1);
-  for (std::size_t k = 0; k < list.size(); ++k) {
-    list.gather_entry[cursor[list.first[k]]++] = static_cast<std::uint32_t>(2 * k);
-    list.gather_entry[cursor[list.second[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
-  }
+void NeighborList::build_ranges() {
+  if (threads_ > 1)
+    build_thread_ranges(pairs_.first_offset.empty() ? 0 : pairs_.first_offset.size() - 1, pairs_, threads_, ranges_);
+  else
+    ranges_.clear();
 }
 
 void NeighborList::build_wall_candidates(const Particles& p, const std::vector<Wall>& walls, double skin) {
@@ -357,7 +327,7 @@ void NeighborList::restore(const State& s, PairList pairs, WallContactList walls
   pairs_ = std::move(pairs);
   walls_ = std::move(walls);
   built_ = true;
-  size_threaded_storage();
+  build_ranges();
 }
 
 }  // namespace shearlab::engine
@@ -371,7 +341,7 @@ std::size_t bytes(const std::vector<T>& v) {
 }
 std::size_t list_bytes(const PairList& l) {
   return bytes(l.first) + bytes(l.second) + bytes(l.image) + bytes(l.history) + bytes(l.state) + bytes(l.force) +
-         bytes(l.torque) + bytes(l.first_offset) + bytes(l.gather_offset) + bytes(l.gather_entry);
+         bytes(l.first_offset);
 }
 std::size_t list_bytes(const WallContactList& l) {
   return bytes(l.particle) + bytes(l.wall) + bytes(l.history) + bytes(l.state) + bytes(l.force) + bytes(l.torque) +
@@ -381,7 +351,7 @@ std::size_t list_bytes(const WallContactList& l) {
 
 std::size_t NeighborList::memory_bytes() const {
   return list_bytes(pairs_) + list_bytes(walls_) + bytes(old_second_) + bytes(old_first_offset_) + bytes(old_wall_) +
-         bytes(old_particle_offset_) + bytes(old_history_) + bytes(old_wall_history_) + bytes(reference_) + bytes(cell_head_) + bytes(cell_next_) + bytes(cursor_);
+         bytes(old_particle_offset_) + bytes(old_history_) + bytes(old_wall_history_) + bytes(reference_) + bytes(cell_head_) + bytes(cell_next_) + ranges_.memory_bytes();
 }
 
 }  // namespace shearlab::engine

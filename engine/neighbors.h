@@ -8,6 +8,7 @@
 #include "engine/cell.h"
 #include "engine/contacts.h"
 #include "engine/particles.h"
+#include "engine/thread_ranges.h"
 #include "engine/walls.h"
 
 namespace shearlab::engine {
@@ -24,15 +25,15 @@ class NeighborList {
   bool stale(double max_displacement, const PeriodicCell& cell, const std::vector<Wall>& walls,
              double skin) const;
 
-  // Whether the force loop runs on more than one thread: only then do the pairs keep
-  // their torques and the per-particle gather lists (allocated or freed here, at once
-  // if the lists exist, else at the next build).
-  void set_threaded(bool threaded);
+  // How many threads the force loop runs on: with more than one, each build also cuts
+  // the particles into ranges and lists the pairs that cross them (thread_ranges.h).
+  void set_threads(int threads);
 
   PairList& pairs() { return pairs_; }
   const PairList& pairs() const { return pairs_; }
   WallContactList& wall_contacts() { return walls_; }
   const WallContactList& wall_contacts() const { return walls_; }
+  ThreadRanges& ranges() { return ranges_; }
 
   // Positions at the last build: the integrator measures displacements against these.
   const std::vector<Vec3>& reference_position() const { return reference_; }
@@ -63,8 +64,7 @@ class NeighborList {
   void keep_history(std::size_t n);
   void build_pairs(const Particles& p, const PeriodicCell& cell, double skin);
   void build_wall_candidates(const Particles& p, const std::vector<Wall>& walls, double skin);
-  static void build_gather(std::size_t n, PairList& list, std::vector<std::uint32_t>& cursor);
-  void size_threaded_storage();
+  void build_ranges();
 
   PairList pairs_;
   WallContactList walls_;
@@ -76,11 +76,11 @@ class NeighborList {
   std::vector<Vec3> wall_reference_point_, wall_reference_normal_;
   std::vector<double> wall_reach_;  // lever arm that turns a wall rotation into travel
   std::vector<std::int32_t> cell_head_, cell_next_;
-  std::vector<std::uint32_t> cursor_;
+  ThreadRanges ranges_;
   double affine_slack_ = 0.0;
   std::uint64_t builds_ = 0;
   bool built_ = false;
-  bool threaded_ = false;
+  int threads_ = 1;
 };
 
 }  // namespace shearlab::engine

@@ -178,7 +178,7 @@ double Simulation::timestep() const {
 void Simulation::prepare() {
   resolve_timestep();
   threads_ = settings_.threads > 0 ? settings_.threads : omp_get_max_threads();
-  neighbors_.set_threaded(threads_ > 1);
+  neighbors_.set_threads(threads_);
   if (settings_.skin > 0.0) {
     skin_ = settings_.skin;
   } else {
@@ -198,12 +198,12 @@ void Simulation::step(std::uint64_t n) {
       max_displacement_ = 0.0;
     }
     EnergyIncrement e = compute_pair_forces(particles_, cell_, settings_.contact, dt_, neighbors_.pairs(),
-                                            force_chunks_, threads_, /*record_pair_forces=*/s + 1 == n);
+                                            neighbors_.ranges(), force_chunks_, threads_,
+                                            /*record_pair_forces=*/s + 1 == n);
     if (!walls_.empty())
       e += compute_wall_forces(particles_, walls_, settings_.contact, dt_, neighbors_.wall_contacts(), wall_loads_);
-    const MotionIncrement mi = advance_particles(particles_, neighbors_.pairs(), neighbors_.wall_contacts(), motion,
-                                                 neighbors_.reference_position(), motion_scratch_, threads_,
-                                                 /*pairs_summed=*/threads_ <= 1);
+    const MotionIncrement mi = advance_particles(particles_, neighbors_.wall_contacts(), motion,
+                                                 neighbors_.reference_position(), motion_scratch_, threads_);
     max_displacement_ = mi.max_displacement;
     for (Wall& w : walls_) move_wall(w, dt_);
     cell_.advance(dt_);

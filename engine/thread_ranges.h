@@ -1,0 +1,46 @@
+#pragma once
+// How a threaded run shares the pair loop without changing a bit. The particles are cut
+// into contiguous ranges, one per thread; a pair belongs to the range of its first body
+// (the list is sorted by first). A pair whose second body lies in a later range crosses
+// between two threads: those are computed first and their loads kept, then each range
+// sums its particles' loads in ascending pair order, exactly the order of the one-thread
+// loop (every crossing pair into range r precedes all of r's own pairs, since first <
+// second and the list is sorted by first). So forces do not depend on the thread count.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "engine/contacts.h"
+#include "engine/vec.h"
+
+namespace shearlab::engine {
+
+// Ranges start at multiples of this many particles: the energy sums are per block of
+// particles (forces.cpp), so where the ranges are cut changes no sum.
+constexpr std::uint32_t kParticleBlock = 64;
+
+// What a crossing pair gives its two bodies besides the force (kept in PairList::force).
+struct CrossingLoad {
+  Vec3 torque_first = Vec3::Zero();
+  Vec3 torque_second = Vec3::Zero();
+  double slip = 0.0, rolling = 0.0, dashpot = 0.0;  // J this step
+};
+
+struct ThreadRanges {
+  std::vector<std::uint32_t> begin;            // first particle of range r; begin.back() = n
+  std::vector<std::uint32_t> crossing;         // pairs whose second is beyond their range, ascending
+  std::vector<std::uint32_t> crossing_offset;  // range r's crossing pairs: [off[r], off[r+1])
+  std::vector<std::uint32_t> incoming_offset;  // range r receives crossing[incoming[e]] for e in
+  std::vector<std::uint32_t> incoming;         // [ioff[r], ioff[r+1]), ascending
+  std::vector<CrossingLoad> load;              // per crossing pair, this step
+
+  std::size_t ranges() const { return begin.size() < 2 ? 0 : begin.size() - 1; }
+  std::size_t memory_bytes() const;
+  void clear();
+};
+
+// Cuts n particles into at most `threads` ranges of whole blocks with about equal numbers
+// of particles, and lists the crossing pairs of `pairs` (built for those n particles).
+void build_thread_ranges(std::size_t n, const PairList& pairs, int threads, ThreadRanges& out);
+
+}  // namespace shearlab::engine

@@ -1,0 +1,103 @@
+// How threaded runs cut the pair loop (engine/thread_ranges.h) and that the cut changes
+// no bit: forces, torques and every energy sum are those of one thread.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "engine/neighbors.h"
+#include "engine/thread_ranges.h"
+#include "tests/engine/dense_packing.h"
+
+namespace shearlab::engine {
+namespace {
+
+// A list of pairs over n particles: i with i+1 .. i+span (wrapping off the end dropped).
+PairList chain(std::size_t n, std::size_t span) {
+  PairList l;
+  l.first_offset.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j <= i + span && j < n; ++j) {
+      l.first.push_back(static_cast<std::uint32_t>(i));
+      l.second.push_back(static_cast<std::uint32_t>(j));
+    }
+    l.first_offset[i + 1] = static_cast<std::uint32_t>(l.first.size());
+  }
+  return l;
+}
+
+TEST(ThreadRanges, ranges_are_whole_blocks_and_list_exactly_the_crossing_pairs) {
+  const std::size_t n = 10 * kParticleBlock + 17;
+  const PairList l = chain(n, 200);  // spans beyond a block: pairs cross one or two ranges
+  ThreadRanges tr;
+  build_thread_ranges(n, l, 4, tr);
+  ASSERT_EQ(tr.ranges(), 4u);
+  EXPECT_EQ(tr.begin.front(), 0u);
+  EXPECT_EQ(tr.begin.back(), n);
+  for (std::size_t r = 0; r + 1 < tr.begin.size(); ++r) {
+    EXPECT_EQ(tr.begin[r] % kParticleBlock, 0u);
+    EXPECT_LT(tr.begin[r], tr.begin[r + 1]);
+  }
+  auto range_of = [&](std::uint32_t i) {
+    std::size_t r = 0;
+    while (tr.begin[r + 1] <= i) ++r;
+    return r;
+  };
+  std::vector<std::uint32_t> expected;
+  for (std::uint32_t k = 0; k < l.size(); ++k)
+    if (range_of(l.second[k]) != range_of(l.first[k])) expected.push_back(k);
+  EXPECT_EQ(tr.crossing, expected);
+  ASSERT_FALSE(expected.empty());
+  for (std::size_t r = 0; r < tr.ranges(); ++r) {
+    for (std::uint32_t q = tr.crossing_offset[r]; q < tr.crossing_offset[r + 1]; ++q)
+      EXPECT_EQ(range_of(l.first[tr.crossing[q]]), r);
+    // What range r receives: every crossing pair whose second is in r, in ascending order.
+    std::vector<std::uint32_t> in;
+    for (std::uint32_t q = 0; q < tr.crossing.size(); ++q)
+      if (range_of(l.second[tr.crossing[q]]) == r) in.push_back(q);
+    const std::vector<std::uint32_t> got(tr.incoming.begin() + tr.incoming_offset[r],
+                                         tr.incoming.begin() + tr.incoming_offset[r + 1]);
+    EXPECT_EQ(got, in) << "range " << r;
+  }
+  EXPECT_EQ(tr.load.size(), tr.crossing.size());
+}
+
+TEST(ThreadRanges, fewer_blocks_than_threads_give_one_range_per_block) {
+  const PairList l = chain(2 * kParticleBlock, 3);
+  ThreadRanges tr;
+  build_thread_ranges(2 * kParticleBlock, l, 8, tr);
+  EXPECT_EQ(tr.ranges(), 2u);
+}
+
+void expect_identical(const Simulation& a, const Simulation& b) {
+  const auto& pa = a.particles();
+  const auto& pb = b.particles();
+  ASSERT_EQ(pa.size(), pb.size());
+  const std::size_t bytes = pa.size() * sizeof(Vec3);
+  EXPECT_EQ(0, std::memcmp(pa.position.data(), pb.position.data(), bytes));
+  EXPECT_EQ(0, std::memcmp(pa.velocity.data(), pb.velocity.data(), bytes));
+  EXPECT_EQ(0, std::memcmp(pa.angular_velocity.data(), pb.angular_velocity.data(), bytes));
+  EXPECT_EQ(0, std::memcmp(pa.force.data(), pb.force.data(), bytes));
+  EXPECT_EQ(0, std::memcmp(pa.torque.data(), pb.torque.data(), bytes));
+  const auto& la = a.energy().ledger;
+  const auto& lb = b.energy().ledger;
+  EXPECT_EQ(la.friction_dissipated, lb.friction_dissipated);
+  EXPECT_EQ(la.rolling_dissipated, lb.rolling_dissipated);
+  EXPECT_EQ(la.dashpot_dissipated, lb.dashpot_dissipated);
+  EXPECT_EQ(la.boundary_work, lb.boundary_work);
+}
+
+TEST(Determinism, three_ranges_with_crossing_pairs_give_the_one_thread_bits) {
+  // 1,000 spheres in random order: about half the pairs of a range cross into another,
+  // every one of them computed ahead and added at its place.
+  Simulation a = test::dense_periodic_packing(1000, 0.58, 1);
+  Simulation b = test::dense_periodic_packing(1000, 0.58, 3);
+  test::start_simple_shear(a, 10.0);
+  test::start_simple_shear(b, 10.0);
+  a.step(1500);
+  b.step(1500);
+  ASSERT_GT(a.neighbor_builds(), 1u);
+  expect_identical(a, b);
+}
+
+}  // namespace
+}  // namespace shearlab::engine
