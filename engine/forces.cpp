@@ -39,10 +39,20 @@ struct Batch {
   alignas(64) double slip[kLanes], roll[kLanes], dash[kLanes];
   alignas(64) double sliding[kLanes], rolling_slip[kLanes], large_turn[kLanes];  // 1 or 0
   // Threaded runs: a lane's index into the crossing loads (crossing_chunk), and crossing
-  // pairs computed before whose loads go in before lane side_lane[e] (pair_chunk).
+  // pairs computed before whose loads go in before lane side_lane[e] (pair_range).
   alignas(64) std::uint32_t lane_load[kLanes];
   int ns = 0;
-  alignas(64) std::uint32_t side_pair[kLanes], side_load[kLanes], side_lane[kLanes];
+  alignas(64) std::uint32_t side_pair[kLanes], side_load[kLanes], side_lane[kLanes], side_chunk[kLanes];
+  // The energy chunks whose pairs are in the batch: lanes [seg_start[g], next start)
+  // belong to chunk seg_chunk[g] (its energies go to that chunk's sum).
+  int nseg = 0;
+  alignas(64) std::uint32_t seg_chunk[kLanes], seg_start[kLanes];
+  // The chunk in which this thread's range begins, if it begins inside one: an earlier
+  // range sums that chunk's first part, so this range's part is kept in order in
+  // `deferred` and continued after the loop (the one-thread sum, to the bit).
+  std::uint32_t deferred_chunk = 0xffffffffu;
+  DeferredEnergy* deferred = nullptr;
+  std::uint32_t ndeferred = 0;
 };
 
 using contact::LaneVec;
@@ -123,6 +133,179 @@ void evaluate_batch(Batch& b, const PairMixing& mix, bool ratio_damping, double 
     ratio_damping ? evaluate_batch_ratio(b, mix, dt) : evaluate_batch_plain(b, mix, dt);
 }
 
+// ---- One thread: the loop as it was before the threaded rework, kept verbatim because
+// the rework's single-range form measured 5-8 % slower on one thread (the lane pass ran
+// 11 % longer with the same instructions; not understood). Energies per chunk of
+// kPairChunk pairs; the threaded path below reproduces exactly these sums.
+struct PairTorques {  // unused with Scatter = true (the only instance)
+  Vec3 on[2] = {Vec3::Zero(), Vec3::Zero()};
+};
+
+// Pass 3 for the lanes of one batch. Every array is a restrict parameter: captured by a
+// lambda or shared into an OpenMP region, the same pointers lose that promise and the
+// compiler reloads them after every store (seen in the profile).
+template <bool Scatter, bool Rolling>
+SHEARLAB_INLINE void serial_write_back(Batch& b, const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell,
+                                double dt, bool record, const std::uint32_t* __restrict first,
+                                const std::uint32_t* __restrict second, const Image* __restrict image,
+                                contact::History* __restrict history, std::uint8_t* __restrict state,
+                                Vec3* __restrict pair_force, PairTorques* __restrict pair_torque,
+                                Vec3* __restrict fsum, Vec3* __restrict tsum, EnergyIncrement& energy) {
+  evaluate_batch<Rolling>(b, mix, ratio_damping, dt);
+  double friction = energy.friction, rolling = energy.rolling, dashpot = energy.dashpot, boundary = energy.boundary;
+  for (int c = 0; c < b.n; ++c) {
+    const std::uint32_t k = b.pair[c];
+    if (b.large_turn[c] != 0.0) {  // rare: redo this lane with the exact rescale
+      const contact::History& h = history[k];
+      b.sx[c] = h.shear_force.x(), b.sy[c] = h.shear_force.y(), b.sz[c] = h.shear_force.z();
+      b.mx[c] = h.rolling_moment.x(), b.my[c] = h.rolling_moment.y(), b.mz[c] = h.rolling_moment.z();
+      if (ratio_damping)
+        evaluate_lane<Rolling, true, true>(b, c, mix, dt);
+      else
+        evaluate_lane<Rolling, false, true>(b, c, mix, dt);
+    }
+    const Vec3 f(b.fx[c], b.fy[c], b.fz[c]);
+    history[k].shear_force = Vec3(b.sx[c], b.sy[c], b.sz[c]);
+    history[k].rolling_moment = Vec3(b.mx[c], b.my[c], b.mz[c]);
+    state[k] = static_cast<std::uint8_t>(kTouching | (b.sliding[c] != 0.0 ? kSliding : 0) |
+                                         (b.rolling_slip[c] != 0.0 ? kRollingSlip : 0));
+    if (!Scatter || record) pair_force[k] = f;
+    const Vec3 ti(b.tix[c], b.tiy[c], b.tiz[c]);
+    const Vec3 tj(b.tjx[c], b.tjy[c], b.tjz[c]);
+    if constexpr (Scatter) {
+      const std::uint32_t i = first[k], j = second[k];
+      fsum[i] -= f;
+      tsum[i] += ti;
+      fsum[j] += f;
+      tsum[j] += tj;
+    } else {
+      (void)first, (void)second, (void)fsum, (void)tsum;
+      pair_torque[k].on[0] = ti;
+      pair_torque[k].on[1] = tj;
+    }
+    friction += b.slip[c];
+    rolling += b.roll[c];
+    dashpot += b.dash[c];
+    // Work of the sheared boundary: the image moves with the shear velocity.
+    const Image im = image[k];
+    if (im[2] != 0) boundary -= f.dot(cell.image_velocity(im)) * dt;
+  }
+  energy.friction = friction, energy.rolling = rolling, energy.dashpot = dashpot, energy.boundary = boundary;
+  b.n = 0;
+}
+
+// Passes 1 to 3 over the pairs [k0, k1) (one chunk), with the energy sums of the chunk.
+template <bool Scatter, bool Rolling>
+EnergyIncrement serial_pair_chunk(std::size_t k0, std::size_t k1, Batch& b, const PairMixing& mix, bool ratio_damping,
+                           const PeriodicCell& cell, double dt, bool record, const std::uint32_t* __restrict first,
+                           const std::uint32_t* __restrict second, const Image* __restrict image,
+                           contact::History* __restrict history, std::uint8_t* __restrict state,
+                           Vec3* __restrict pair_force, PairTorques* __restrict pair_torque,
+                           const Vec3* __restrict x, const Vec3* __restrict v, const Vec3* __restrict w,
+                           const double* __restrict r, const double* __restrict mass,
+                           const double* __restrict mu_r, Vec3* __restrict fsum, Vec3* __restrict tsum) {
+  EnergyIncrement sum;
+  b.n = 0;
+  for (std::size_t k = k0; k < k1; ++k) {
+    const std::uint32_t i = first[k];
+    const std::uint32_t j = second[k];
+    const Image im = image[k];
+    const bool imaged = (im[0] | im[1] | im[2]) != 0;
+    const Vec3 shift = imaged ? cell.image_shift(im) : Vec3(Vec3::Zero());
+    const Vec3 d = x[j] + shift - x[i];
+    const double rsum = r[i] + r[j];
+    const double dist2 = d.squaredNorm();
+    if (dist2 >= rsum * rsum) {
+      // Apart: the contact (and its memory) ends, as in PFC and LAMMPS. A pair that
+      // was apart already holds zeros: no need to write them again.
+      if (state[k] == 0) continue;
+      state[k] = 0;
+      history[k] = contact::History{};
+      pair_force[k] = Vec3::Zero();  // also when not recording: apart means zero
+      if constexpr (!Scatter) pair_torque[k] = PairTorques{};
+      continue;
+    }
+    const int l = b.n++;
+    b.pair[l] = static_cast<std::uint32_t>(k);
+    b.dx[l] = d.x(), b.dy[l] = d.y(), b.dz[l] = d.z();
+    b.dist2[l] = dist2;
+    b.ri[l] = r[i], b.rj[l] = r[j];
+    b.mi[l] = mass[i], b.mj[l] = mass[j];
+    b.mui[l] = mu_r[i], b.muj[l] = mu_r[j];
+    const Vec3 dv = v[j] - v[i];
+    const Vec3 u = imaged ? cell.image_velocity(im) : Vec3(Vec3::Zero());
+    b.vx[l] = dv.x(), b.vy[l] = dv.y(), b.vz[l] = dv.z();
+    b.ux[l] = u.x(), b.uy[l] = u.y(), b.uz[l] = u.z();
+    b.wix[l] = w[i].x(), b.wiy[l] = w[i].y(), b.wiz[l] = w[i].z();
+    b.wjx[l] = w[j].x(), b.wjy[l] = w[j].y(), b.wjz[l] = w[j].z();
+    const contact::History& h = history[k];
+    b.sx[l] = h.shear_force.x(), b.sy[l] = h.shear_force.y(), b.sz[l] = h.shear_force.z();
+    b.mx[l] = h.rolling_moment.x(), b.my[l] = h.rolling_moment.y(), b.mz[l] = h.rolling_moment.z();
+    if (b.n == kLanes)
+      serial_write_back<Scatter, Rolling>(b, mix, ratio_damping, cell, dt, record, first, second, image, history, state,
+                                   pair_force, pair_torque, fsum, tsum, sum);
+  }
+  serial_write_back<Scatter, Rolling>(b, mix, ratio_damping, cell, dt, record, first, second, image, history, state,
+                               pair_force, pair_torque, fsum, tsum, sum);
+  return sum;
+}
+
+// Scatter = true (one thread): each pair adds its force and torques to its two particles
+// straight away, in ascending pair order. That is exactly the order in which the
+// per-particle gather of the threaded path sums them (ascending pair index, from
+// zero), so both paths give the same bits; the serial one skips storing the torques
+// and reading everything back.
+template <bool Scatter, bool Rolling>
+EnergyIncrement serial_pair_forces_in_chunks(Particles& p, const PeriodicCell& cell_in, const ContactModel& model_in, double dt,
+                            PairList& pairs, std::vector<EnergyIncrement>& chunks, int threads, bool record) {
+  const PairMixing mix(model_in);
+  const bool ratio_damping = mix.ratio_damping();
+  const PeriodicCell cell = cell_in;
+  const std::size_t m = pairs.size();
+  const std::size_t nchunks = (m + kPairChunk - 1) / kPairChunk;
+  if (chunks.size() < nchunks) chunks.resize(nchunks);
+  EnergyIncrement* chunk_sums = chunks.data();
+  if constexpr (Scatter) {
+    (void)threads;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.force[i].setZero();
+      p.torque[i].setZero();
+    }
+  }
+  const std::uint32_t* first = pairs.first.data();
+  const std::uint32_t* second = pairs.second.data();
+  const Image* image = pairs.image.data();
+  contact::History* history = pairs.history.data();
+  std::uint8_t* state = pairs.state.data();
+  Vec3* pair_force = pairs.force.data();
+  PairTorques* pair_torque = nullptr;
+  const Vec3* x = p.position.data();
+  const Vec3* v = p.velocity.data();
+  const Vec3* w = p.angular_velocity.data();
+  const double* r = p.radius.data();
+  const double* mass = p.mass.data();
+  const double* mu_r = p.rolling_friction.data();
+  Vec3* fsum = p.force.data();
+  Vec3* tsum = p.torque.data();
+
+#pragma omp parallel num_threads(threads) if (!Scatter && nchunks > 1)
+  {
+    Batch b;  // per thread, on its stack: the step allocates nothing
+    // Dynamic: the chunks' costs differ with their touching pairs; each chunk's results go
+    // to its own slots, so which thread computes it does not change a bit.
+#pragma omp for schedule(dynamic, 2)
+    for (std::size_t c = 0; c < nchunks; ++c) {
+      chunk_sums[c] = serial_pair_chunk<Scatter, Rolling>(c * kPairChunk, std::min(m, (c + 1) * kPairChunk), b, mix, ratio_damping,
+                                                   cell, dt, record, first, second, image, history, state,
+                                                   pair_force, pair_torque, x, v, w, r, mass, mu_r, fsum, tsum);
+    }
+  }
+  EnergyIncrement total;
+  for (std::size_t c = 0; c < nchunks; ++c) total += chunk_sums[c];
+  return total;
+}
+
+
 // The arrays of the pair loop, each a restrict parameter of the functions below: captured
 // by a lambda or shared into an OpenMP region, the same pointers lose that promise and the
 // compiler reloads them after every store (seen in the profile).
@@ -136,22 +319,17 @@ void evaluate_batch(Batch& b, const PairMixing& mix, bool ratio_damping, double 
       const double *__restrict r, const double *__restrict mass, const double *__restrict mu_r
 #define SHEARLAB_PARTICLE_ARGS x, v, w, r, mass, mu_r
 
-// Pass 2 and the rare redo: the law over the batch's lanes, a large turn of the contact
-// plane redone with the exact rescale.
+// The rare redo of one lane whose contact plane turned by a large angle: from its old
+// history, with the exact rescale.
 template <bool Rolling>
-SHEARLAB_INLINE void evaluate_all(Batch& b, const PairMixing& mix, bool ratio_damping, double dt,
-                                  const contact::History* __restrict history) {
-  evaluate_batch<Rolling>(b, mix, ratio_damping, dt);
-  for (int c = 0; c < b.n; ++c) {
-    if (b.large_turn[c] == 0.0) continue;
-    const contact::History& h = history[b.pair[c]];
-    b.sx[c] = h.shear_force.x(), b.sy[c] = h.shear_force.y(), b.sz[c] = h.shear_force.z();
-    b.mx[c] = h.rolling_moment.x(), b.my[c] = h.rolling_moment.y(), b.mz[c] = h.rolling_moment.z();
-    if (ratio_damping)
-      evaluate_lane<Rolling, true, true>(b, c, mix, dt);
-    else
-      evaluate_lane<Rolling, false, true>(b, c, mix, dt);
-  }
+SHEARLAB_INLINE void redo_exact(Batch& b, int c, const PairMixing& mix, bool ratio_damping, double dt,
+                                const contact::History& h) {
+  b.sx[c] = h.shear_force.x(), b.sy[c] = h.shear_force.y(), b.sz[c] = h.shear_force.z();
+  b.mx[c] = h.rolling_moment.x(), b.my[c] = h.rolling_moment.y(), b.mz[c] = h.rolling_moment.z();
+  if (ratio_damping)
+    evaluate_lane<Rolling, true, true>(b, c, mix, dt);
+  else
+    evaluate_lane<Rolling, false, true>(b, c, mix, dt);
 }
 
 SHEARLAB_INLINE void store_history(const Batch& b, int c, contact::History* __restrict history,
@@ -163,8 +341,22 @@ SHEARLAB_INLINE void store_history(const Batch& b, int c, contact::History* __re
                                        (b.rolling_slip[c] != 0.0 ? kRollingSlip : 0));
 }
 
+// One pair's energies: summed into its chunk's running sums, or kept for later (deferred).
+SHEARLAB_INLINE void add_energy(Batch& b, bool defer, double slip, double roll, double dash, bool has_boundary,
+                                double boundary_term, double& friction, double& rolling, double& dashpot,
+                                double& boundary) {
+  if (defer) {
+    b.deferred[b.ndeferred++] = DeferredEnergy{slip, roll, dash, boundary_term, has_boundary};
+    return;
+  }
+  friction += slip;
+  rolling += roll;
+  dashpot += dash;
+  if (has_boundary) boundary -= boundary_term;
+}
+
 // A crossing pair's loads on its first body, as the one-thread loop adds them.
-SHEARLAB_INLINE void add_crossing(const Batch& b, int e, const PeriodicCell& cell, double dt,
+SHEARLAB_INLINE void add_crossing(Batch& b, int e, bool defer, const PeriodicCell& cell, double dt,
                                   const std::uint32_t* __restrict first, const Image* __restrict image,
                                   const Vec3* __restrict pair_force, const CrossingLoad* __restrict load,
                                   Vec3* __restrict fsum, Vec3* __restrict tsum, double& friction, double& rolling,
@@ -175,48 +367,74 @@ SHEARLAB_INLINE void add_crossing(const Batch& b, int e, const PeriodicCell& cel
   const std::uint32_t i = first[k];
   fsum[i] -= f;
   tsum[i] += q.torque_first;
-  friction += q.slip;
-  rolling += q.rolling;
-  dashpot += q.dashpot;
   const Image im = image[k];
-  if (im[2] != 0) boundary -= f.dot(cell.image_velocity(im)) * dt;
+  const bool hb = im[2] != 0;
+  add_energy(b, defer, q.slip, q.rolling, q.dashpot, hb, hb ? f.dot(cell.image_velocity(im)) * dt : 0.0, friction,
+             rolling, dashpot, boundary);
+}
+
+// The same for a crossing pair at the end of an earlier chunk of the batch (whose sums
+// are already stored).
+SHEARLAB_INLINE void add_crossing_to(Batch& b, int e, const PeriodicCell& cell, double dt,
+                                     const std::uint32_t* __restrict first, const Image* __restrict image,
+                                     const Vec3* __restrict pair_force, const CrossingLoad* __restrict load,
+                                     Vec3* __restrict fsum, Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
+  EnergyIncrement& en = energy[b.side_chunk[e]];
+  add_crossing(b, e, b.side_chunk[e] == b.deferred_chunk, cell, dt, first, image, pair_force, load, fsum, tsum,
+               en.friction, en.rolling, en.dashpot, en.boundary);
 }
 
 // Pass 3 for the lanes of one batch: history, state, the sums into the particles in
 // ascending pair order, and the energies in the same order. With Crossing, the batch also
 // holds crossing pairs computed before (side entries): their loads on the first body go
 // in at their place in that order.
-template <bool Rolling, bool Crossing>
+template <bool Rolling>
 SHEARLAB_INLINE void write_back(Batch& b, const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell,
                                 double dt, bool record, SHEARLAB_PAIR_ARRAYS, const CrossingLoad* __restrict load,
-                                Vec3* __restrict fsum, Vec3* __restrict tsum, EnergyIncrement& energy) {
-  evaluate_all<Rolling>(b, mix, ratio_damping, dt, history);
-  double friction = energy.friction, rolling = energy.rolling, dashpot = energy.dashpot, boundary = energy.boundary;
+                                Vec3* __restrict fsum, Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
+  evaluate_batch<Rolling>(b, mix, ratio_damping, dt);
   int s = 0;
-  for (int c = 0; c < b.n; ++c) {
-    if constexpr (Crossing)
-      for (; s < b.ns && b.side_lane[s] == static_cast<std::uint32_t>(c); ++s)
-        add_crossing(b, s, cell, dt, first, image, pair_force, load, fsum, tsum, friction, rolling, dashpot, boundary);
-    const std::uint32_t k = b.pair[c];
-    store_history(b, c, history, state);
-    const Vec3 f(b.fx[c], b.fy[c], b.fz[c]);
-    if (record) pair_force[k] = f;
-    const std::uint32_t i = first[k], j = second[k];
-    fsum[i] -= f;
-    tsum[i] += Vec3(b.tix[c], b.tiy[c], b.tiz[c]);
-    fsum[j] += f;
-    tsum[j] += Vec3(b.tjx[c], b.tjy[c], b.tjz[c]);
-    friction += b.slip[c];
-    rolling += b.roll[c];
-    dashpot += b.dash[c];
-    // Work of the sheared boundary: the image moves with the shear velocity.
-    const Image im = image[k];
-    if (im[2] != 0) boundary -= f.dot(cell.image_velocity(im)) * dt;
+  // The energies, chunk by chunk: a chunk's running sum is continued from where the last
+  // batch left it, so each chunk sums its pairs in ascending order whatever the batches.
+  for (int g = 0; g < b.nseg; ++g) {
+    const std::uint32_t chunk = b.seg_chunk[g];
+    const bool defer = chunk == b.deferred_chunk;
+    const int c_end = g + 1 < b.nseg ? static_cast<int>(b.seg_start[g + 1]) : b.n;
+    double friction = energy[chunk].friction, rolling = energy[chunk].rolling, dashpot = energy[chunk].dashpot,
+           boundary = energy[chunk].boundary;
+    for (int c = static_cast<int>(b.seg_start[g]); c < c_end; ++c) {
+      for (; s < b.ns && b.side_lane[s] == static_cast<std::uint32_t>(c); ++s) {
+        if (b.side_chunk[s] == chunk)
+          add_crossing(b, s, defer, cell, dt, first, image, pair_force, load, fsum, tsum, friction, rolling, dashpot,
+                       boundary);
+        else
+          add_crossing_to(b, s, cell, dt, first, image, pair_force, load, fsum, tsum, energy);
+      }
+      const std::uint32_t k = b.pair[c];
+      if (b.large_turn[c] != 0.0) redo_exact<Rolling>(b, c, mix, ratio_damping, dt, history[k]);
+      store_history(b, c, history, state);
+      const Vec3 f(b.fx[c], b.fy[c], b.fz[c]);
+      if (record) pair_force[k] = f;
+      const std::uint32_t i = first[k], j = second[k];
+      fsum[i] -= f;
+      tsum[i] += Vec3(b.tix[c], b.tiy[c], b.tiz[c]);
+      fsum[j] += f;
+      tsum[j] += Vec3(b.tjx[c], b.tjy[c], b.tjz[c]);
+      // Work of the sheared boundary: the image moves with the shear velocity.
+      const Image im = image[k];
+      const bool hb = im[2] != 0;
+      add_energy(b, defer, b.slip[c], b.roll[c], b.dash[c], hb, hb ? f.dot(cell.image_velocity(im)) * dt : 0.0,
+                 friction, rolling, dashpot, boundary);
+    }
+    if (!defer) energy[chunk] = EnergyIncrement{friction, rolling, dashpot, boundary};
   }
-  if constexpr (Crossing)
-    for (; s < b.ns; ++s)
-      add_crossing(b, s, cell, dt, first, image, pair_force, load, fsum, tsum, friction, rolling, dashpot, boundary);
-  energy.friction = friction, energy.rolling = rolling, energy.dashpot = dashpot, energy.boundary = boundary;
+  for (; s < b.ns; ++s) add_crossing_to(b, s, cell, dt, first, image, pair_force, load, fsum, tsum, energy);
+  // The next batch starts in the chunk where this one ended.
+  if (b.nseg > 0) {
+    b.seg_chunk[0] = b.seg_chunk[b.nseg - 1];
+    b.seg_start[0] = 0;
+    b.nseg = 1;
+  }
   b.n = 0;
   b.ns = 0;
 }
@@ -243,43 +461,45 @@ SHEARLAB_INLINE void fill_lane(Batch& b, std::uint32_t k, std::uint32_t i, std::
   b.mx[l] = h.rolling_moment.x(), b.my[l] = h.rolling_moment.y(), b.mz[l] = h.rolling_moment.z();
 }
 
-// Pass 1 for one pair: true if it touches (then the caller fills a lane with d, dist2).
-// A pair that has come apart ends its contact (and its memory), as in PFC and LAMMPS; a
-// pair that was apart already holds zeros and is not written again.
-SHEARLAB_INLINE bool screen(std::uint32_t k, std::uint32_t i, std::uint32_t j, const Image& im, bool& imaged,
-                            const PeriodicCell& cell, const Vec3* __restrict x, const double* __restrict r,
-                            contact::History* __restrict history, std::uint8_t* __restrict state,
-                            Vec3* __restrict pair_force, Vec3& d, double& dist2) {
-  imaged = (im[0] | im[1] | im[2]) != 0;
-  const Vec3 shift = imaged ? cell.image_shift(im) : Vec3(Vec3::Zero());
-  d = x[j] + shift - x[i];
-  const double rsum = r[i] + r[j];
-  dist2 = d.squaredNorm();
-  if (dist2 < rsum * rsum) return true;
-  if (state[k] != 0) {
-    state[k] = 0;
-    history[k] = contact::History{};
-    pair_force[k] = Vec3::Zero();  // also when not recording: apart means zero
-  }
-  return false;
+// Pass 1 for a pair found apart: the contact (and its memory) ends, as in PFC and LAMMPS.
+// A pair that was apart already holds zeros and is not written again. (The screening
+// itself is written out in each loop: through a helper returning the separation by
+// reference, the loop ran 3.6 more instructions per pair, counted with callgrind.)
+SHEARLAB_INLINE void end_contact(std::size_t k, contact::History* __restrict history, std::uint8_t* __restrict state,
+                                 Vec3* __restrict pair_force) {
+  if (state[k] == 0) return;
+  state[k] = 0;
+  history[k] = contact::History{};
+  pair_force[k] = Vec3::Zero();  // also when not recording: apart means zero
 }
 
-// Passes 1 to 3 over the pairs [k0, k1) (the pairs of one block of particles), with the
-// energy sums of the block. With Crossing, a pair whose second body is at or beyond
-// range_end was computed before (crossing_pairs): it only adds its stored loads on the
-// first body; `cursor` counts those pairs (their index into `load`).
-template <bool Rolling, bool Crossing>
-EnergyIncrement pair_chunk(std::size_t k0, std::size_t k1, std::uint32_t range_end, std::uint32_t& cursor,
-                           Batch& b, const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell, double dt,
-                           bool record, SHEARLAB_PAIR_ARRAYS, const CrossingLoad* __restrict load,
-                           SHEARLAB_PARTICLE_ARRAYS, Vec3* __restrict fsum, Vec3* __restrict tsum) {
-  EnergyIncrement sum;
+// Passes 1 to 3 over one thread's range of pairs [k_begin, k_end) (those of its
+// particles), the energies into the sums of the fixed chunks of kPairChunk pairs (those of
+// the one-thread loop). Batches run on across chunks. A pair whose second body is at or
+// beyond range_end was computed before (crossing_chunk): it only adds its stored loads on
+// the first body; `cursor` counts those pairs (their index into `load`).
+template <bool Rolling>
+void pair_range(std::size_t k_begin, std::size_t k_end, std::uint32_t range_end, std::uint32_t cursor, Batch& b,
+                const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell, double dt, bool record,
+                SHEARLAB_PAIR_ARRAYS, const CrossingLoad* __restrict load, SHEARLAB_PARTICLE_ARRAYS,
+                Vec3* __restrict fsum, Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
   b.n = 0;
   b.ns = 0;
-  for (std::size_t k = k0; k < k1; ++k) {
-    const std::uint32_t i = first[k];
-    const std::uint32_t j = second[k];
-    if constexpr (Crossing) {
+  b.nseg = 0;
+  b.ndeferred = 0;
+  b.deferred_chunk = k_begin % kPairChunk != 0 ? static_cast<std::uint32_t>(k_begin / kPairChunk) : 0xffffffffu;
+  for (std::size_t c = k_begin / kPairChunk; c * kPairChunk < k_end; ++c) {
+    const std::uint32_t chunk = static_cast<std::uint32_t>(c);
+    if (chunk != b.deferred_chunk) energy[c] = EnergyIncrement{};
+    if (b.nseg == kLanes)  // many chunks without touching pairs in a row
+      write_back<Rolling>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, load, fsum, tsum, energy);
+    b.seg_chunk[b.nseg] = chunk;
+    b.seg_start[b.nseg] = static_cast<std::uint32_t>(b.n);
+    ++b.nseg;
+    const std::size_t k0 = std::max(k_begin, c * kPairChunk), k1 = std::min(k_end, (c + 1) * kPairChunk);
+    for (std::size_t k = k0; k < k1; ++k) {
+      const std::uint32_t i = first[k];
+      const std::uint32_t j = second[k];
       if (j >= range_end) {
         const std::uint32_t q = cursor++;
         if (state[k] & kTouching) {
@@ -287,34 +507,38 @@ EnergyIncrement pair_chunk(std::size_t k0, std::size_t k1, std::uint32_t range_e
           b.side_pair[e] = static_cast<std::uint32_t>(k);
           b.side_load[e] = q;
           b.side_lane[e] = static_cast<std::uint32_t>(b.n);
+          b.side_chunk[e] = chunk;
           if (b.ns == kLanes)
-            write_back<Rolling, Crossing>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, load, fsum,
-                                          tsum, sum);
+            write_back<Rolling>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, load, fsum, tsum, energy);
         }
         continue;
       }
+      const Image im = image[k];
+      const bool imaged = (im[0] | im[1] | im[2]) != 0;
+      const Vec3 shift = imaged ? cell.image_shift(im) : Vec3(Vec3::Zero());
+      const Vec3 d = x[j] + shift - x[i];
+      const double rsum = r[i] + r[j];
+      const double dist2 = d.squaredNorm();
+      if (dist2 >= rsum * rsum) {
+        end_contact(k, history, state, pair_force);
+        continue;
+      }
+      fill_lane(b, static_cast<std::uint32_t>(k), i, j, d, dist2, imaged, im, cell, history[k],
+                SHEARLAB_PARTICLE_ARGS);
+      if (b.n == kLanes)
+        write_back<Rolling>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, load, fsum, tsum, energy);
     }
-    const Image im = image[k];
-    bool imaged = false;
-    Vec3 d;
-    double dist2 = 0.0;
-    if (!screen(static_cast<std::uint32_t>(k), i, j, im, imaged, cell, x, r, history, state, pair_force, d, dist2))
-      continue;
-    fill_lane(b, static_cast<std::uint32_t>(k), i, j, d, dist2, imaged, im, cell, history[k], SHEARLAB_PARTICLE_ARGS);
-    if (b.n == kLanes)
-      write_back<Rolling, Crossing>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, load, fsum, tsum,
-                                    sum);
   }
-  write_back<Rolling, Crossing>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, load, fsum, tsum, sum);
-  return sum;
+  write_back<Rolling>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, load, fsum, tsum, energy);
 }
 
 template <bool Rolling>
 SHEARLAB_INLINE void store_crossing(Batch& b, const PairMixing& mix, bool ratio_damping, double dt,
                                     contact::History* __restrict history, std::uint8_t* __restrict state,
                                     Vec3* __restrict pair_force, CrossingLoad* __restrict load) {
-  evaluate_all<Rolling>(b, mix, ratio_damping, dt, history);
+  evaluate_batch<Rolling>(b, mix, ratio_damping, dt);
   for (int c = 0; c < b.n; ++c) {
+    if (b.large_turn[c] != 0.0) redo_exact<Rolling>(b, c, mix, ratio_damping, dt, history[b.pair[c]]);
     store_history(b, c, history, state);
     pair_force[b.pair[c]] = Vec3(b.fx[c], b.fy[c], b.fz[c]);
     CrossingLoad& out = load[b.lane_load[c]];
@@ -328,7 +552,7 @@ SHEARLAB_INLINE void store_crossing(Batch& b, const PairMixing& mix, bool ratio_
 }
 
 // The crossing pairs [q0, q1) of a threaded run: passes 1 and 2, and their results kept
-// (history, state, force, and the rest of their loads in `load`) for pair_chunk to add.
+// (history, state, force, and the rest of their loads in `load`) for pair_range to add.
 template <bool Rolling>
 void crossing_chunk(std::size_t q0, std::size_t q1, const std::uint32_t* __restrict crossing, Batch& b,
                     const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell, double dt,
@@ -339,43 +563,20 @@ void crossing_chunk(std::size_t q0, std::size_t q1, const std::uint32_t* __restr
     const std::uint32_t i = first[k];
     const std::uint32_t j = second[k];
     const Image im = image[k];
-    bool imaged = false;
-    Vec3 d;
-    double dist2 = 0.0;
-    if (!screen(k, i, j, im, imaged, cell, x, r, history, state, pair_force, d, dist2)) continue;
+    const bool imaged = (im[0] | im[1] | im[2]) != 0;
+    const Vec3 shift = imaged ? cell.image_shift(im) : Vec3(Vec3::Zero());
+    const Vec3 d = x[j] + shift - x[i];
+    const double rsum = r[i] + r[j];
+    const double dist2 = d.squaredNorm();
+    if (dist2 >= rsum * rsum) {
+      end_contact(k, history, state, pair_force);
+      continue;
+    }
     b.lane_load[b.n] = static_cast<std::uint32_t>(q);
     fill_lane(b, k, i, j, d, dist2, imaged, im, cell, history[k], SHEARLAB_PARTICLE_ARGS);
     if (b.n == kLanes) store_crossing<Rolling>(b, mix, ratio_damping, dt, history, state, pair_force, load);
   }
   store_crossing<Rolling>(b, mix, ratio_damping, dt, history, state, pair_force, load);
-}
-
-std::size_t block_count(std::size_t n) { return (n + kParticleBlock - 1) / kParticleBlock; }
-
-// One thread: every block in turn, each pair added into its two particles at once.
-template <bool Rolling>
-EnergyIncrement serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing& mix, double dt,
-                                   PairList& pairs, EnergyIncrement* chunk_sums, bool record) {
-  const bool ratio_damping = mix.ratio_damping();
-  const std::size_t n = p.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    p.force[i].setZero();
-    p.torque[i].setZero();
-  }
-  Batch b;
-  std::uint32_t cursor = 0;
-  const std::uint32_t* off = pairs.first_offset.data();
-  for (std::size_t c = 0; c < block_count(n); ++c) {
-    const std::size_t i0 = c * kParticleBlock, i1 = std::min(n, i0 + kParticleBlock);
-    chunk_sums[c] = pair_chunk<Rolling, false>(
-        off[i0], off[i1], static_cast<std::uint32_t>(n), cursor, b, mix, ratio_damping, cell, dt, record,
-        pairs.first.data(), pairs.second.data(), pairs.image.data(), pairs.history.data(), pairs.state.data(),
-        pairs.force.data(), nullptr, p.position.data(), p.velocity.data(), p.angular_velocity.data(),
-        p.radius.data(), p.mass.data(), p.rolling_friction.data(), p.force.data(), p.torque.data());
-  }
-  EnergyIncrement total;
-  for (std::size_t c = 0; c < block_count(n); ++c) total += chunk_sums[c];
-  return total;
 }
 
 // More threads (thread_ranges.h): the crossing pairs first, shared out dynamically; then
@@ -387,8 +588,8 @@ EnergyIncrement threaded_pair_forces(Particles& p, const PeriodicCell& cell, con
                                      int threads, bool record) {
   constexpr std::size_t kSlice = 256;  // crossing pairs per task
   const bool ratio_damping = mix.ratio_damping();
-  const std::size_t n = p.size();
   const std::size_t nranges = ranges.ranges();
+  const std::size_t nchunks = (pairs.size() + kPairChunk - 1) / kPairChunk;
   const std::size_t ncross = ranges.crossing.size();
   const std::size_t nslices = (ncross + kSlice - 1) / kSlice;
   const std::uint32_t* first = pairs.first.data();
@@ -436,17 +637,28 @@ EnergyIncrement threaded_pair_forces(Particles& p, const PeriodicCell& cell, con
         fsum[j] += pair_force[k];
         tsum[j] += load[q].torque_second;
       }
-      std::uint32_t cursor = crossing_offset[g];
-      for (std::size_t c = i0 / kParticleBlock; c < block_count(i1); ++c) {
-        const std::size_t a = c * kParticleBlock, z = std::min<std::size_t>(i1, a + kParticleBlock);
-        chunk_sums[c] = pair_chunk<Rolling, true>(off[a], off[z], i1, cursor, b, mix, ratio_damping, cell, dt,
-                                                  record, first, second, image, history, state, pair_force, load,
-                                                  x, v, w, r, mass, mu_r, fsum, tsum);
-      }
+      b.deferred = ranges.deferred.data() + g * kPairChunk;
+      pair_range<Rolling>(off[i0], off[i1], i1, crossing_offset[g], b, mix, ratio_damping, cell, dt, record, first,
+                          second, image, history, state, pair_force, load, x, v, w, r, mass, mu_r, fsum, tsum,
+                          chunk_sums);
+      ranges.deferred_count[g] = b.ndeferred;
+    }
+  }
+  // Each range that began inside a chunk continues that chunk's sum, in range order.
+  for (std::size_t g = 1; g < nranges; ++g) {
+    const std::size_t k = off[begin[g]];
+    if (k % kPairChunk == 0 || ranges.deferred_count[g] == 0) continue;
+    EnergyIncrement& e = chunk_sums[k / kPairChunk];
+    const DeferredEnergy* d = ranges.deferred.data() + g * kPairChunk;
+    for (std::uint32_t t = 0; t < ranges.deferred_count[g]; ++t) {
+      e.friction += d[t].slip;
+      e.rolling += d[t].rolling;
+      e.dashpot += d[t].dashpot;
+      if (d[t].has_boundary) e.boundary -= d[t].boundary_term;
     }
   }
   EnergyIncrement total;
-  for (std::size_t c = 0; c < block_count(n); ++c) total += chunk_sums[c];
+  for (std::size_t c = 0; c < nchunks; ++c) total += chunk_sums[c];
   return total;
 }
 
@@ -457,12 +669,12 @@ EnergyIncrement compute_pair_forces(Particles& p, const PeriodicCell& cell_in, c
                                     int threads, bool record_pair_forces) {
   const PairMixing mix(model);
   const PeriodicCell cell = cell_in;
-  const std::size_t blocks = block_count(p.size());
-  if (chunks.size() < blocks) chunks.resize(blocks);
+  const std::size_t nchunks = (pairs.size() + kPairChunk - 1) / kPairChunk;
+  if (chunks.size() < nchunks) chunks.resize(nchunks);
   const bool rolling = model.rolling_resistance;
   if (threads <= 1 || ranges.ranges() < 2)
-    return rolling ? serial_pair_forces<true>(p, cell, mix, dt, pairs, chunks.data(), record_pair_forces)
-                   : serial_pair_forces<false>(p, cell, mix, dt, pairs, chunks.data(), record_pair_forces);
+    return rolling ? serial_pair_forces_in_chunks<true, true>(p, cell_in, model, dt, pairs, chunks, 1, record_pair_forces)
+                   : serial_pair_forces_in_chunks<true, false>(p, cell_in, model, dt, pairs, chunks, 1, record_pair_forces);
   return rolling
              ? threaded_pair_forces<true>(p, cell, mix, dt, pairs, ranges, chunks.data(), threads, record_pair_forces)
              : threaded_pair_forces<false>(p, cell, mix, dt, pairs, ranges, chunks.data(), threads,

@@ -18,7 +18,7 @@ void release(std::vector<T>& v) {
 
 std::size_t ThreadRanges::memory_bytes() const {
   return bytes(begin) + bytes(crossing) + bytes(crossing_offset) + bytes(incoming_offset) + bytes(incoming) +
-         bytes(load);
+         bytes(load) + bytes(deferred) + bytes(deferred_count);
 }
 
 void ThreadRanges::clear() {
@@ -28,6 +28,8 @@ void ThreadRanges::clear() {
   release(incoming_offset);
   release(incoming);
   release(load);
+  release(deferred);
+  release(deferred_count);
 }
 
 void build_thread_ranges(std::size_t n, const PairList& pairs, int threads, ThreadRanges& out) {
@@ -66,6 +68,8 @@ void build_thread_ranges(std::size_t n, const PairList& pairs, int threads, Thre
     }
   }
   out.load.resize(out.crossing.size());
+  out.deferred.resize(r_count * kPairChunk);
+  out.deferred_count.assign(r_count, 0);
 }
 
 }  // namespace shearlab::engine

@@ -15,15 +15,24 @@
 
 namespace shearlab::engine {
 
-// Ranges start at multiples of this many particles: the energy sums are per block of
-// particles (forces.cpp), so where the ranges are cut changes no sum.
-constexpr std::uint32_t kParticleBlock = 64;
+// Ranges start at multiples of this many particles (fewer, larger pieces to cut at).
+constexpr std::uint32_t kParticleBlock = 128;
+// Energies are summed per chunk of this many pairs, whatever the thread count.
+constexpr std::size_t kPairChunk = 512;
 
 // What a crossing pair gives its two bodies besides the force (kept in PairList::force).
 struct CrossingLoad {
   Vec3 torque_first = Vec3::Zero();
   Vec3 torque_second = Vec3::Zero();
   double slip = 0.0, rolling = 0.0, dashpot = 0.0;  // J this step
+};
+
+// One pair's energy terms, kept in order when a range begins inside an energy chunk
+// (forces.cpp continues the chunk's sum with them after the loop).
+struct DeferredEnergy {
+  double slip = 0.0, rolling = 0.0, dashpot = 0.0;
+  double boundary_term = 0.0;  // subtracted from the boundary work if has_boundary
+  bool has_boundary = false;
 };
 
 struct ThreadRanges {
@@ -33,6 +42,8 @@ struct ThreadRanges {
   std::vector<std::uint32_t> incoming_offset;  // range r receives crossing[incoming[e]] for e in
   std::vector<std::uint32_t> incoming;         // [ioff[r], ioff[r+1]), ascending
   std::vector<CrossingLoad> load;              // per crossing pair, this step
+  std::vector<DeferredEnergy> deferred;        // kPairChunk per range
+  std::vector<std::uint32_t> deferred_count;   // per range, this step
 
   std::size_t ranges() const { return begin.size() < 2 ? 0 : begin.size() - 1; }
   std::size_t memory_bytes() const;
