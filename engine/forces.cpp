@@ -251,10 +251,7 @@ EnergyIncrement serial_pair_chunk(std::size_t k0, std::size_t k1, Batch& b, cons
 }
 
 // Scatter = true (one thread): each pair adds its force and torques to its two particles
-// straight away, in ascending pair order. That is exactly the order in which the
-// per-particle gather of the threaded path sums them (ascending pair index, from
-// zero), so both paths give the same bits; the serial one skips storing the torques
-// and reading everything back.
+// straight away, in ascending pair order -- the order the threaded path reproduces.
 template <bool Scatter, bool Rolling>
 EnergyIncrement serial_pair_forces_in_chunks(Particles& p, const PeriodicCell& cell_in, const ContactModel& model_in, double dt,
                             PairList& pairs, std::vector<EnergyIncrement>& chunks, int threads, bool record) {
