@@ -38,6 +38,10 @@ struct Batch {
   alignas(64) double tix[kLanes], tiy[kLanes], tiz[kLanes], tjx[kLanes], tjy[kLanes], tjz[kLanes];
   alignas(64) double slip[kLanes], roll[kLanes], dash[kLanes];
   alignas(64) double sliding[kLanes], rolling_slip[kLanes], large_turn[kLanes];  // 1 or 0
+};
+
+// What the threaded loop adds to a batch.
+struct ThreadedBatch : Batch {
   // Threaded runs: a lane's index into the crossing loads (crossing_chunk), and crossing
   // pairs computed before whose loads go in before lane side_lane[e] (pair_range).
   alignas(64) std::uint32_t lane_load[kLanes];
@@ -339,7 +343,7 @@ SHEARLAB_INLINE void store_history(const Batch& b, int c, contact::History* __re
 }
 
 // One pair's energies: summed into its chunk's running sums, or kept for later (deferred).
-SHEARLAB_INLINE void add_energy(Batch& b, bool defer, double slip, double roll, double dash, bool has_boundary,
+SHEARLAB_INLINE void add_energy(ThreadedBatch& b, bool defer, double slip, double roll, double dash, bool has_boundary,
                                 double boundary_term, double& friction, double& rolling, double& dashpot,
                                 double& boundary) {
   if (defer) {
@@ -353,7 +357,7 @@ SHEARLAB_INLINE void add_energy(Batch& b, bool defer, double slip, double roll, 
 }
 
 // A crossing pair's loads on its first body, as the one-thread loop adds them.
-SHEARLAB_INLINE void add_crossing(Batch& b, int e, bool defer, const PeriodicCell& cell, double dt,
+SHEARLAB_INLINE void add_crossing(ThreadedBatch& b, int e, bool defer, const PeriodicCell& cell, double dt,
                                   const std::uint32_t* __restrict first, const Image* __restrict image,
                                   const Vec3* __restrict pair_force, const CrossingLoad* __restrict load,
                                   Vec3* __restrict fsum, Vec3* __restrict tsum, double& friction, double& rolling,
@@ -372,7 +376,7 @@ SHEARLAB_INLINE void add_crossing(Batch& b, int e, bool defer, const PeriodicCel
 
 // The same for a crossing pair at the end of an earlier chunk of the batch (whose sums
 // are already stored).
-SHEARLAB_INLINE void add_crossing_to(Batch& b, int e, const PeriodicCell& cell, double dt,
+SHEARLAB_INLINE void add_crossing_to(ThreadedBatch& b, int e, const PeriodicCell& cell, double dt,
                                      const std::uint32_t* __restrict first, const Image* __restrict image,
                                      const Vec3* __restrict pair_force, const CrossingLoad* __restrict load,
                                      Vec3* __restrict fsum, Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
@@ -386,7 +390,7 @@ SHEARLAB_INLINE void add_crossing_to(Batch& b, int e, const PeriodicCell& cell, 
 // holds crossing pairs computed before (side entries): their loads on the first body go
 // in at their place in that order.
 template <bool Rolling>
-SHEARLAB_INLINE void write_back(Batch& b, const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell,
+SHEARLAB_INLINE void write_back(ThreadedBatch& b, const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell,
                                 double dt, bool record, SHEARLAB_PAIR_ARRAYS, const CrossingLoad* __restrict load,
                                 Vec3* __restrict fsum, Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
   evaluate_batch<Rolling>(b, mix, ratio_damping, dt);
@@ -476,7 +480,7 @@ SHEARLAB_INLINE void end_contact(std::size_t k, contact::History* __restrict his
 // beyond range_end was computed before (crossing_chunk): it only adds its stored loads on
 // the first body; `cursor` counts those pairs (their index into `load`).
 template <bool Rolling>
-void pair_range(std::size_t k_begin, std::size_t k_end, std::uint32_t range_end, std::uint32_t cursor, Batch& b,
+void pair_range(std::size_t k_begin, std::size_t k_end, std::uint32_t range_end, std::uint32_t cursor, ThreadedBatch& b,
                 const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell, double dt, bool record,
                 SHEARLAB_PAIR_ARRAYS, const CrossingLoad* __restrict load, SHEARLAB_PARTICLE_ARRAYS,
                 Vec3* __restrict fsum, Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
@@ -530,7 +534,7 @@ void pair_range(std::size_t k_begin, std::size_t k_end, std::uint32_t range_end,
 }
 
 template <bool Rolling>
-SHEARLAB_INLINE void store_crossing(Batch& b, const PairMixing& mix, bool ratio_damping, double dt,
+SHEARLAB_INLINE void store_crossing(ThreadedBatch& b, const PairMixing& mix, bool ratio_damping, double dt,
                                     contact::History* __restrict history, std::uint8_t* __restrict state,
                                     Vec3* __restrict pair_force, CrossingLoad* __restrict load) {
   evaluate_batch<Rolling>(b, mix, ratio_damping, dt);
@@ -551,7 +555,7 @@ SHEARLAB_INLINE void store_crossing(Batch& b, const PairMixing& mix, bool ratio_
 // The crossing pairs [q0, q1) of a threaded run: passes 1 and 2, and their results kept
 // (history, state, force, and the rest of their loads in `load`) for pair_range to add.
 template <bool Rolling>
-void crossing_chunk(std::size_t q0, std::size_t q1, const std::uint32_t* __restrict crossing, Batch& b,
+void crossing_chunk(std::size_t q0, std::size_t q1, const std::uint32_t* __restrict crossing, ThreadedBatch& b,
                     const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell, double dt,
                     SHEARLAB_PAIR_ARRAYS, CrossingLoad* __restrict load, SHEARLAB_PARTICLE_ARRAYS) {
   b.n = 0;
@@ -613,7 +617,7 @@ EnergyIncrement threaded_pair_forces(Particles& p, const PeriodicCell& cell, con
 
 #pragma omp parallel num_threads(threads)
   {
-    Batch b;  // per thread, on its stack: the step allocates nothing
+    ThreadedBatch b;  // per thread, on its stack: the step allocates nothing
 #pragma omp for schedule(dynamic, 1)
     for (std::size_t s = 0; s < nslices; ++s)
       crossing_chunk<Rolling>(s * kSlice, std::min(ncross, (s + 1) * kSlice), crossing, b, mix, ratio_damping, cell,
