@@ -22,7 +22,8 @@ struct MotionIncrement {
   double max_displacement = 0.0;    // m, largest |x - x_ref|
 };
 
-// Adds each particle's wall contacts to its pair sums (already in particles.force/torque),
+// Adds each particle's wall contacts to its pair sums (in particles.force/torque, from
+// compute_pair_forces; pairs_summed = false starts from zero instead: no pair loop ran),
 // stores the totals there, and advances velocities and positions.
 struct MotionScratch {
   struct Chunk {
@@ -32,7 +33,8 @@ struct MotionScratch {
 };
 
 MotionIncrement advance_particles(Particles& p, const WallContactList& walls, const MotionSettings& s,
-                                  const std::vector<Vec3>& reference, MotionScratch& scratch, int threads);
+                                  const std::vector<Vec3>& reference, MotionScratch& scratch, int threads,
+                                  bool pairs_summed = true);
 
 // dt = safety * min over particles sqrt(m / (kn + ks)), with the stiffest contact a
 // particle of that size could have (a wall if there are walls). Density scaling enters

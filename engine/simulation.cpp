@@ -203,7 +203,8 @@ void Simulation::step(std::uint64_t n) {
     if (!walls_.empty())
       e += compute_wall_forces(particles_, walls_, settings_.contact, dt_, neighbors_.wall_contacts(), wall_loads_);
     const MotionIncrement mi = advance_particles(particles_, neighbors_.wall_contacts(), motion,
-                                                 neighbors_.reference_position(), motion_scratch_, threads_);
+                                                 neighbors_.reference_position(), motion_scratch_, threads_,
+                                                 /*pairs_summed=*/true);
     max_displacement_ = mi.max_displacement;
     for (Wall& w : walls_) move_wall(w, dt_);
     cell_.advance(dt_);
