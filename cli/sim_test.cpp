@@ -49,6 +49,16 @@ TestDefinition test_definition_from_json(const json& r, const std::string& sourc
   if (m.at("rolling_friction").is_number()) t.material.rolling_friction = m.at("rolling_friction").get<double>();
   t.material.side_wall_friction = m.at("side_wall_friction").get<double>();
   t.material.top_bottom_wall_friction = m.at("top_bottom_wall_friction").get<double>();
+  // No default filled in (absent = flat), so the specs and hashes of earlier jobs stay as they were.
+  if (m.contains("plate_roughness")) {
+    const std::string rough = m.at("plate_roughness").get<std::string>();
+    if (rough == "glued_grains") {
+      t.material.plate_roughness = PlateRoughness::glued_grains;
+    } else if (rough != "flat") {
+      throw InputError(source, "material.plate_roughness",
+                       "\"" + rough + "\" is not one of: flat, glued_grains");
+    }
+  }
   t.material.normal_damping_ratio = m.at("normal_damping_ratio").get<double>();
   t.material.shear_damping_ratio = m.at("shear_damping_ratio").get<double>();
 

@@ -7,6 +7,7 @@ add_library(shearlab_engine STATIC
   forces.cpp
   integrator.cpp
   simulation.cpp
+  attached_particles.cpp
   packing.cpp
   io/hdf5_file.cpp
   io/checkpoint.cpp

@@ -33,6 +33,9 @@ MotionIncrement advance_particles(Particles& p, const PairList& pairs, const Wal
   const std::uint32_t* __restrict gent = pairs.gather_entry.data();
   const Vec3* __restrict pair_force = pairs.force.data();
   const PairTorques* __restrict pair_torque = pairs.torque.data();
+  // Attached particles move with their walls (engine/attached_particles.h): their sums are
+  // stored, they are not integrated.
+  const std::int32_t* driver_wall = p.driver_wall.empty() ? nullptr : p.driver_wall.data();
 
 #pragma omp parallel for schedule(static) num_threads(threads) if (nchunks > 1)
   for (std::size_t c = 0; c < nchunks; ++c) {
@@ -57,6 +60,7 @@ MotionIncrement advance_particles(Particles& p, const PairList& pairs, const Wal
       }
       p.force[i] = f;
       p.torque[i] = t;
+      if (driver_wall != nullptr && driver_wall[i] >= 0) continue;
       const double m = p.mass[i];
       if (has_gravity) f += m * s.gravity;
       const Vec3 v0 = p.velocity[i];

@@ -36,8 +36,13 @@ struct Particles {
   std::vector<double> rolling_friction;  // mu_r
   std::vector<double> sphericity;        // S
   std::vector<std::int64_t> id;
+  // The wall each particle is attached to (moved rigidly with it, its loads the wall's:
+  // engine/attached_particles.h), -1 for a free particle. Empty while none is attached, so
+  // a run without attached particles holds and stores nothing more.
+  std::vector<std::int32_t> driver_wall;
 
   std::size_t size() const { return radius.size(); }
+  bool attached(std::size_t i) const { return !driver_wall.empty() && driver_wall[i] >= 0; }
   bool empty() const { return radius.empty(); }
 };
 

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "core/errors.h"
+#include "engine/attached_particles.h"
 #include "engine/contact/law.h"
 
 namespace shearlab::engine {
@@ -75,6 +76,7 @@ std::size_t Simulation::add_particle(const ParticleSpec& s) {
   p.rolling_friction.push_back(s.rolling_friction);
   p.sphericity.push_back(s.sphericity);
   p.id.push_back(s.id >= 0 ? s.id : static_cast<std::int64_t>(i));
+  if (!p.driver_wall.empty()) p.driver_wall.push_back(-1);
   set_radius(i, s.radius);
   return i;
 }
@@ -88,6 +90,24 @@ void Simulation::set_radius(std::size_t i, double r) {
   p.inv_inertia[i] = 1.0 / (0.4 * m * r * r);
   neighbors_.invalidate();
   if (settings_.timestep <= 0.0) dt_ = 0.0;  // the automatic timestep depends on the sizes
+}
+
+void Simulation::attach_to_wall(std::size_t i, std::size_t w) {
+  if (i >= particles_.size())
+    throw InputError("attach_to_wall", "particle", "no particle " + std::to_string(i));
+  if (w >= walls_.size()) throw InputError("attach_to_wall", "wall", "no wall " + std::to_string(w));
+  Particles& p = particles_;
+  if (p.driver_wall.empty()) p.driver_wall.assign(p.size(), -1);
+  p.driver_wall[i] = static_cast<std::int32_t>(w);
+  index_attached();
+  p.velocity[i] = walls_[w].velocity_at(p.position[i]);
+  p.angular_velocity[i] = walls_[w].angular_velocity;
+}
+
+void Simulation::index_attached() {
+  attached_.clear();
+  for (std::size_t i = 0; i < particles_.driver_wall.size(); ++i)
+    if (particles_.driver_wall[i] >= 0) attached_.push_back(static_cast<std::uint32_t>(i));
 }
 
 void Simulation::set_position(std::size_t i, const Vec3& x) {
@@ -124,6 +144,12 @@ std::vector<WallContactPoint> Simulation::wall_contact_points(std::size_t w) con
   const WallContactList& wl = neighbors_.wall_contacts();
   for (std::size_t k = 0; k < wl.size(); ++k)
     if (wl.wall[k] == w && (wl.state[k] & kTouching)) out.push_back({wl.particle[k], wl.point[k], -wl.force[k]});
+  const Wall& wall = walls_.at(w);
+  for (const std::uint32_t i : attached_) {
+    if (particles_.driver_wall[i] != static_cast<std::int32_t>(w) || particles_.force[i].squaredNorm() == 0.0) continue;
+    const Vec3& x = particles_.position[i];
+    out.push_back({i, x - (x - wall.point).dot(wall.normal) * wall.normal, particles_.force[i]});
+  }
   return out;
 }
 
@@ -197,6 +223,8 @@ void Simulation::step(std::uint64_t n) {
       neighbors_.build(particles_, cell_, walls_, skin_);
       max_displacement_ = 0.0;
     }
+    // Attached particles take their walls' motion (runs without them skip all three calls).
+    if (!attached_.empty()) prescribe_attached_velocities(particles_, attached_, walls_);
     EnergyIncrement e = compute_pair_forces(particles_, cell_, settings_.contact, dt_, neighbors_.pairs(),
                                             force_chunks_, threads_, /*record_pair_forces=*/s + 1 == n);
     if (!walls_.empty())
@@ -205,6 +233,11 @@ void Simulation::step(std::uint64_t n) {
                                                  neighbors_.reference_position(), motion_scratch_, threads_,
                                                  /*pairs_summed=*/threads_ <= 1);
     max_displacement_ = mi.max_displacement;
+    if (!attached_.empty()) {
+      e.boundary += load_walls_from_attached(particles_, attached_, walls_, neighbors_.pairs(), wall_loads_, dt_);
+      max_displacement_ = std::max(max_displacement_, carry_attached_particles(particles_, attached_, walls_, dt_,
+                                                                               neighbors_.reference_position()));
+    }
     for (Wall& w : walls_) move_wall(w, dt_);
     cell_.advance(dt_);
     ledger_.friction_dissipated += e.friction;
@@ -226,6 +259,7 @@ EnergyReport Simulation::energy() const {
   r.ledger = ledger_;
   const Particles& p = particles_;
   for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.attached(i)) continue;  // part of a wall: its motion is prescribed, not an energy store
     r.kinetic += 0.5 * p.mass[i] * p.velocity[i].squaredNorm() +
                  0.5 / p.inv_inertia[i] * p.angular_velocity[i].squaredNorm();
   }
@@ -271,6 +305,29 @@ ContactRecord Simulation::pair_record(std::size_t k) const {
   return c;
 }
 
+std::optional<ContactRecord> Simulation::attached_pair_record(std::size_t k) const {
+  const PairList& pl = neighbors_.pairs();
+  const bool first_attached = particles_.attached(pl.first[k]);
+  const bool second_attached = particles_.attached(pl.second[k]);
+  if (first_attached && second_attached) return std::nullopt;
+  ContactRecord c = pair_record(k);
+  if (!first_attached && !second_attached) return c;
+  // As wall_record: `first` the free particle, the force on the wall (on the attached
+  // particle), the branch from the free centre to the contact point (along the centre line,
+  // which holds through a periodic image too).
+  const std::uint32_t free = first_attached ? c.second : c.first;
+  const std::uint32_t glued = first_attached ? c.first : c.second;
+  const double dist = c.branch.norm();
+  const double overlap = particles_.radius[c.first] + particles_.radius[c.second] - dist;
+  const double lever = particles_.radius[free] - 0.5 * overlap;
+  c.branch *= (first_attached ? -lever : lever) / dist;
+  if (first_attached) c.force = -c.force;
+  c.first = free;
+  c.second = static_cast<std::uint32_t>(particles_.driver_wall[glued]);
+  c.with_wall = true;
+  return c;
+}
+
 ContactRecord Simulation::wall_record(std::size_t k) const {
   const WallContactList& wl = neighbors_.wall_contacts();
   ContactRecord c;
@@ -312,7 +369,7 @@ std::size_t Simulation::memory_bytes() const {
   std::size_t b = bytes(p.position) + bytes(p.velocity) + bytes(p.angular_velocity) + bytes(p.rotation) +
                   bytes(p.force) + bytes(p.torque) + bytes(p.radius) + bytes(p.density) + bytes(p.mass) +
                   bytes(p.inv_mass) + bytes(p.inv_inertia) + bytes(p.rolling_friction) + bytes(p.sphericity) +
-                  bytes(p.id);
+                  bytes(p.id) + bytes(p.driver_wall) + bytes(attached_);
   b += neighbors_.memory_bytes();
   b += bytes(force_chunks_) + bytes(motion_scratch_.chunks);
   return b;

@@ -3,6 +3,7 @@
 // physics lives elsewhere: contact/ (law), forces (loop), neighbors (detection),
 // integrator (motion), walls, cell. This class only sequences them.
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -35,6 +36,9 @@ struct SimulationSettings {
 
 // One contact for stress and fabric measurements (Love-Weber):
 //   sigma = (1/V) sum_c force_c (outer) branch_c, compression positive.
+// A contact with a particle attached to a wall is the wall's: it comes as a wall contact
+// (with_wall, `second` = that wall, branch to the contact point), and one between two
+// attached particles is not reported (it is inside the walls).
 struct ContactRecord {
   std::uint32_t first = 0;     // particle index
   std::uint32_t second = 0;    // particle index, or wall index when with_wall
@@ -70,6 +74,12 @@ class Simulation {
   void set_position(std::size_t i, const Vec3& x);  // forces a neighbour rebuild
   void set_radius(std::size_t i, double r);         // radius growth; mass follows; rebuild
   void set_rolling_friction(std::size_t i, double mu_r) { particles_.rolling_friction.at(i) = mu_r; }
+  // Attaches particle i to wall w for good (a grain glued to a plate): from the next step it
+  // moves rigidly with the wall and its loads are the wall's (engine/attached_particles.h).
+  void attach_to_wall(std::size_t i, std::size_t w);
+  bool attached(std::size_t i) const { return particles_.attached(i); }
+  // The attached particles, ascending; free ones are particle_count() - this many.
+  const std::vector<std::uint32_t>& attached_particles() const { return attached_; }
 
   // --- walls
   std::size_t wall_count() const { return walls_.size(); }
@@ -81,9 +91,12 @@ class Simulation {
   void set_wall_friction(std::size_t w, double mu) { walls_.at(w).friction = mu; }
   // Moves a wall without it doing work (set-up only): forces a neighbour rebuild.
   void place_wall(std::size_t w, const Vec3& point, const Vec3& normal, const Vec3& axis_u);
-  // Total force and torque of the particles on the wall in the last step.
+  // Total force and torque of the particles on the wall in the last step (its attached
+  // particles' loads included).
   const WallLoad& wall_load(std::size_t w) const { return wall_loads_.at(w); }
-  // Every touching particle and the force it puts on the wall (for a stress profile).
+  // Every touching particle and the force it puts on the wall (for a stress profile); an
+  // attached particle counts as one point, at its centre's projection on the plane, with the
+  // total force it receives.
   std::vector<WallContactPoint> wall_contact_points(std::size_t w) const;
 
   // --- cell
@@ -109,7 +122,8 @@ class Simulation {
 
   // --- measurements
   EnergyReport energy() const;
-  // Calls f(const ContactRecord&) for each touching contact: pairs in list order, then walls.
+  // Calls f(const ContactRecord&) for each touching contact: pairs in list order, then walls
+  // (see ContactRecord for attached particles).
   template <class F>
   void for_each_contact(F&& f) const;
   std::vector<ContactRecord> contacts() const;
@@ -129,12 +143,16 @@ class Simulation {
   void resolve_timestep() const;
   ContactRecord pair_record(std::size_t k) const;
   ContactRecord wall_record(std::size_t k) const;
+  // pair_record(k) as its wall's contact if one side is attached; nothing if both are.
+  std::optional<ContactRecord> attached_pair_record(std::size_t k) const;
+  void index_attached();
 
   SimulationSettings settings_;
   PeriodicCell cell_;
   Particles particles_;
   std::vector<Wall> walls_;
   std::vector<WallLoad> wall_loads_;
+  std::vector<std::uint32_t> attached_;  // indices of attached particles, ascending
   NeighborList neighbors_;
   EnergyLedger ledger_;
   mutable double dt_ = 0.0;
@@ -151,8 +169,14 @@ class Simulation {
 template <class F>
 void Simulation::for_each_contact(F&& f) const {
   const PairList& pl = neighbors_.pairs();
-  for (std::size_t k = 0; k < pl.size(); ++k)
-    if (pl.state[k] & kTouching) f(pair_record(k));
+  for (std::size_t k = 0; k < pl.size(); ++k) {
+    if (!(pl.state[k] & kTouching)) continue;
+    if (attached_.empty()) {
+      f(pair_record(k));
+    } else if (const std::optional<ContactRecord> c = attached_pair_record(k)) {
+      f(*c);
+    }
+  }
   const WallContactList& wl = neighbors_.wall_contacts();
   for (std::size_t k = 0; k < wl.size(); ++k)
     if (wl.state[k] & kTouching) f(wall_record(k));

@@ -101,6 +101,12 @@ std::vector<SpecField> build_table() {
   add(with_default(field("material.top_bottom_wall_friction", T::number, "-", cc(0, 10),
                          "top and bottom wall friction"),
                    1.0));
+  // No default: absent means flat, and resolved specs (hence job hashes) of earlier campaigns
+  // stay as they were.
+  add(choices(field("material.plate_roughness", T::choice, "-", any(),
+                    "top and bottom plates: flat (the paper's) or glued_grains (one layer of d50 "
+                    "grains fixed to each)"),
+              {"flat", "glued_grains"}));
   add(with_default(
       field("material.normal_damping_ratio", T::number, "-", co(0, 1), "normal contact damping"),
       0.0));

@@ -5,6 +5,7 @@ add_library(shearlab_apparatus STATIC
   grading_curve.cpp
   sphericity.cpp
   simple_shear_box.cpp
+  plate_grains.cpp
   ../protocols/progress.cpp
   ../protocols/specimen_generation.cpp
   ../protocols/simple_shear_test.cpp

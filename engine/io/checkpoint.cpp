@@ -112,6 +112,11 @@ void save_checkpoint(const Simulation& sim, const std::string& path) {
     put_d(f, "/particles/rolling_friction", p.rolling_friction);
     put_d(f, "/particles/sphericity", p.sphericity);
     f.write("/particles/id", p.id.data(), p.id.size());
+    // Only when some particle is attached: files of runs without stay as they were.
+    if (!p.driver_wall.empty()) {
+      const std::vector<std::int64_t> driver(p.driver_wall.begin(), p.driver_wall.end());
+      f.write("/particles/driver_wall", driver.data(), driver.size());
+    }
     // Walls.
     f.set_attribute("/walls", "count", static_cast<std::int64_t>(sim.walls_.size()));
     for (std::size_t w = 0; w < sim.walls_.size(); ++w) {
@@ -224,6 +229,12 @@ Simulation load_checkpoint(const std::string& path) {
   f.read("/particles/rolling_friction", p.rolling_friction);
   f.read("/particles/sphericity", p.sphericity);
   f.read("/particles/id", p.id);
+  // Absent in files written before particles could be attached to walls (and in runs with none).
+  if (f.exists("/particles/driver_wall")) {
+    std::vector<std::int64_t> driver;
+    f.read("/particles/driver_wall", driver);
+    p.driver_wall.assign(driver.begin(), driver.end());
+  }
 
   const auto nwalls = static_cast<std::size_t>(f.attribute_int("/walls", "count"));
   for (std::size_t w = 0; w < nwalls; ++w) {
@@ -287,6 +298,12 @@ Simulation load_checkpoint(const std::string& path) {
     f.read("/neighbors/walls/particle_offset", wl.particle_offset);
     sim.neighbors_.restore(ns, std::move(pl), std::move(wl));
   }
+  for (const std::int32_t w : sim.particles_.driver_wall)
+    if (w >= static_cast<std::int32_t>(sim.walls_.size()))
+      throw InputError(path, "/particles/driver_wall", "names a wall the checkpoint does not have");
+  if (!sim.particles_.driver_wall.empty() && sim.particles_.driver_wall.size() != sim.particles_.size())
+    throw InputError(path, "/particles/driver_wall", "must hold one entry per particle");
+  sim.index_attached();
   return sim;
 }
 

@@ -63,7 +63,7 @@ double TestRun::current_height() const {
 }
 
 double TestRun::volume() const {
-  return is_periodic(t_.protocol) ? sim_->cell().volume() : box_.volume(*sim_);
+  return is_periodic(t_.protocol) ? sim_->cell().volume() : box_.volume(*sim_) - d_.plate_volume;
 }
 
 // sigma_z at the top plate (box) or of the whole periodic cell [Pa].

@@ -16,7 +16,11 @@ Derived derive(const TestDefinition& t) {
   d.r50 = 0.5 * d.d50;
   d.rho = t.material.particle_density * t.numerics.density_scaling;
   d.geometry = {t.specimen.length, t.specimen.height, t.specimen.thickness_dmax * d.d_max};
-  const double box = d.geometry.length * d.geometry.height * d.geometry.thickness;
+  if (t.material.plate_roughness == PlateRoughness::glued_grains) {
+    d.plates = plate_grain_layout(d.geometry, d.r50);
+    d.plate_volume = 2.0 * static_cast<double>(d.plates.count()) * d.plates.protruding_volume();
+  }
+  const double box = d.geometry.length * d.geometry.height * d.geometry.thickness - d.plate_volume;
   d.radii = sample_radii(t.psd, box / (1.0 + t.specimen.e0), t.seed);
   if (d.radii.empty())
     throw InputError(t.source, "specimen", "the specimen is too small for a single grain");
@@ -26,6 +30,7 @@ Derived derive(const TestDefinition& t) {
   for (std::size_t i = 0; i < d.radii.size(); ++i)
     d.mu_r[i] = t.material.rolling_friction ? *t.material.rolling_friction
                                             : rolling_friction_from_sphericity(d.sphericity[i]);
+  for (double mu : d.mu_r) d.plate_mu_r += mu / static_cast<double>(d.mu_r.size());
   return d;
 }
 
@@ -75,7 +80,9 @@ void TestRun::build() {
   std::vector<double> small(d_.radii);
   const double f0 = o_.growth.initial_radius_factor;
   for (double& r : small) r *= f0;
-  const auto x = place_without_overlap(small, Vec3::Zero(), Vec3(g.length, g.thickness, g.height),
+  // Glued grains reach into the box: the specimen's grains start clear of them.
+  const double reach = d_.plates.count() > 0 ? d_.plates.protrusion() : 0.0;
+  const auto x = place_without_overlap(small, Vec3(0.0, 0.0, reach), Vec3(g.length, g.thickness, g.height - reach),
                                        periodic, true, periodic, t_.seed);
   for (std::size_t i = 0; i < small.size(); ++i) {
     ParticleSpec p;
@@ -85,6 +92,14 @@ void TestRun::build() {
     p.rolling_friction = d_.mu_r[i];
     p.sphericity = d_.sphericity[i];
     sim_->add_particle(p);
+  }
+  if (d_.plates.count() > 0) {
+    // They keep their size while the specimen's radii grow (grow() and the servo touch
+    // only [0, specimen_count())).
+    ParticleSpec p;
+    p.density = t_.material.particle_density;
+    p.rolling_friction = d_.plate_mu_r;
+    add_plate_grains(*sim_, box_, d_.plates, p);
   }
 }
 
@@ -121,11 +136,16 @@ void TestRun::set_generation_friction(double scale) {
   s_.friction_scale = scale;
   s_.generation_friction = scale * t_.material.friction;
   sim_->set_contact_model(contact_model(t_.material, s_.generation_friction));
-  for (std::size_t i = 0; i < d_.mu_r.size(); ++i)
-    sim_->set_rolling_friction(i, scale * d_.mu_r[i]);
+  set_rolling_friction_scale(scale);
   if (!is_periodic(t_.protocol))
     for (std::size_t w : {box_.bottom, box_.top, box_.left, box_.right})
       sim_->set_wall_friction(w, s_.generation_friction);
+}
+
+void TestRun::set_rolling_friction_scale(double scale) {
+  for (std::size_t i = 0; i < d_.mu_r.size(); ++i) sim_->set_rolling_friction(i, scale * d_.mu_r[i]);
+  for (std::size_t i = specimen_count(); i < sim_->particle_count(); ++i)
+    sim_->set_rolling_friction(i, scale * d_.plate_mu_r);  // the plates' grains
 }
 
 // Automatic generation (docs/apparatus.md): in the fixed box, the radii follow a servo on
@@ -220,7 +240,7 @@ void TestRun::settle() {
   if (ratio < o_.growth.settle_ratio || s_.stage_steps >= o_.growth.settle_max_steps) {
     // The specimen's own friction from here on (it was reduced while the radii grew).
     sim_->set_contact_model(contact_model(t_.material, t_.material.friction));
-    for (std::size_t i = 0; i < d_.mu_r.size(); ++i) sim_->set_rolling_friction(i, d_.mu_r[i]);
+    set_rolling_friction_scale(1.0);
     if (!is_periodic(t_.protocol)) {
       sim_->set_wall_friction(box_.bottom, t_.material.top_bottom_wall_friction);
       sim_->set_wall_friction(box_.top, t_.material.top_bottom_wall_friction);

@@ -96,7 +96,8 @@ SeriesRow TestRun::measure() const {
     rolling += c.rolling_slip;
   });
   const std::size_t all = pairs + walls;
-  r.coordination = (2.0 * pairs + walls) / static_cast<double>(sim_->particle_count());
+  // Per specimen grain: a contact with a plate's glued grain is a wall contact.
+  r.coordination = (2.0 * pairs + walls) / static_cast<double>(specimen_count());
   r.sliding_fraction = all ? static_cast<double>(sliding) / all : 0.0;
   r.rolling_fraction = all ? static_cast<double>(rolling) / all : 0.0;
   // Cyclic: the mean rate since the previous row (the servo's plate velocity is noisy).
@@ -123,7 +124,8 @@ void TestRun::take_snapshot(bool listed) {
   s.cycle = cycles();
   s.time_s = shear_time();
   const Particles& p = sim_->particles();
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  // The specimen's grains only (the plates' glued grains are part of the plates).
+  for (std::size_t i = 0; i < specimen_count(); ++i) {
     for (int a = 0; a < 3; ++a) {
       s.position.push_back(p.position[i][a]);
       s.velocity.push_back(p.velocity[i][a]);

@@ -36,6 +36,10 @@ void validate_test_definition(const TestDefinition& t) {
   if (!(t.sigma_z0 > 0)) throw InputError(src, "consolidation.sigma_z0_kPa", "must be > 0");
   if (t.protocol == Protocol::undrained_cyclic && !(t.shear.csr > 0))
     throw InputError(src, "shear.csr", "must be > 0 for a cyclic test");
+  if (t.material.plate_roughness == PlateRoughness::glued_grains &&
+      (t.protocol == Protocol::periodic_simple_shear || t.protocol == Protocol::periodic_drained_simple_shear))
+    throw InputError(src, "material.plate_roughness",
+                     "glued_grains needs the box's plates; a periodic protocol has none (allowed: flat)");
   if (t.specimen.height < 4 * t.psd.d_max() || t.specimen.length < 4 * t.psd.d_max())
     throw InputError(src, "specimen", "length and height must be at least 4 d_max");
 }

@@ -98,8 +98,9 @@ double unbalanced_force_ratio(const Simulation& sim) {
   });
   if (contacts == 0 || contact_sum == 0) return 0.0;
   double unbalanced = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) unbalanced += p.force[i].norm();
-  return (unbalanced / static_cast<double>(p.size())) /
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!p.attached(i)) unbalanced += p.force[i].norm();  // an attached one is held by its wall
+  return (unbalanced / static_cast<double>(p.size() - sim.attached_particles().size())) /
          (contact_sum / static_cast<double>(contacts));
 }
 

@@ -22,6 +22,11 @@ enum class Protocol {
 };
 const char* protocol_name(Protocol p);
 
+// The surface of the box's top and bottom plates: flat (the paper's: a plane with
+// top_bottom_wall_friction) or roughened with one layer of glued grains of size d50
+// (engine/apparatus/plate_grains.h; docs/apparatus.md, Critical state).
+enum class PlateRoughness { flat, glued_grains };
+
 struct MaterialDefinition {
   double friction = 0.575;  // interparticle mu (Table 2)
   double e_star = 4e8;      // [Pa]
@@ -31,6 +36,7 @@ struct MaterialDefinition {
   std::optional<double> rolling_friction;  // nullopt: per particle from sphericity (paper eq. 3)
   double side_wall_friction = 0.15;
   double top_bottom_wall_friction = 1.0;
+  PlateRoughness plate_roughness = PlateRoughness::flat;
   double normal_damping_ratio = 0.0;
   double shear_damping_ratio = 0.0;
 };

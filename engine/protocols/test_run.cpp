@@ -64,7 +64,7 @@ void TestRun::check_stability() const {
   const Particles& p = sim_->particles();
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (!p.position[i].allFinite() || !p.velocity[i].allFinite()) probe.all_finite = false;
-    if (is_periodic(t_.protocol)) continue;
+    if (is_periodic(t_.protocol) || sim_->attached(i)) continue;  // glued grains sit on their plate
     const Vec3& x = p.position[i];
     for (std::size_t w : {box_.bottom, box_.top, box_.left, box_.right}) {
       const Wall& wall = sim_->wall(w);

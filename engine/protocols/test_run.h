@@ -13,6 +13,7 @@
 #include <memory>
 #include <vector>
 
+#include "engine/apparatus/plate_grains.h"
 #include "engine/apparatus/simple_shear_box.h"
 #include "engine/io/test_record.h"
 #include "engine/measure/liquefaction.h"
@@ -40,6 +41,12 @@ struct Derived {
   double rho = 0;     // scaled grain density, for the inertial number
   double solids = 0;  // solid volume
   ShearBoxGeometry geometry;
+  // Glued grains of the plates (none when they are flat): appended after the specimen's
+  // grains, so particles [0, radii.size()) are the specimen. Their parts inside the box
+  // (plate_volume) are the plates', not the specimen's: volume() leaves them out.
+  PlateGrainLayout plates;
+  double plate_volume = 0;  // m^3, both plates
+  double plate_mu_r = 0;    // their rolling friction: the specimen's mean mu_r
 };
 
 Derived derive(const TestDefinition& t);
@@ -102,6 +109,8 @@ class TestRun {
   void grow_under_pressure();
   void set_radius_factor(double f);
   void set_generation_friction(double scale);
+  void set_rolling_friction_scale(double scale);
+  std::size_t specimen_count() const { return d_.radii.size(); }
   [[noreturn]] void throw_unreachable_e0() const;
   void settle();
 

@@ -14,7 +14,7 @@ TestSummary TestRun::summary() const {
   s.protocol = protocol_name(t_.protocol);
   s.spec_hash = t_.spec_hash;
   s.engine_version = t_.engine_version;
-  s.n_particles = static_cast<std::int64_t>(sim_->particle_count());
+  s.n_particles = static_cast<std::int64_t>(specimen_count());  // the plates' glued grains not counted
   s.steps = static_cast<std::int64_t>(sim_->step_count());
   s.wall_time_s = wall_time();
   s.threads = o_.threads > 0 ? o_.threads : omp_get_max_threads();

@@ -14,3 +14,5 @@ shearlab_add_test(NAME test_engine_checkpoint LABELS unit
   SOURCES test_checkpoint.cpp LIBS shearlab::engine)
 shearlab_add_test(NAME test_engine_sim_cli LABELS integration
   SOURCES test_sim_cli.cpp LIBS shearlab::engine)
+shearlab_add_test(NAME test_engine_attached LABELS unit
+  SOURCES test_attached_particles.cpp LIBS shearlab::engine)

@@ -122,6 +122,81 @@ TEST(PeriodicDrainedSimpleShear, dense_specimen_peaks_then_reaches_a_critical_st
   EXPECT_NEAR(*summary.critical_e, 0.5 * (e_lo + e_hi), 0.01);
 }
 
+TEST(DrainedMonotonic, rough_plates_dense_specimen_peaks_then_reaches_a_critical_state) {
+  // The criterion in the box, as the periodic twin above meets it: a peak before
+  // gamma 0.15 at least 15 % above the final ratio, then over the last 5 % of strain
+  // tau/sigma_z within 10 % of its mean and e within 0.01. With flat plates the grain layer
+  // against each plate slides over the next and keeps loosening (docs/apparatus.md, Critical
+  // state); plates roughened with a layer of glued d50 grains move that band into the
+  // specimen, which then levels off.
+  test::TempDir dir;
+  auto t = test::small_specimen(Protocol::drained_monotonic, 0.70);
+  t.specimen.length = 42 * 1e-3;  // as the CLI converts mm
+  t.specimen.height = 18 * 1e-3;
+  t.sphericity = SphericityDistribution::constant(1.0);
+  t.material.plate_roughness = PlateRoughness::glued_grains;
+  t.shear.gamma_max = 0.5;
+  t.numerics.output_points = 100;
+  const auto summary = run_simple_shear_test(t, options(dir));
+  EXPECT_NEAR(summary.e0, 0.70, 0.01);
+  const auto rows = series_of(dir.path());
+  ASSERT_GE(rows.size(), 100u);
+  for (const auto& r : rows) EXPECT_NEAR(r.sigma_z_top_kPa, 200.0, 20.0) << "gamma " << r.gamma;
+  const double end = rows.back().gamma;
+  EXPECT_NEAR(end, 0.5, 1e-3);
+  double q_lo = 1e9, q_hi = -1e9, q_sum = 0, e_lo = 1e9, e_hi = -1e9, peak = 0, peak_gamma = 0;
+  int n = 0;
+  for (const auto& r : rows) {
+    if (ratio(r) > peak) peak = ratio(r), peak_gamma = r.gamma;
+    if (r.gamma < end - 0.05) continue;
+    q_lo = std::min(q_lo, ratio(r)), q_hi = std::max(q_hi, ratio(r)), q_sum += ratio(r);
+    e_lo = std::min(e_lo, r.e), e_hi = std::max(e_hi, r.e);
+    ++n;
+  }
+  ASSERT_GE(n, 10);
+  const double q_cs = q_sum / n;
+  EXPECT_LT(q_hi - q_lo, 0.1 * q_cs) << "stress ratio " << q_lo << " .. " << q_hi;
+  EXPECT_LT(e_hi - e_lo, 0.01) << "e " << e_lo << " .. " << e_hi;
+  EXPECT_LT(peak_gamma, 0.15);
+  EXPECT_GT(peak, 1.15 * q_cs) << "critical " << q_cs;
+  EXPECT_GT(e_lo, rows.front().e + 0.05);  // dense: it dilated
+  EXPECT_TRUE(summary.critical_reached);
+}
+
+TEST(DrainedMonotonic, glued_grains_are_the_plates_not_the_specimen) {
+  // The specimen's count, void ratio and coordination leave the plates' grains out: the same
+  // e0 is reached, with fewer grains than flat plates hold (the glued caps take room).
+  test::TempDir flat_dir, rough_dir;
+  auto t = test::small_specimen(Protocol::drained_monotonic, 0.70);
+  t.sphericity = SphericityDistribution::constant(1.0);
+  t.shear.gamma_max = 0.02;
+  t.numerics.output_points = 10;
+  const auto flat = run_simple_shear_test(t, options(flat_dir));
+  t.material.plate_roughness = PlateRoughness::glued_grains;
+  const auto rough = run_simple_shear_test(t, options(rough_dir));
+  EXPECT_NEAR(rough.e0, 0.70, 0.01);
+  EXPECT_LT(rough.n_particles, flat.n_particles);
+  EXPECT_GT(rough.n_particles, flat.n_particles * 8 / 10);
+  const auto rows = series_of(rough_dir.path());
+  ASSERT_FALSE(rows.empty());
+  EXPECT_NEAR(rows.front().sigma_z_top_kPa, 200.0, 10.0);  // the plate feels the load through its grains
+  EXPECT_GT(rows.front().coordination, 3.0);
+  EXPECT_LT(rows.front().coordination, 7.0);
+}
+
+TEST(DrainedMonotonic, glued_grain_plates_need_the_box) {
+  auto t = test::small_specimen(Protocol::periodic_drained_simple_shear, 0.70);
+  t.material.plate_roughness = PlateRoughness::glued_grains;
+  test::TempDir dir;
+  try {
+    run_simple_shear_test(t, options(dir));
+    FAIL() << "accepted glued grains without plates";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("material.plate_roughness"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("flat"), std::string::npos) << e.what();
+  }
+}
+
 TEST(UndrainedMonotonic, height_is_fixed_and_effective_stress_follows_dilation) {
   test::TempDir dir;
   auto t = test::small_specimen(Protocol::undrained_monotonic, 0.70);

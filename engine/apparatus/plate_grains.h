@@ -1,0 +1,47 @@
+#pragma once
+// Plates roughened with glued grains (docs/apparatus.md, Critical state): a flat plate,
+// even with mu = 1, lets the grain layer against it slide over the next, and that band
+// keeps loosening; grains fixed to the plate make the specimen's first layer interlock.
+// Each plate carries one layer of equal spheres on a square lattice, their centres just
+// behind the plate's plane (half embedded: the plate's own contact never sees them), moved
+// rigidly with the plate (engine/attached_particles.h).
+#include <cstddef>
+#include <vector>
+
+#include "engine/apparatus/simple_shear_box.h"
+
+namespace shearlab::engine {
+
+// Where the grains of one plate sit, relative to the plate's centre on its plane (x along
+// the box's length, y across its periodic thickness); the same pattern on both plates.
+struct PlateGrainLayout {
+  double radius = 0;                // m, of every glued grain
+  double embedding = 0;             // m, how far each centre lies behind the plane
+  std::vector<double> x, y;         // m, one row along x, one along y: the lattice is x * y
+  std::size_t count() const { return x.size() * y.size(); }
+  // Volume of one grain in front of its plane (the part inside the box), m^3.
+  double protruding_volume() const;
+  // How far a grain reaches into the box from its plane, m.
+  double protrusion() const { return radius - embedding; }
+};
+
+// Pitch of the lattice, in glued-grain diameters: 1.2 leaves gaps of a fifth of a diameter
+// between neighbours (they never touch, so the layer carries no force inside itself) that a
+// specimen grain of the same size sinks into by about 0.6 radii: it interlocks rather than
+// slides. The centres lie 1 % of a radius behind the plane.
+constexpr double kPlateGrainPitch = 1.2;
+constexpr double kPlateGrainEmbedding = 0.01;
+
+// The lattice for a box: rows along the length kept 1.5 radii clear of the side walls (a grain
+// must not touch a side wall as it tilts: at tilt theta a corner grain at x0 is x0 cos(theta)
+// from it, clear up to 48 deg), centred; across the periodic thickness the pitch is stretched so
+// that a whole number of grains fits (at least one).
+PlateGrainLayout plate_grain_layout(const ShearBoxGeometry& g, double radius);
+
+// Adds the grains of both plates to the simulation (bottom plate first, then top, each row by
+// row along x), attached to their plates; returns the index of the first one. Properties as
+// `grain`'s (density, rolling friction, sphericity); its position and radius are ignored.
+std::size_t add_plate_grains(Simulation& sim, const ShearBox& box, const PlateGrainLayout& layout,
+                             const ParticleSpec& grain);
+
+}  // namespace shearlab::engine
