@@ -1,6 +1,7 @@
 #include "engine/apparatus/plate_grains.h"
 
 #include <cmath>
+#include <cstdlib>  // SCRATCH
 #include <numbers>
 
 #include "core/errors.h"
@@ -18,7 +19,7 @@ PlateGrainLayout plate_grain_layout(const ShearBoxGeometry& g, double radius) {
   PlateGrainLayout l;
   l.radius = radius;
   l.embedding = kPlateGrainEmbedding * radius;
-  const double pitch = kPlateGrainPitch * 2.0 * radius;
+  const double pitch = (std::getenv("SCRATCH_PITCH") ? std::atof(std::getenv("SCRATCH_PITCH")) : kPlateGrainPitch) * 2.0 * radius;  // SCRATCH
   const double clear = 1.5 * radius;
   const double span = g.length - 2.0 * clear;
   if (span < 0.0)

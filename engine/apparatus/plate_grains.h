@@ -25,11 +25,13 @@ struct PlateGrainLayout {
   double protrusion() const { return radius - embedding; }
 };
 
-// Pitch of the lattice, in glued-grain diameters: 1.2 leaves gaps of a fifth of a diameter
-// between neighbours (they never touch, so the layer carries no force inside itself) that a
-// specimen grain of the same size sinks into by about 0.6 radii: it interlocks rather than
-// slides. The centres lie 1 % of a radius behind the plane.
-constexpr double kPlateGrainPitch = 1.2;
+// Pitch of the lattice, in glued-grain diameters. 1.5 leaves gaps of half a diameter: a
+// specimen grain of up to 1.75 times the glued size drops between four glued grains onto
+// the plate, so the first layer is locked in the lattice rather than riding over it
+// (measured, docs/apparatus.md: at 1.0 and 1.2 the band next to the plate keeps loosening or
+// the stress ratio stays noisy). The glued grains never touch each other. Their centres lie
+// 1 % of a radius behind the plane.
+constexpr double kPlateGrainPitch = 1.5;
 constexpr double kPlateGrainEmbedding = 0.01;
 
 // The lattice for a box: rows along the length kept 1.5 radii clear of the side walls (a grain

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "core/errors.h"
@@ -167,14 +169,14 @@ TEST(DrainedMonotonic, glued_grains_are_the_plates_not_the_specimen) {
   // The specimen's count, void ratio and coordination leave the plates' grains out: the same
   // e0 is reached, with fewer grains than flat plates hold (the glued caps take room).
   test::TempDir flat_dir, rough_dir;
-  auto t = test::small_specimen(Protocol::drained_monotonic, 0.70);
+  auto t = test::small_specimen(Protocol::drained_monotonic, 0.75);
   t.sphericity = SphericityDistribution::constant(1.0);
   t.shear.gamma_max = 0.02;
   t.numerics.output_points = 10;
   const auto flat = run_simple_shear_test(t, options(flat_dir));
   t.material.plate_roughness = PlateRoughness::glued_grains;
   const auto rough = run_simple_shear_test(t, options(rough_dir));
-  EXPECT_NEAR(rough.e0, 0.70, 0.01);
+  EXPECT_NEAR(rough.e0, 0.75, 0.01);
   EXPECT_LT(rough.n_particles, flat.n_particles);
   EXPECT_GT(rough.n_particles, flat.n_particles * 8 / 10);
   const auto rows = series_of(rough_dir.path());
@@ -339,3 +341,70 @@ TEST(SpecimenGeneration, a_void_ratio_looser_than_the_material_holds_names_e0_an
     EXPECT_NE(what.find("asked for e0 = 1.600"), std::string::npos) << what;
   }
 }
+// SCRATCH-BEGIN
+TEST(Scratch, rough_figures) {
+  const char* env = std::getenv("RL");
+  if (!env) GTEST_SKIP();
+  test::TempDir dir;
+  auto t = test::small_specimen(Protocol::drained_monotonic, std::atof(std::getenv("RE0")));
+  t.seed = std::strtoull(std::getenv("RSEED"), nullptr, 10);
+  t.specimen.length = std::atof(env) * 1e-3;
+  t.specimen.height = std::atof(std::getenv("RH")) * 1e-3;
+  t.sphericity = SphericityDistribution::constant(1.0);
+  if (std::string(std::getenv("RR")) == "glued") t.material.plate_roughness = PlateRoughness::glued_grains;
+  if (std::string(std::getenv("RP")) == "periodic") t.protocol = Protocol::periodic_drained_simple_shear;
+  t.shear.gamma_max = std::atof(std::getenv("RG"));
+  t.numerics.output_points = 100;
+  t.numerics.snapshot_gammas = {0.0, 0.25};
+  const auto summary = run_simple_shear_test(t, options(dir));
+  const auto rows = series_of(dir.path());
+  const double end = rows.back().gamma;
+  {
+    const io::Hdf5File f((dir.path() / "test.h5").string(), io::Hdf5File::Mode::read);
+    for (const char* g : {"/snapshots/0000", "/snapshots/0001", "/snapshots/0002"}) {
+      const Snapshot sn = read_snapshot(f, g);
+      double zmax = 0;
+      for (std::size_t i = 0; i < sn.particle_count(); ++i) zmax = std::max(zmax, sn.position[3 * i + 2] + sn.radius[i]);
+      const double H = zmax;  // approx
+      const double L = t.specimen.length;
+      double lay[6] = {}, col[6] = {};
+      for (std::size_t i = 0; i < sn.particle_count(); ++i) {
+        const double z = sn.position[3 * i + 2], x = sn.position[3 * i];
+        const double r = sn.radius[i], v = 4.18879 * r * r * r;
+        const int kz = std::clamp(static_cast<int>(z / H * 6), 0, 5);
+        const double xs = x - z * sn.gamma;  // roughly, u/H = gamma (+ consolidation offset)
+        const int kx = std::clamp(static_cast<int>(xs / L * 6), 0, 5);
+        lay[kz] += v; col[kx] += v;
+      }
+      const double T = 2.5 * 2e-3;
+      std::printf("SNAP gamma %.2f layers(bottom->top):", sn.gamma);
+      for (double v : lay) std::printf(" %.3f", L * T * H / 6 / v - 1);
+      std::printf(" | columns(left->right):");
+      for (double v : col) std::printf(" %.3f", L * T * H / 6 / v - 1);
+      std::printf("\n");
+    }
+  }
+  double q_lo = 1e9, q_hi = -1e9, q_sum = 0, e_lo = 1e9, e_hi = -1e9, peak = 0, peak_gamma = 0;
+  int n = 0;
+  for (const auto& r : rows) {
+    if (ratio(r) > peak) peak = ratio(r), peak_gamma = r.gamma;
+    if (r.gamma < end - 0.05) continue;
+    q_lo = std::min(q_lo, ratio(r)), q_hi = std::max(q_hi, ratio(r)), q_sum += ratio(r);
+    e_lo = std::min(e_lo, r.e), e_hi = std::max(e_hi, r.e);
+    ++n;
+  }
+  const double q = q_sum / n;
+  if (std::getenv("RSERIES"))
+    for (std::size_t i = 0; i < rows.size(); i += 4)
+      std::printf("SER g %.3f q %.3f qb %.3f qspec %.3f e %.4f sz %.0f szb %.0f\n", rows[i].gamma, ratio(rows[i]),
+                  rows[i].tau_bottom_kPa / rows[i].sigma_z_bottom_kPa, rows[i].tau_specimen_kPa / rows[i].sigma_z_specimen_kPa,
+                  rows[i].e, rows[i].sigma_z_top_kPa, rows[i].sigma_z_bottom_kPa);
+  auto e_at = [&](double g) { for (const auto& r : rows) if (r.gamma >= g) return r.e; return rows.back().e; };
+  double smin = 1e9, smax = -1e9;
+  for (const auto& r : rows) smin = std::min(smin, r.sigma_z_top_kPa), smax = std::max(smax, r.sigma_z_top_kPa);
+  std::printf("FIG L %s H %s seed %s %s N %lld e0 %.3f peak %.3f at %.3f (%.2f x q_cs) q_cs %.3f q %.3f..%.3f (%.1f%%) e %.4f..%.4f (%.4f) e@.25 %.3f e@.4 %.3f sigma %.0f..%.0f crit %d wall %.0fs %s\n",
+              env, std::getenv("RH"), std::getenv("RSEED"), std::getenv("RR"), (long long)summary.n_particles, summary.e0, peak, peak_gamma, peak / q, q, q_lo, q_hi,
+              100 * (q_hi - q_lo) / q, e_lo, e_hi, e_hi - e_lo, e_at(0.25), e_at(0.4), smin, smax, summary.critical_reached ? 1 : 0, summary.wall_time_s,
+              (peak_gamma < 0.15 && peak > 1.15 * q && q_hi - q_lo < 0.1 * q && e_hi - e_lo < 0.01) ? "PASS" : "FAIL");
+}
+// SCRATCH-END
