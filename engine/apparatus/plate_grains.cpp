@@ -1,7 +1,6 @@
 #include "engine/apparatus/plate_grains.h"
 
 #include <cmath>
-#include <cstdlib>  // SCRATCH
 #include <numbers>
 
 #include "core/errors.h"
@@ -14,16 +13,18 @@ double PlateGrainLayout::protruding_volume() const {
   return std::numbers::pi * h * h * (3.0 * radius - h) / 3.0;
 }
 
-PlateGrainLayout plate_grain_layout(const ShearBoxGeometry& g, double radius) {
-  if (!(radius > 0.0)) throw InputError("plate grains", "radius", "must be > 0");
+PlateGrainLayout plate_grain_layout(const ShearBoxGeometry& g, double radius, const std::string& source) {
+  if (!(radius > 0.0)) throw InputError(source, "material.plate_roughness", "glued grains need a radius > 0");
   PlateGrainLayout l;
   l.radius = radius;
   l.embedding = kPlateGrainEmbedding * radius;
-  const double pitch = (std::getenv("SCRATCH_PITCH") ? std::atof(std::getenv("SCRATCH_PITCH")) : kPlateGrainPitch) * 2.0 * radius;  // SCRATCH
-  const double clear = 1.5 * radius;
+  const double pitch = kPlateGrainPitch * 2.0 * radius;
+  const double clear = kPlateGrainSideClearance * radius;
   const double span = g.length - 2.0 * clear;
   if (span < 0.0)
-    throw InputError("plate grains", "specimen.length_mm", "too short for one glued grain on the plates");
+    throw InputError(source, "specimen.length_mm",
+                     "too short for glued grains on the plates (at least 6 d50 with material.plate_roughness "
+                     "glued_grains)");
   const int nx = 1 + static_cast<int>(std::floor(span / pitch));
   const double x0 = -0.5 * (nx - 1) * pitch;  // centred on the plate
   for (int k = 0; k < nx; ++k) l.x.push_back(x0 + k * pitch);

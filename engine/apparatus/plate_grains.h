@@ -6,6 +6,7 @@
 // behind the plate's plane (half embedded: the plate's own contact never sees them), moved
 // rigidly with the plate (engine/attached_particles.h).
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "engine/apparatus/simple_shear_box.h"
@@ -34,11 +35,19 @@ struct PlateGrainLayout {
 constexpr double kPlateGrainPitch = 1.5;
 constexpr double kPlateGrainEmbedding = 0.01;
 
-// The lattice for a box: rows along the length kept 1.5 radii clear of the side walls (a grain
-// must not touch a side wall as it tilts: at tilt theta a corner grain at x0 is x0 cos(theta)
-// from it, clear up to 48 deg), centred; across the periodic thickness the pitch is stretched so
-// that a whole number of grains fits (at least one).
-PlateGrainLayout plate_grain_layout(const ShearBoxGeometry& g, double radius);
+// Clearance between a side wall and the nearest glued grain's centre, in glued-grain radii.
+// Glued grains in the acute corners lock the specimen's grains there, and as the corner closes
+// they are crushed against the side wall, which then takes a growing share of the load
+// (measured at 1.5 radii: the bottom plate's sigma_z up to 3 x the top's by gamma 0.5, the top's
+// stress ratio falling to 0.12; docs/apparatus.md). At 6 radii (3 d50) the corners stay flat
+// plate, where the grains slide out. A corner grain at x0 is x0 cos(theta) from a side wall
+// tilted by theta: clear of it at any tilt a test reaches.
+constexpr double kPlateGrainSideClearance = 6.0;
+
+// The lattice for a box: rows along the length kept kPlateGrainSideClearance radii from the
+// side walls, centred; across the periodic thickness the pitch is stretched so that a whole
+// number of grains fits (at least one).
+PlateGrainLayout plate_grain_layout(const ShearBoxGeometry& g, double radius, const std::string& source);
 
 // Adds the grains of both plates to the simulation (bottom plate first, then top, each row by
 // row along x), attached to their plates; returns the index of the first one. Properties as

@@ -17,7 +17,7 @@ Derived derive(const TestDefinition& t) {
   d.rho = t.material.particle_density * t.numerics.density_scaling;
   d.geometry = {t.specimen.length, t.specimen.height, t.specimen.thickness_dmax * d.d_max};
   if (t.material.plate_roughness == PlateRoughness::glued_grains) {
-    d.plates = plate_grain_layout(d.geometry, d.r50);
+    d.plates = plate_grain_layout(d.geometry, d.r50, t.source);
     d.plate_volume = 2.0 * static_cast<double>(d.plates.count()) * d.plates.protruding_volume();
   }
   const double box = d.geometry.length * d.geometry.height * d.geometry.thickness - d.plate_volume;

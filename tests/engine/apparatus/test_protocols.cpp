@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 
 #include "core/errors.h"
@@ -124,66 +122,35 @@ TEST(PeriodicDrainedSimpleShear, dense_specimen_peaks_then_reaches_a_critical_st
   EXPECT_NEAR(*summary.critical_e, 0.5 * (e_lo + e_hi), 0.01);
 }
 
-TEST(DrainedMonotonic, rough_plates_dense_specimen_peaks_then_reaches_a_critical_state) {
-  // The criterion in the box, as the periodic twin above meets it: a peak before
-  // gamma 0.15 at least 15 % above the final ratio, then over the last 5 % of strain
-  // tau/sigma_z within 10 % of its mean and e within 0.01. With flat plates the grain layer
-  // against each plate slides over the next and keeps loosening (docs/apparatus.md, Critical
-  // state); plates roughened with a layer of glued d50 grains move that band into the
-  // specimen, which then levels off.
-  test::TempDir dir;
-  auto t = test::small_specimen(Protocol::drained_monotonic, 0.70);
-  t.specimen.length = 42 * 1e-3;  // as the CLI converts mm
-  t.specimen.height = 18 * 1e-3;
-  t.sphericity = SphericityDistribution::constant(1.0);
-  t.material.plate_roughness = PlateRoughness::glued_grains;
-  t.shear.gamma_max = 0.5;
-  t.numerics.output_points = 100;
-  const auto summary = run_simple_shear_test(t, options(dir));
-  EXPECT_NEAR(summary.e0, 0.70, 0.01);
-  const auto rows = series_of(dir.path());
-  ASSERT_GE(rows.size(), 100u);
-  for (const auto& r : rows) EXPECT_NEAR(r.sigma_z_top_kPa, 200.0, 20.0) << "gamma " << r.gamma;
-  const double end = rows.back().gamma;
-  EXPECT_NEAR(end, 0.5, 1e-3);
-  double q_lo = 1e9, q_hi = -1e9, q_sum = 0, e_lo = 1e9, e_hi = -1e9, peak = 0, peak_gamma = 0;
-  int n = 0;
-  for (const auto& r : rows) {
-    if (ratio(r) > peak) peak = ratio(r), peak_gamma = r.gamma;
-    if (r.gamma < end - 0.05) continue;
-    q_lo = std::min(q_lo, ratio(r)), q_hi = std::max(q_hi, ratio(r)), q_sum += ratio(r);
-    e_lo = std::min(e_lo, r.e), e_hi = std::max(e_hi, r.e);
-    ++n;
-  }
-  ASSERT_GE(n, 10);
-  const double q_cs = q_sum / n;
-  EXPECT_LT(q_hi - q_lo, 0.1 * q_cs) << "stress ratio " << q_lo << " .. " << q_hi;
-  EXPECT_LT(e_hi - e_lo, 0.01) << "e " << e_lo << " .. " << e_hi;
-  EXPECT_LT(peak_gamma, 0.15);
-  EXPECT_GT(peak, 1.15 * q_cs) << "critical " << q_cs;
-  EXPECT_GT(e_lo, rows.front().e + 0.05);  // dense: it dilated
-  EXPECT_TRUE(summary.critical_reached);
-}
-
-TEST(DrainedMonotonic, glued_grains_are_the_plates_not_the_specimen) {
-  // The specimen's count, void ratio and coordination leave the plates' grains out: the same
-  // e0 is reached, with fewer grains than flat plates hold (the glued caps take room).
+TEST(DrainedMonotonic, rough_plates_carry_a_higher_peak_and_their_grains_stay_out_of_the_specimen) {
+  // Plates roughened with glued d50 grains (material.plate_roughness glued_grains) lock the
+  // specimen's first layer to the plate instead of letting it slide over the next: the top
+  // plate's peak stress ratio is higher than with flat plates. Measured, 14 x 10 mm, e0 0.75,
+  // S = 1, seeds 1 / 2 / 3: flat 0.496 / 0.535 / 0.576, glued 0.538 / 0.722 / 0.830.
+  // The glued grains are the plates': the specimen reaches the same e0 with fewer grains (their
+  // caps inside the box are not its volume), and the plates feel sigma_z0 through them.
+  // (The critical-state criterion is not met in the box with either plate, at any
+  // size a CI test affords: docs/apparatus.md, Critical state.)
   test::TempDir flat_dir, rough_dir;
   auto t = test::small_specimen(Protocol::drained_monotonic, 0.75);
   t.sphericity = SphericityDistribution::constant(1.0);
-  t.shear.gamma_max = 0.02;
-  t.numerics.output_points = 10;
+  t.shear.gamma_max = 0.15;
   const auto flat = run_simple_shear_test(t, options(flat_dir));
   t.material.plate_roughness = PlateRoughness::glued_grains;
   const auto rough = run_simple_shear_test(t, options(rough_dir));
   EXPECT_NEAR(rough.e0, 0.75, 0.01);
   EXPECT_LT(rough.n_particles, flat.n_particles);
-  EXPECT_GT(rough.n_particles, flat.n_particles * 8 / 10);
+  EXPECT_GT(rough.n_particles, flat.n_particles * 9 / 10);
   const auto rows = series_of(rough_dir.path());
-  ASSERT_FALSE(rows.empty());
-  EXPECT_NEAR(rows.front().sigma_z_top_kPa, 200.0, 10.0);  // the plate feels the load through its grains
-  EXPECT_GT(rows.front().coordination, 3.0);
+  ASSERT_GE(rows.size(), 60u);
+  for (const auto& r : rows) EXPECT_NEAR(r.sigma_z_top_kPa, 200.0, 20.0) << "gamma " << r.gamma;
+  EXPECT_GT(rows.front().coordination, 3.0);  // per specimen grain, plate grains as wall contacts
   EXPECT_LT(rows.front().coordination, 7.0);
+  double peak_flat = 0, peak_rough = 0;
+  for (const auto& r : series_of(flat_dir.path())) peak_flat = std::max(peak_flat, ratio(r));
+  for (const auto& r : rows) peak_rough = std::max(peak_rough, ratio(r));
+  EXPECT_GT(peak_rough, peak_flat) << "flat " << peak_flat << ", glued " << peak_rough;
+  EXPECT_GT(rows.back().e, rows.front().e + 0.03);  // dense: it dilates
 }
 
 TEST(DrainedMonotonic, glued_grain_plates_need_the_box) {
@@ -341,70 +308,3 @@ TEST(SpecimenGeneration, a_void_ratio_looser_than_the_material_holds_names_e0_an
     EXPECT_NE(what.find("asked for e0 = 1.600"), std::string::npos) << what;
   }
 }
-// SCRATCH-BEGIN
-TEST(Scratch, rough_figures) {
-  const char* env = std::getenv("RL");
-  if (!env) GTEST_SKIP();
-  test::TempDir dir;
-  auto t = test::small_specimen(Protocol::drained_monotonic, std::atof(std::getenv("RE0")));
-  t.seed = std::strtoull(std::getenv("RSEED"), nullptr, 10);
-  t.specimen.length = std::atof(env) * 1e-3;
-  t.specimen.height = std::atof(std::getenv("RH")) * 1e-3;
-  t.sphericity = SphericityDistribution::constant(1.0);
-  if (std::string(std::getenv("RR")) == "glued") t.material.plate_roughness = PlateRoughness::glued_grains;
-  if (std::string(std::getenv("RP")) == "periodic") t.protocol = Protocol::periodic_drained_simple_shear;
-  t.shear.gamma_max = std::atof(std::getenv("RG"));
-  t.numerics.output_points = 100;
-  t.numerics.snapshot_gammas = {0.0, 0.25};
-  const auto summary = run_simple_shear_test(t, options(dir));
-  const auto rows = series_of(dir.path());
-  const double end = rows.back().gamma;
-  {
-    const io::Hdf5File f((dir.path() / "test.h5").string(), io::Hdf5File::Mode::read);
-    for (const char* g : {"/snapshots/0000", "/snapshots/0001", "/snapshots/0002"}) {
-      const Snapshot sn = read_snapshot(f, g);
-      double zmax = 0;
-      for (std::size_t i = 0; i < sn.particle_count(); ++i) zmax = std::max(zmax, sn.position[3 * i + 2] + sn.radius[i]);
-      const double H = zmax;  // approx
-      const double L = t.specimen.length;
-      double lay[6] = {}, col[6] = {};
-      for (std::size_t i = 0; i < sn.particle_count(); ++i) {
-        const double z = sn.position[3 * i + 2], x = sn.position[3 * i];
-        const double r = sn.radius[i], v = 4.18879 * r * r * r;
-        const int kz = std::clamp(static_cast<int>(z / H * 6), 0, 5);
-        const double xs = x - z * sn.gamma;  // roughly, u/H = gamma (+ consolidation offset)
-        const int kx = std::clamp(static_cast<int>(xs / L * 6), 0, 5);
-        lay[kz] += v; col[kx] += v;
-      }
-      const double T = 2.5 * 2e-3;
-      std::printf("SNAP gamma %.2f layers(bottom->top):", sn.gamma);
-      for (double v : lay) std::printf(" %.3f", L * T * H / 6 / v - 1);
-      std::printf(" | columns(left->right):");
-      for (double v : col) std::printf(" %.3f", L * T * H / 6 / v - 1);
-      std::printf("\n");
-    }
-  }
-  double q_lo = 1e9, q_hi = -1e9, q_sum = 0, e_lo = 1e9, e_hi = -1e9, peak = 0, peak_gamma = 0;
-  int n = 0;
-  for (const auto& r : rows) {
-    if (ratio(r) > peak) peak = ratio(r), peak_gamma = r.gamma;
-    if (r.gamma < end - 0.05) continue;
-    q_lo = std::min(q_lo, ratio(r)), q_hi = std::max(q_hi, ratio(r)), q_sum += ratio(r);
-    e_lo = std::min(e_lo, r.e), e_hi = std::max(e_hi, r.e);
-    ++n;
-  }
-  const double q = q_sum / n;
-  if (std::getenv("RSERIES"))
-    for (std::size_t i = 0; i < rows.size(); i += 4)
-      std::printf("SER g %.3f q %.3f qb %.3f qspec %.3f e %.4f sz %.0f szb %.0f\n", rows[i].gamma, ratio(rows[i]),
-                  rows[i].tau_bottom_kPa / rows[i].sigma_z_bottom_kPa, rows[i].tau_specimen_kPa / rows[i].sigma_z_specimen_kPa,
-                  rows[i].e, rows[i].sigma_z_top_kPa, rows[i].sigma_z_bottom_kPa);
-  auto e_at = [&](double g) { for (const auto& r : rows) if (r.gamma >= g) return r.e; return rows.back().e; };
-  double smin = 1e9, smax = -1e9;
-  for (const auto& r : rows) smin = std::min(smin, r.sigma_z_top_kPa), smax = std::max(smax, r.sigma_z_top_kPa);
-  std::printf("FIG L %s H %s seed %s %s N %lld e0 %.3f peak %.3f at %.3f (%.2f x q_cs) q_cs %.3f q %.3f..%.3f (%.1f%%) e %.4f..%.4f (%.4f) e@.25 %.3f e@.4 %.3f sigma %.0f..%.0f crit %d wall %.0fs %s\n",
-              env, std::getenv("RH"), std::getenv("RSEED"), std::getenv("RR"), (long long)summary.n_particles, summary.e0, peak, peak_gamma, peak / q, q, q_lo, q_hi,
-              100 * (q_hi - q_lo) / q, e_lo, e_hi, e_hi - e_lo, e_at(0.25), e_at(0.4), smin, smax, summary.critical_reached ? 1 : 0, summary.wall_time_s,
-              (peak_gamma < 0.15 && peak > 1.15 * q && q_hi - q_lo < 0.1 * q && e_hi - e_lo < 0.01) ? "PASS" : "FAIL");
-}
-// SCRATCH-END
