@@ -50,7 +50,8 @@ double carry_attached_particles(Particles& p, const std::vector<std::uint32_t>& 
       p.position[i] += dt * w.velocity;
     } else {
       const Eigen::AngleAxisd rot(rate * dt, w.angular_velocity / rate);
-      p.position[i] = w.hinge + dt * w.velocity + rot.toRotationMatrix() * (p.position[i] - w.hinge);
+      p.position[i] =
+          w.hinge + dt * w.velocity + rot.toRotationMatrix() * (p.position[i] - w.hinge);
     }
     p.rotation[i] += dt * w.angular_velocity;
     if (!reference.empty()) max_d2 = std::max(max_d2, (p.position[i] - reference[i]).squaredNorm());

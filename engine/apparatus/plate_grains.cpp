@@ -13,8 +13,10 @@ double PlateGrainLayout::protruding_volume() const {
   return std::numbers::pi * h * h * (3.0 * radius - h) / 3.0;
 }
 
-PlateGrainLayout plate_grain_layout(const ShearBoxGeometry& g, double radius, const std::string& source) {
-  if (!(radius > 0.0)) throw InputError(source, "material.plate_roughness", "glued grains need a radius > 0");
+PlateGrainLayout plate_grain_layout(const ShearBoxGeometry& g, double radius,
+                                    const std::string& source) {
+  if (!(radius > 0.0))
+    throw InputError(source, "material.plate_roughness", "glued grains need a radius > 0");
   PlateGrainLayout l;
   l.radius = radius;
   l.embedding = kPlateGrainEmbedding * radius;
@@ -22,9 +24,10 @@ PlateGrainLayout plate_grain_layout(const ShearBoxGeometry& g, double radius, co
   const double clear = kPlateGrainSideClearance * radius;
   const double span = g.length - 2.0 * clear;
   if (span < 0.0)
-    throw InputError(source, "specimen.length_mm",
-                     "too short for glued grains on the plates (at least 6 d50 with material.plate_roughness "
-                     "glued_grains)");
+    throw InputError(
+        source, "specimen.length_mm",
+        "too short for glued grains on the plates (at least 6 d50 with material.plate_roughness "
+        "glued_grains)");
   const int nx = 1 + static_cast<int>(std::floor(span / pitch));
   const double x0 = -0.5 * (nx - 1) * pitch;  // centred on the plate
   for (int k = 0; k < nx; ++k) l.x.push_back(x0 + k * pitch);

@@ -16,9 +16,9 @@ namespace shearlab::engine {
 // Where the grains of one plate sit, relative to the plate's centre on its plane (x along
 // the box's length, y across its periodic thickness); the same pattern on both plates.
 struct PlateGrainLayout {
-  double radius = 0;                // m, of every glued grain
-  double embedding = 0;             // m, how far each centre lies behind the plane
-  std::vector<double> x, y;         // m, one row along x, one along y: the lattice is x * y
+  double radius = 0;         // m, of every glued grain
+  double embedding = 0;      // m, how far each centre lies behind the plane
+  std::vector<double> x, y;  // m, one row along x, one along y: the lattice is x * y
   std::size_t count() const { return x.size() * y.size(); }
   // Volume of one grain in front of its plane (the part inside the box), m^3.
   double protruding_volume() const;
@@ -47,7 +47,8 @@ constexpr double kPlateGrainSideClearance = 6.0;
 // The lattice for a box: rows along the length kept kPlateGrainSideClearance radii from the
 // side walls, centred; across the periodic thickness the pitch is stretched so that a whole
 // number of grains fits (at least one).
-PlateGrainLayout plate_grain_layout(const ShearBoxGeometry& g, double radius, const std::string& source);
+PlateGrainLayout plate_grain_layout(const ShearBoxGeometry& g, double radius,
+                                    const std::string& source);
 
 // Adds the grains of both plates to the simulation (bottom plate first, then top, each row by
 // row along x), attached to their plates; returns the index of the first one. Properties as

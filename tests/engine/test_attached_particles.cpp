@@ -124,7 +124,8 @@ TEST(AttachedParticle, its_contacts_do_work_on_the_free_grains_as_the_walls_do) 
   sim.step(5000);
   const EnergyReport e = sim.energy();
   ASSERT_GT(e.kinetic, 0.0);  // it was hit and moves
-  const double out = e.kinetic + e.elastic + e.ledger.dashpot_dissipated + e.ledger.friction_dissipated;
+  const double out =
+      e.kinetic + e.elastic + e.ledger.dashpot_dissipated + e.ledger.friction_dissipated;
   EXPECT_NEAR(e.ledger.boundary_work, out, 5e-3 * out);
 }
 

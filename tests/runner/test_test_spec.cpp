@@ -171,3 +171,18 @@ TEST(TestSpec, hash_ignores_key_order_and_integer_spelling_but_not_values_or_ver
   EXPECT_NE(spec_hash(ra), spec_hash(resolve_test_spec(b, "b.json")));
   EXPECT_NE(spec_hash(ra, "0.1.0"), spec_hash(ra, "0.2.0"));
 }
+
+TEST(TestSpec, plate_roughness_is_optional_and_names_its_choices_when_wrong) {
+  // Absent stays absent (flat): no default is filled in, so earlier specs keep their hashes.
+  const auto plain = resolve_test_spec(minimal_cyclic(), "spec.json");
+  EXPECT_FALSE(plain["material"].contains("plate_roughness"));
+  auto partial = minimal_cyclic();
+  partial["material"]["plate_roughness"] = "glued_grains";
+  EXPECT_EQ(resolve_test_spec(partial, "spec.json")["material"]["plate_roughness"], "glued_grains");
+  partial["material"]["plate_roughness"] = "bumpy";
+  const auto issues = issues_of(partial);
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].path, "material.plate_roughness");
+  EXPECT_NE(issues[0].message.find("flat"), std::string::npos) << issues[0].message;
+  EXPECT_NE(issues[0].message.find("glued_grains"), std::string::npos) << issues[0].message;
+}
