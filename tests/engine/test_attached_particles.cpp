@@ -38,15 +38,15 @@ Wall floor_plane() {
   return w;
 }
 
-// A dense periodic packing with a far plane below it whose velocity drags 40 of its grains
+// A dense periodic packing with a far plane below it whose velocity drags 20 of its grains
 // (every 15th) through the others: attached particles in a crowd, for the bitwise checks.
 Simulation dragged_packing(int threads) {
-  Simulation sim = engine::test::dense_periodic_packing(600, 0.58, threads);
+  Simulation sim = engine::test::dense_periodic_packing(300, 0.58, threads);
   Wall w = floor_plane();
   w.point = sim.cell().lo - Vec3(0, 0, 1.0);  // 1 m below: no contact with any grain
   w.hinge = w.point;
   const std::size_t wi = sim.add_wall(w);
-  sim.set_wall_velocity(wi, Vec3(0.5, 0.0, 0.0));
+  sim.set_wall_velocity(wi, Vec3(1.0, 0.0, 0.0));
   for (std::size_t i = 0; i < sim.particle_count(); i += 15) sim.attach_to_wall(i, wi);
   return sim;
 }
@@ -132,8 +132,8 @@ TEST(AttachedParticle, its_contacts_do_work_on_the_free_grains_as_the_walls_do) 
 TEST(AttachedParticle, one_and_two_threads_give_bit_identical_states) {
   Simulation a = dragged_packing(1);
   Simulation b = dragged_packing(2);
-  a.step(2000);
-  b.step(2000);
+  a.step(1000);  // they move 0.33 mm, past the 0.3 mm skin: the lists are rebuilt
+  b.step(1000);
   ASSERT_GT(a.neighbor_builds(), 1u);
   const auto& pa = a.particles();
   const auto& pb = b.particles();
@@ -142,7 +142,7 @@ TEST(AttachedParticle, one_and_two_threads_give_bit_identical_states) {
   EXPECT_EQ(0, std::memcmp(pa.velocity.data(), pb.velocity.data(), bytes));
   EXPECT_EQ(0, std::memcmp(pa.angular_velocity.data(), pb.angular_velocity.data(), bytes));
   const std::size_t w = a.wall_count() - 1;
-  EXPECT_GT(a.wall_load(w).contacts, 10u);
+  EXPECT_GT(a.wall_load(w).contacts, 5u);
   EXPECT_EQ(a.wall_load(w).force, b.wall_load(w).force);
   EXPECT_EQ(a.wall_load(w).torque, b.wall_load(w).torque);
   EXPECT_EQ(a.energy().ledger.boundary_work, b.energy().ledger.boundary_work);

@@ -61,6 +61,34 @@ TEST(Resume, a_run_stopped_after_a_checkpoint_resumes_to_the_identical_end) {
   EXPECT_FALSE(std::filesystem::exists(resumed / "checkpoint.h5"));
 }
 
+TEST(Resume, a_run_with_glued_grain_plates_resumes_to_the_identical_end) {
+  // The checkpoint keeps which particles are attached to which plate.
+  auto t = test::small_specimen(Protocol::drained_monotonic, 0.75);
+  t.material.plate_roughness = PlateRoughness::glued_grains;
+  t.shear.gamma_max = 0.03;
+  t.numerics.checkpoint_interval_s = 0.0;
+  test::TempDir reference, resumed;
+  RunOptions o;
+  o.threads = 1;
+  o.out_dir = reference.path();
+  const auto whole = run_simple_shear_test(t, o);
+  o.out_dir = resumed.path();
+  int checkpoints = 0;
+  std::uint64_t stopped_at = 0;
+  o.after_checkpoint = [&](std::uint64_t step) {
+    if (++checkpoints == 1 || step < static_cast<std::uint64_t>(whole.steps) * 9 / 10) return;
+    stopped_at = step;
+    throw Stop{};
+  };
+  EXPECT_THROW(run_simple_shear_test(t, o), Stop);
+  ASSERT_GT(stopped_at, 0u);
+  o.after_checkpoint = nullptr;
+  const auto again = run_simple_shear_test(t, o);
+  EXPECT_EQ(again.steps, whole.steps);
+  EXPECT_EQ(again.n_particles, whole.n_particles);
+  expect_identical(series_of(reference.path()), series_of(resumed.path()));
+}
+
 TEST(Resume, a_sigkilled_cyclic_test_resumes_to_the_identical_end) {
   const std::string spec = R"({
     "test_id": "kill", "protocol": "undrained_cyclic",
