@@ -66,6 +66,12 @@ TEST(SimTest, bad_input_is_an_error_naming_the_field) {
   spec = small_spec();
   spec["specimen"]["colour"] = "grey";
   expect_input_error(spec, "specimen.colour");
+  spec = small_spec();
+  spec["material"]["plate_roughness"] = "sandpaper";  // allowed: flat, glued_grains
+  expect_input_error(spec, "material.plate_roughness");
+  spec["material"]["plate_roughness"] = "glued_grains";  // read, then refused without plates
+  spec["protocol"] = "periodic_drained_simple_shear";
+  expect_input_error(spec, "material.plate_roughness");
 }
 
 TEST(SimTest, writes_test_h5_xdmf_summary_and_progress) {
