@@ -29,6 +29,9 @@ MotionIncrement advance_particles(Particles& p, const WallContactList& walls, co
   const double dt = s.dt;
   const double alpha = s.local_damping;
   const bool has_gravity = s.gravity.squaredNorm() > 0.0;
+  // Attached particles move with their walls (engine/attached_particles.h): their sums are
+  // stored, they are not integrated.
+  const std::int32_t* driver_wall = p.driver_wall.empty() ? nullptr : p.driver_wall.data();
 
 #pragma omp parallel for schedule(static) num_threads(threads) if (nchunks > 1)
   for (std::size_t c = 0; c < nchunks; ++c) {
@@ -45,6 +48,7 @@ MotionIncrement advance_particles(Particles& p, const WallContactList& walls, co
       }
       p.force[i] = f;
       p.torque[i] = t;
+      if (driver_wall != nullptr && driver_wall[i] >= 0) continue;
       const double m = p.mass[i];
       if (has_gravity) f += m * s.gravity;
       const Vec3 v0 = p.velocity[i];

@@ -122,6 +122,50 @@ TEST(PeriodicDrainedSimpleShear, dense_specimen_peaks_then_reaches_a_critical_st
   EXPECT_NEAR(*summary.critical_e, 0.5 * (e_lo + e_hi), 0.01);
 }
 
+TEST(DrainedMonotonic, rough_plates_carry_a_higher_peak_and_their_grains_stay_out_of_the_specimen) {
+  // Plates roughened with glued d50 grains (material.plate_roughness glued_grains) lock the
+  // specimen's first layer to the plate instead of letting it slide over the next: the top
+  // plate's peak stress ratio is higher than with flat plates. Measured, 14 x 10 mm, e0 0.75,
+  // S = 1, seeds 1 / 2 / 3: flat 0.496 / 0.535 / 0.576, glued 0.538 / 0.722 / 0.830.
+  // The glued grains are the plates': the specimen reaches the same e0 with fewer grains (their
+  // caps inside the box are not its volume), and the plates feel sigma_z0 through them.
+  // (The critical-state criterion is not met in the box with either plate, at any
+  // size a CI test affords: docs/apparatus.md, Critical state.)
+  test::TempDir flat_dir, rough_dir;
+  auto t = test::small_specimen(Protocol::drained_monotonic, 0.75);
+  t.sphericity = SphericityDistribution::constant(1.0);
+  t.shear.gamma_max = 0.15;
+  const auto flat = run_simple_shear_test(t, options(flat_dir));
+  t.material.plate_roughness = PlateRoughness::glued_grains;
+  const auto rough = run_simple_shear_test(t, options(rough_dir));
+  EXPECT_NEAR(rough.e0, 0.75, 0.01);
+  EXPECT_LT(rough.n_particles, flat.n_particles);
+  EXPECT_GT(rough.n_particles, flat.n_particles * 9 / 10);
+  const auto rows = series_of(rough_dir.path());
+  ASSERT_GE(rows.size(), 60u);
+  for (const auto& r : rows) EXPECT_NEAR(r.sigma_z_top_kPa, 200.0, 20.0) << "gamma " << r.gamma;
+  EXPECT_GT(rows.front().coordination, 3.0);  // per specimen grain, plate grains as wall contacts
+  EXPECT_LT(rows.front().coordination, 7.0);
+  double peak_flat = 0, peak_rough = 0;
+  for (const auto& r : series_of(flat_dir.path())) peak_flat = std::max(peak_flat, ratio(r));
+  for (const auto& r : rows) peak_rough = std::max(peak_rough, ratio(r));
+  EXPECT_GT(peak_rough, peak_flat) << "flat " << peak_flat << ", glued " << peak_rough;
+  EXPECT_GT(rows.back().e, rows.front().e + 0.03);  // dense: it dilates
+}
+
+TEST(DrainedMonotonic, glued_grain_plates_need_the_box) {
+  auto t = test::small_specimen(Protocol::periodic_drained_simple_shear, 0.70);
+  t.material.plate_roughness = PlateRoughness::glued_grains;
+  test::TempDir dir;
+  try {
+    run_simple_shear_test(t, options(dir));
+    FAIL() << "accepted glued grains without plates";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("material.plate_roughness"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("flat"), std::string::npos) << e.what();
+  }
+}
+
 TEST(UndrainedMonotonic, height_is_fixed_and_effective_stress_follows_dilation) {
   test::TempDir dir;
   auto t = test::small_specimen(Protocol::undrained_monotonic, 0.70);
