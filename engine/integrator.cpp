@@ -18,20 +18,20 @@ inline Vec3 local_damping(const Vec3& f, const Vec3& rate, double alpha) {
   return {-alpha * std::abs(f.x()) * sign(rate.x()), -alpha * std::abs(f.y()) * sign(rate.y()),
           -alpha * std::abs(f.z()) * sign(rate.z())};
 }
-}  // namespace
 
-MotionIncrement advance_particles(Particles& p, const WallContactList& walls, const MotionSettings& s,
-                                  const std::vector<Vec3>& reference, MotionScratch& scratch, int threads,
-                                  bool pairs_summed) {
+// Attached: some particles move with their walls (engine/attached_particles.h): their sums
+// are stored, they are not integrated. A template, so that runs without them compile to
+// the loop as it was (a test per particle in it measured 5-8 % slower on one thread).
+template <bool Attached>
+MotionIncrement advance(Particles& p, const WallContactList& walls, const MotionSettings& s,
+                        const std::vector<Vec3>& reference, MotionScratch& scratch, int threads, bool pairs_summed) {
   const std::size_t n = p.size();
   const std::size_t nchunks = (n + kChunk - 1) / kChunk;
   if (scratch.chunks.size() < nchunks) scratch.chunks.resize(nchunks);
   const double dt = s.dt;
   const double alpha = s.local_damping;
   const bool has_gravity = s.gravity.squaredNorm() > 0.0;
-  // Attached particles move with their walls (engine/attached_particles.h): their sums are
-  // stored, they are not integrated.
-  const std::int32_t* driver_wall = p.driver_wall.empty() ? nullptr : p.driver_wall.data();
+  const std::int32_t* driver_wall = p.driver_wall.data();
 
 #pragma omp parallel for schedule(static) num_threads(threads) if (nchunks > 1)
   for (std::size_t c = 0; c < nchunks; ++c) {
@@ -48,7 +48,8 @@ MotionIncrement advance_particles(Particles& p, const WallContactList& walls, co
       }
       p.force[i] = f;
       p.torque[i] = t;
-      if (driver_wall != nullptr && driver_wall[i] >= 0) continue;
+      if constexpr (Attached)
+        if (driver_wall[i] >= 0) continue;
       const double m = p.mass[i];
       if (has_gravity) f += m * s.gravity;
       const Vec3 v0 = p.velocity[i];
@@ -81,6 +82,15 @@ MotionIncrement advance_particles(Particles& p, const WallContactList& walls, co
   }
   out.max_displacement = std::sqrt(max_d2);
   return out;
+}
+
+}  // namespace
+
+MotionIncrement advance_particles(Particles& p, const WallContactList& walls, const MotionSettings& s,
+                                  const std::vector<Vec3>& reference, MotionScratch& scratch, int threads,
+                                  bool pairs_summed) {
+  return p.driver_wall.empty() ? advance<false>(p, walls, s, reference, scratch, threads, pairs_summed)
+                               : advance<true>(p, walls, s, reference, scratch, threads, pairs_summed);
 }
 
 double stable_timestep(const Particles& p, const ContactModel& model, bool walls, double safety) {
