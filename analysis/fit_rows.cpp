@@ -33,15 +33,23 @@ nlohmann::json phi_params(const FailureLineFit& f) {
 std::vector<FitRow> fit_rows(const CampaignAnalysis& an) {
   std::vector<FitRow> rows;
   for (const auto& a : an.sources) {
-    if (a.csl) {
-      auto p = csl_params(*a.csl);
-      nlohmann::json tests = nlohmann::json::array();
-      for (const auto& e : a.end_states)
-        if (e.state.reached) tests.push_back(e.test->test_id);
-      p["tests"] = tests;
-      rows.push_back({"csl", a.source, 0, p});
+    // the tests in the CSL fits, and which of them are box tests and which periodic-cell
+    // (wall-free) ones
+    nlohmann::json tests = nlohmann::json::array(), box = tests, periodic = tests;
+    for (const auto& e : a.end_states) {
+      if (!e.state.reached) continue;
+      tests.push_back(e.test->test_id);
+      (e.test->is_periodic() ? periodic : box).push_back(e.test->test_id);
     }
-    if (a.csl_free) rows.push_back({"csl_free_exponent", a.source, 0, csl_params(*a.csl_free)});
+    for (const auto& [kind, fit] :
+         {std::pair{"csl", &a.csl}, std::pair{"csl_free_exponent", &a.csl_free}}) {
+      if (!*fit) continue;
+      auto p = csl_params(**fit);
+      p["tests"] = tests;
+      p["tests_box"] = box;
+      p["tests_periodic"] = periodic;
+      rows.push_back({kind, a.source, 0, p});
+    }
     if (a.phi_peak) rows.push_back({"failure_line_peak", a.source, 0, phi_params(*a.phi_peak)});
     if (a.phi_critical)
       rows.push_back({"failure_line_critical", a.source, 0, phi_params(*a.phi_critical)});

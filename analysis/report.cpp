@@ -95,12 +95,17 @@ std::string critical_state_section(const CampaignAnalysis& an) {
     if (a.end_states.empty()) {
       s << "<p class=\"absent\">No monotonic " << esc(a.source) << " test.</p>\n";
     } else {
-      Table t({"test", "protocol", "&sigma;'<sub>z0</sub> [kPa]", "critical state reached", "e",
-               "&sigma;'<sub>z</sub> [kPa]", "&tau;/&sigma;'<sub>z</sub>", "strain window",
-               "residual e &minus; e<sub>cs</sub>", "why not reached"});
+      s << "<p>Box tests and periodic-cell tests (no walls) both enter the critical state line; "
+           "the apparatus column says which is which (a box test is what a laboratory measures, "
+           "a periodic one the material without the plates).</p>\n";
+      Table t({"test", "apparatus", "protocol", "&sigma;'<sub>z0</sub> [kPa]",
+               "critical state reached", "e", "&sigma;'<sub>z</sub> [kPa]",
+               "&tau;/&sigma;'<sub>z</sub>", "strain window", "residual e &minus; e<sub>cs</sub>",
+               "why not reached"});
       for (const auto& r : a.end_states) {
         const auto& st = r.state;
-        t.row({esc(r.test->test_id), esc(r.test->protocol), num(r.test->sigma_z0_kPa()),
+        t.row({esc(r.test->test_id), r.test->apparatus(), esc(r.test->protocol),
+               num(r.test->sigma_z0_kPa()),
                st.reached ? "yes" : "<b>no</b>", num(st.e, "%.4f"), num(st.sigma_z_kPa),
                num(st.stress_ratio, "%.3f"),
                st.gamma_to > 0 ? num(st.gamma_from, "%.3f") + "&ndash;" + num(st.gamma_to, "%.3f")
@@ -112,25 +117,29 @@ std::string critical_state_section(const CampaignAnalysis& an) {
   }
   s << "<h3>Critical state line, eq. 1: e<sub>cs</sub> = &Gamma; + &gamma; (&sigma;'<sub>z</sub> / "
        "100 kPa)<sup>n</sup></h3>\n";
-  Table t({"data", "fit", "&Gamma;", "&gamma;", "n", "points", "residual s.d.", "paper &Gamma;",
-           "paper &gamma;"});
+  Table t({"data", "fit", "&Gamma;", "&gamma;", "n", "points", "of which box / periodic cell",
+           "residual s.d.", "paper &Gamma;", "paper &gamma;"});
   for (const auto& a : an.sources) {
     const std::string pG = num(a.paper_csl.Gamma), pg = num(a.paper_csl.gamma);
+    int box = 0, periodic = 0;
+    for (const auto& r : a.end_states)
+      if (r.state.reached) ++(r.test->is_periodic() ? periodic : box);
+    const std::string split = std::to_string(box) + " / " + std::to_string(periodic);
     if (a.csl)
       t.row({esc(a.source), "n fixed", pm(a.csl->line.Gamma, a.csl->se_Gamma),
-             pm(a.csl->line.gamma, a.csl->se_gamma), "0.7", std::to_string(a.csl->n),
+             pm(a.csl->line.gamma, a.csl->se_gamma), "0.7", std::to_string(a.csl->n), split,
              num(a.csl->residual_sd, "%.2e"), pG, pg});
     else
       t.row({esc(a.source), "n fixed", "<span class=\"absent\">" + esc(a.csl_error) + "</span>", "",
-             "", "", "", pG, pg});
+             "", "", split, "", pG, pg});
     if (a.csl_free)
       t.row({esc(a.source), "n free", pm(a.csl_free->line.Gamma, a.csl_free->se_Gamma),
              pm(a.csl_free->line.gamma, a.csl_free->se_gamma),
              pm(a.csl_free->line.exponent, a.csl_free->se_exponent), std::to_string(a.csl_free->n),
-             num(a.csl_free->residual_sd, "%.2e"), pG, pg});
+             split, num(a.csl_free->residual_sd, "%.2e"), pG, pg});
     else
       t.row({esc(a.source), "n free", "<span class=\"absent\">" + esc(a.csl_free_error) + "</span>",
-             "", "", "", "", pG, pg});
+             "", "", "", split, "", pG, pg});
   }
   s << t.str();
   s << "<h3>Failure line &tau; = &sigma;'<sub>z</sub> tan &phi;</h3>\n";
@@ -156,17 +165,18 @@ std::string critical_state_section(const CampaignAnalysis& an) {
 std::string state_section(const CampaignAnalysis& an) {
   std::ostringstream s;
   s << "<p>&psi;<sub>0</sub> = e<sub>0</sub> &minus; e<sub>cs</sub>(&sigma;'<sub>z0</sub>), with "
-       "the CSL fitted to these runs and, for "
-       "comparison, with the paper's CSL of the same kind of data. Paper values from its Table 3 "
+       "the CSL fitted to these runs (the end states of their box and periodic-cell monotonic "
+       "tests, listed under Critical state) and, for comparison, with the paper's CSL of the same kind of data. Paper values from its Table 3 "
        "(DEM) and Table 1 (laboratory).</p>\n";
-  Table t({"test", "loading", "e<sub>0</sub>", "&psi;<sub>0</sub> (fitted CSL)",
+  Table t({"test", "apparatus", "loading", "e<sub>0</sub>", "&psi;<sub>0</sub> (fitted CSL)",
            "&psi;<sub>0</sub> (paper CSL)", "&sigma;'<sub>z0</sub> [kPa]", "CSR",
            "paper e<sub>0</sub>", "paper &psi;<sub>0</sub>", "paper &sigma;'<sub>z0</sub>",
            "paper CSR"});
   for (const auto& a : an.sources)
     for (const auto& r : a.table3) {
       const auto* p = r.paper;
-      t.row({esc(r.test->test_id), esc(r.test->protocol), num(r.e0, "%.3f"), num(r.psi0, "%.3f"),
+      t.row({esc(r.test->test_id), r.test->apparatus(), esc(r.test->protocol), num(r.e0, "%.3f"),
+             num(r.psi0, "%.3f"),
              num(r.psi0_paper_csl, "%.3f"), num(r.sigma_z0_kPa), num(r.csr, "%.2f"),
              p ? num(p->e0, "%.2f") : "not in the paper", p ? num(p->psi0, "%.2f") : "",
              p ? num(p->sigma_z0_kPa) : "", p ? num(p->csr, "%.2f") : ""});
@@ -240,12 +250,13 @@ std::string provenance_section(const std::vector<TestRecord>& records) {
                          " test(s) exceeded their inertial-number limit</b>"
                    : std::string("no test exceeded its inertial-number limit"))
     << ".</p>\n";
-  Table t({"test", "protocol", "engine version", "spec hash", "particles", "steps", "threads",
+  Table t({"test", "apparatus", "protocol", "engine version", "spec hash", "particles", "steps",
+           "threads",
            "wall time [s]", "time step [s]", "density scaling", "max inertial number",
            "limit exceeded", "test.h5"});
   for (const auto& r : records) {
     const bool exceeded = r.summary.value("inertial_limit_exceeded", false);
-    t.row({esc(r.test_id), esc(r.protocol), json_str(r.summary, "engine_version"),
+    t.row({esc(r.test_id), r.apparatus(), esc(r.protocol), json_str(r.summary, "engine_version"),
            "<code>" + json_str(r.summary, "spec_hash") + "</code>",
            json_str(r.summary, "n_particles"), json_str(r.summary, "steps"),
            json_str(r.summary, "threads"), json_str(r.summary, "wall_time_s"),

@@ -52,6 +52,12 @@ Layer curve(std::string title, std::string xn, std::string yn, double lo, double
 constexpr size_t kMaxDiscs = 2000;
 constexpr size_t kMaxSegments = 6000;
 
+// A curve's name in a legend: the test id, marked when the test ran in the periodic cell
+// (no walls) so that box and periodic curves are told apart.
+std::string curve_label(const TestRecord& r) {
+  return r.is_periodic() ? r.test_id + " (periodic cell)" : r.test_id;
+}
+
 std::string source_label(const std::string& source) {
   return source == "lab" ? "Laboratory" : "DEM";
 }
@@ -67,26 +73,35 @@ void add_csl_figure(FigurePlan& plan, const SourceAnalysis& a) {
   f.paper_ref = paper_fig(a.source, "paper Fig. 7a", "paper Fig. 3a");
   Panel p{"", kSigmaLabel, "void ratio e", {}, {}};
   double lo = std::numeric_limits<double>::infinity(), hi = 0;
-  std::vector<double> es, ss;
+  std::vector<double> es, ss, es_periodic, ss_periodic;
   for (const auto& row : a.end_states) {
     const TestRecord& r = *row.test;
     if (r.series) {
-      p.layers.push_back(layer(r.test_id, {"sigma_z_kPa", "e"},
+      p.layers.push_back(layer(curve_label(r), {"sigma_z_kPa", "e"},
                                {span_vec((*r.series)[kSigmaColumn]), span_vec((*r.series)["e"])},
                                "using 1:2 with lines lw 1.5"));
       for (double s : (*r.series)[kSigmaColumn])
         if (s > 0) lo = std::min(lo, s), hi = std::max(hi, s);
     }
-    if (row.state.reached) ss.push_back(row.state.sigma_z_kPa), es.push_back(row.state.e);
+    if (row.state.reached) {
+      (r.is_periodic() ? ss_periodic : ss).push_back(row.state.sigma_z_kPa);
+      (r.is_periodic() ? es_periodic : es).push_back(row.state.e);
+    }
   }
-  if (p.layers.empty() && ss.empty()) {
+  if (p.layers.empty() && ss.empty() && ss_periodic.empty()) {
     plan.absent.push_back(
         {f.id, f.title, "no monotonic " + a.source + " test with a series or an end state"});
     return;
   }
-  for (double s : ss) lo = std::min(lo, s), hi = std::max(hi, s);
-  p.layers.push_back(layer("end (critical) states", {"sigma_z_kPa", "e"}, {ss, es},
-                           "using 1:2 with points pt 7 ps 1.3 lc rgb 'black'"));
+  for (const auto* v : {&ss, &ss_periodic})
+    for (double s : *v) lo = std::min(lo, s), hi = std::max(hi, s);
+  if (!ss.empty() || ss_periodic.empty())
+    p.layers.push_back(layer("end (critical) states, box", {"sigma_z_kPa", "e"}, {ss, es},
+                             "using 1:2 with points pt 7 ps 1.3 lc rgb 'black'"));
+  if (!ss_periodic.empty())
+    p.layers.push_back(layer("end (critical) states, periodic cell", {"sigma_z_kPa", "e"},
+                             {ss_periodic, es_periodic},
+                             "using 1:2 with points pt 5 ps 1.3 lc rgb 'black'"));
   lo = std::max(1.0, 0.8 * lo), hi = 1.2 * hi;
   if (a.csl) {
     const auto line = a.csl->line;
@@ -123,7 +138,7 @@ void add_stress_path_figure(FigurePlan& plan, const SourceAnalysis& a) {
     const TestRecord& r = *row.test;
     if (!r.series) continue;
     p.layers.push_back(
-        layer(r.test_id, {"sigma_z_kPa", "tau_kPa"},
+        layer(curve_label(r), {"sigma_z_kPa", "tau_kPa"},
               {span_vec((*r.series)[kSigmaColumn]), span_vec((*r.series)[kTauColumn], 1.0, true)},
               "using 1:2 with lines lw 1.5"));
     for (double s : (*r.series)[kSigmaColumn]) s_max = std::max(s_max, s);
@@ -260,12 +275,15 @@ const TestRecord* pick_micro_test(const std::vector<TestRecord>& records,
         return r.protocol == "undrained_monotonic" && near200(r) && !r.snapshots.empty();
       }))
     return r;
-  if (auto r = first([](const TestRecord& r) { return r.is_monotonic() && !r.snapshots.empty(); }))
+  // Figures 10-12 are of the box (top and bottom plates, the top-wall profile): a periodic
+  // cell only when nothing else has snapshots.
+  const auto box_monotonic = [](const TestRecord& r) { return r.is_monotonic() && !r.is_periodic(); };
+  if (auto r = first([&](const TestRecord& r) { return box_monotonic(r) && !r.snapshots.empty(); }))
     return r;
   if (auto r = first(
           [](const TestRecord& r) { return r.protocol == "undrained_monotonic" && r.series; }))
     return r;
-  if (auto r = first([](const TestRecord& r) { return r.is_monotonic() && r.series; })) return r;
+  if (auto r = first([&](const TestRecord& r) { return box_monotonic(r) && r.series; })) return r;
   return first([](const TestRecord& r) { return !r.snapshots.empty(); });
 }
 
@@ -441,9 +459,9 @@ void add_fabric_series_figures(FigurePlan& plan, const std::vector<TestRecord>& 
       if (!s.has("coordination") || !s.has("sliding_fraction")) continue;
       const auto x = cyclic ? span_vec(s["cycle"]) : span_vec(s["gamma"], 100.0, true);
       const std::string xn = cyclic ? "cycle" : "gamma_percent";
-      pz.layers.push_back(layer(r.test_id, {xn, "coordination"}, {x, span_vec(s["coordination"])},
-                                "using 1:2 with lines lw 1.3"));
-      ps.layers.push_back(layer(r.test_id, {xn, "sliding_fraction"},
+      pz.layers.push_back(layer(curve_label(r), {xn, "coordination"},
+                                {x, span_vec(s["coordination"])}, "using 1:2 with lines lw 1.3"));
+      ps.layers.push_back(layer(curve_label(r), {xn, "sliding_fraction"},
                                 {x, span_vec(s["sliding_fraction"])},
                                 "using 1:2 with lines lw 1.3"));
     }

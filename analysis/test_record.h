@@ -14,8 +14,8 @@ namespace shearlab::analysis {
 // from (a job folder, or a results row of the database).
 struct TestRecord {
   std::string test_id;
-  std::string protocol;  // drained_monotonic | undrained_monotonic | undrained_cyclic |
-                         // periodic_simple_shear
+  std::string protocol;  // drained_monotonic | undrained_monotonic | undrained_cyclic (box) |
+                         // periodic_simple_shear | periodic_drained_simple_shear (no walls)
   std::string source;   // "DEM", or "lab" for measured data (test id "Exp-..." or summary "source")
   nlohmann::json spec;  // the resolved test spec (may be empty)
   nlohmann::json summary;    // summary.json
@@ -24,10 +24,22 @@ struct TestRecord {
   std::vector<SnapshotInfo> snapshots;
 
   bool is_cyclic() const { return protocol == "undrained_cyclic"; }
-  bool is_monotonic() const {
-    return protocol == "drained_monotonic" || protocol == "undrained_monotonic";
+  // The wall-free periodic cell (Lees-Edwards), not the box apparatus: its end state is the
+  // material's critical state without the plates' shear bands (docs/apparatus.md), so it
+  // enters the critical state line, but it is not what a laboratory box measures.
+  bool is_periodic() const {
+    return protocol == "periodic_simple_shear" || protocol == "periodic_drained_simple_shear";
   }
-  bool is_drained() const { return protocol == "drained_monotonic"; }
+  // Monotonic shear to an end state, in the box or in the periodic cell (constant volume
+  // or constant sigma_zz).
+  bool is_monotonic() const {
+    return protocol == "drained_monotonic" || protocol == "undrained_monotonic" || is_periodic();
+  }
+  bool is_drained() const {
+    return protocol == "drained_monotonic" || protocol == "periodic_drained_simple_shear";
+  }
+  // "box" or "periodic cell": which apparatus the numbers come from (lab data: "box").
+  const char* apparatus() const { return is_periodic() ? "periodic cell" : "box"; }
   // summary scalars (NaN when absent)
   double number(const char* key) const;
   double e0() const { return number("e0"); }

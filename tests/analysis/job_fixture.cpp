@@ -45,7 +45,9 @@ void double_attribute(H5::H5Object& obj, const std::string& name, double value) 
 // Monotonic paths approaching the critical state exponentially in gamma.
 Columns monotonic(const SyntheticTest& t, const SyntheticCsl& csl) {
   Columns c;
-  const bool drained = t.protocol == "drained_monotonic";
+  const bool drained =
+      t.protocol == "drained_monotonic" || t.protocol == "periodic_drained_simple_shear";
+  const bool periodic = t.protocol.rfind("periodic_", 0) == 0;
   // undrained: e stays e0 and sigma'_z moves to the stress where e0 is critical
   const double sigma_cs =
       drained ? t.sigma_z0_kPa : 100.0 * std::pow((t.e0 - csl.Gamma) / csl.gamma, 1 / 0.7);
@@ -64,10 +66,12 @@ Columns monotonic(const SyntheticTest& t, const SyntheticCsl& csl) {
     c["e"].push_back(e);
     c["sigma_z_specimen_kPa"].push_back(sigma);
     c["sigma_z_top_kPa"].push_back(sigma);  // the analysis reads the top wall: exactly on the CSL
-    c["sigma_z_bottom_kPa"].push_back(sigma * (1 - 0.02 * g));
+    // the periodic cell has no plates: the engine writes the cell's stresses for all three
+    const double spread = periodic ? 0.0 : 1.0;
+    c["sigma_z_bottom_kPa"].push_back(sigma * (1 - 0.02 * g * spread));
     c["tau_specimen_kPa"].push_back(tau);
-    c["tau_top_kPa"].push_back(tau * (1 + 0.3 * g));
-    c["tau_bottom_kPa"].push_back(tau * (1 - 0.3 * g));
+    c["tau_top_kPa"].push_back(tau * (1 + 0.3 * g * spread));
+    c["tau_bottom_kPa"].push_back(tau * (1 - 0.3 * g * spread));
     c["r_u"].push_back(drained ? 0.0 : 1 - sigma / t.sigma_z0_kPa);
     c["coordination"].push_back(4.2 - 0.8 * (1 - approach));
     c["sliding_fraction"].push_back(0.02 + 0.1 * (1 - approach));

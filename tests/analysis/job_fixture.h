@@ -15,7 +15,8 @@ struct SyntheticCsl {
 
 struct SyntheticTest {
   std::string test_id;
-  std::string protocol;  // drained_monotonic | undrained_monotonic | undrained_cyclic
+  std::string protocol;  // drained_monotonic | undrained_monotonic | undrained_cyclic |
+                         // periodic_drained_simple_shear (as drained) | periodic_simple_shear
   double e0 = 0.75;
   double sigma_z0_kPa = 200;
   double csr = 0;        // cyclic only

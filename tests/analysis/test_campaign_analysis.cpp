@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "analysis/campaign_analysis.h"
+#include "analysis/fit_rows.h"
 #include "analysis/report_figures.h"
 
 using namespace shearlab::analysis;
@@ -40,6 +41,35 @@ TestRecord drained(const std::string& id, double sigma0, double gamma_end = 0.25
     sig.push_back(sigma0);
     tau.push_back(0.6 * sigma0 * (1 - a));
     e.push_back(e_cs(sigma0) - 0.04 * a);
+  }
+  set(r, "gamma", g);
+  set(r, "tau_top_kPa", tau);
+  set(r, "sigma_z_top_kPa", sig);
+  set(r, "e", e);
+  return r;
+}
+
+// The same drained path in the periodic cell (constant sigma_zz, no walls).
+TestRecord periodic_drained(const std::string& id, double sigma0) {
+  TestRecord r = drained(id, sigma0);
+  r.protocol = "periodic_drained_simple_shear";
+  r.summary["protocol"] = r.protocol;
+  return r;
+}
+
+// Constant-volume path (box undrained_monotonic or periodic_simple_shear): e stays e0 and
+// sigma'_z moves from sigma0 to the stress at which e0 is critical (dense: it rises).
+TestRecord constant_volume(const std::string& id, const std::string& protocol, double sigma0,
+                           double e0) {
+  TestRecord r = record(id, protocol, sigma0, e0);
+  const double sigma_cs = 100 * std::pow((e0 - kGamma) / kSlope, 1 / 0.7);
+  std::vector<double> g, tau, sig, e;
+  for (int i = 0; i <= 200; ++i) {
+    const double x = 0.5 * i / 200, a = std::exp(-x / 0.03);
+    g.push_back(x);
+    sig.push_back(sigma_cs + (sigma0 - sigma_cs) * a);
+    tau.push_back(0.6 * sig.back() * (1 - std::exp(-x / 0.01)));
+    e.push_back(e0);
   }
   set(r, "gamma", g);
   set(r, "tau_top_kPa", tau);
@@ -130,4 +160,77 @@ TEST(CampaignAnalysis, laboratory_records_are_fitted_apart_and_get_their_own_fig
   for (const char* id : {"csl_dem", "csl_lab", "stress_paths_lab"})
     EXPECT_NE(std::find(ids.begin(), ids.end(), id), ids.end()) << id;
   for (const auto& a : plan.absent) EXPECT_NE(a.id, "csl_lab");
+}
+
+TEST(TestRecord, periodic_protocols_are_monotonic_tests_of_the_periodic_cell) {
+  for (const char* p : {"periodic_drained_simple_shear", "periodic_simple_shear"}) {
+    const auto r = record("P", p, 200, 0.7);
+    EXPECT_TRUE(r.is_monotonic()) << p;
+    EXPECT_TRUE(r.is_periodic()) << p;
+    EXPECT_FALSE(r.is_cyclic()) << p;
+    EXPECT_STREQ(r.apparatus(), "periodic cell") << p;
+  }
+  EXPECT_TRUE(record("P", "periodic_drained_simple_shear", 200, 0.7).is_drained());
+  EXPECT_FALSE(record("P", "periodic_simple_shear", 200, 0.7).is_drained());
+  for (const char* p : {"drained_monotonic", "undrained_monotonic", "undrained_cyclic"}) {
+    EXPECT_FALSE(record("B", p, 200, 0.7).is_periodic()) << p;
+    EXPECT_STREQ(record("B", p, 200, 0.7).apparatus(), "box") << p;
+  }
+}
+
+TEST(CampaignAnalysis, periodic_drained_end_states_enter_the_csl_beside_the_box_ones) {
+  // One box test and three periodic-cell tests, all ending on the line: the fit must use
+  // all four (exactly: the drained paths sit at sigma0 and e_cs(sigma0) up to an
+  // exp(-gamma/0.02) tail of 1e-6 over the window) and say which came from where.
+  const std::vector<TestRecord> recs{drained("D-100", 100), periodic_drained("P-50", 50),
+                                     periodic_drained("P-200", 200),
+                                     periodic_drained("P-400", 400)};
+  const auto an = analyse_campaign(recs, {});
+  ASSERT_EQ(an.sources.size(), 1u);
+  const auto& a = an.sources[0];
+  ASSERT_EQ(a.end_states.size(), 4u);
+  ASSERT_TRUE(a.csl) << a.csl_error;
+  EXPECT_EQ(a.csl->n, 4);
+  EXPECT_NEAR(a.csl->line.Gamma, kGamma, 1e-5);
+  EXPECT_NEAR(a.csl->line.gamma, kSlope, 1e-5);
+  ASSERT_TRUE(a.csl_free) << a.csl_free_error;  // three or more stresses
+  EXPECT_EQ(a.criticals.size(), 4u);            // and the failure line's critical points
+  for (const auto& row : a.table3) EXPECT_NEAR(row.psi0, -0.04, 1e-5) << row.test->test_id;
+  const auto rows = fit_rows(an);
+  const auto csl = std::find_if(rows.begin(), rows.end(), [](const FitRow& f) {
+    return f.kind == "csl";
+  });
+  ASSERT_NE(csl, rows.end());
+  EXPECT_EQ(csl->params["tests"].size(), 4u);
+  EXPECT_EQ(csl->params["tests_box"], nlohmann::json::array({"D-100"}));
+  EXPECT_EQ(csl->params["tests_periodic"], nlohmann::json::array({"P-50", "P-200", "P-400"}));
+  const auto free = std::find_if(rows.begin(), rows.end(), [](const FitRow& f) {
+    return f.kind == "csl_free_exponent";
+  });
+  ASSERT_NE(free, rows.end());
+  EXPECT_EQ(free->params["tests_periodic"].size(), 3u);
+}
+
+TEST(CampaignAnalysis, constant_volume_periodic_test_at_a_steady_state_enters_the_csl) {
+  // The periodic cell at constant volume ends where e0 is critical, as the box's
+  // undrained test does; one still hardening (sheared too little) is left out.
+  std::vector<TestRecord> recs{drained("D-100", 100), drained("D-200", 200),
+                               constant_volume("PU-075", "periodic_simple_shear", 200, 0.775)};
+  auto hardening = constant_volume("PU-short", "periodic_simple_shear", 200, 0.770);
+  for (auto* col : {"gamma", "tau_top_kPa", "sigma_z_top_kPa", "e"}) {
+    auto& v = hardening.series->columns[col];
+    v.resize(20);  // gamma up to 0.0475: sigma'_z still rising
+  }
+  hardening.series->rows = 20;
+  recs.push_back(hardening);
+  const auto an = analyse_campaign(recs, {});
+  const auto& a = an.sources[0];
+  ASSERT_EQ(a.end_states.size(), 4u);
+  EXPECT_TRUE(a.end_states[2].state.reached) << a.end_states[2].state.reason;
+  EXPECT_FALSE(a.end_states[3].state.reached);
+  ASSERT_TRUE(a.csl) << a.csl_error;
+  EXPECT_EQ(a.csl->n, 3);
+  // the constant-volume path's window mean keeps a 0.5 exp(-gamma/0.03) tail: about 1e-7
+  EXPECT_NEAR(a.csl->line.Gamma, kGamma, 1e-4);
+  EXPECT_NEAR(a.csl->line.gamma, kSlope, 1e-4);
 }

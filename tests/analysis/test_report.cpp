@@ -249,3 +249,44 @@ TEST(ReportCommand, folder_that_is_not_a_job_is_an_input_error_naming_summary_js
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("summary.json"), std::string::npos) << r.output;
 }
+
+TEST(ReportCommand, periodic_cell_tests_enter_the_csl_and_are_marked_apart_from_the_box) {
+  // A box drained test and three periodic drained ones, all ending on the paper's DEM CSL
+  // (the fixture's default), the periodic ones listed first and with snapshots too.
+  TempDir dir;
+  std::vector<fs::path> dirs;
+  for (double s : {50.0, 200.0, 400.0}) {
+    const std::string id = "CSL-PDSS-" + std::to_string(static_cast<int>(s));
+    dirs.push_back(dir / id);
+    shearlab::test::write_job_dir(
+        dirs.back(), {id, "periodic_drained_simple_shear", 0.75, s, 0, 0, 0.6, 300, true, 240});
+  }
+  dirs.push_back(dir / "DEM-SS-D-100");
+  shearlab::test::write_job_dir(dirs.back(),
+                                {"DEM-SS-D-100", "drained_monotonic", 0.75, 100, 0, 0, 0.6, 300,
+                                 true, 240});
+  std::string args = std::string("report --quiet --out ") + q(dir / "r") + " --from-dirs";
+  for (const auto& d : dirs) args.append(" ").append(q(d));
+  const auto r = run_shearlab(args);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto index = nlohmann::json::parse(slurp(dir / "r" / "report.json"));
+  bool csl = false;
+  for (const auto& f : index["fits"]) {
+    if (f["kind"] != "csl") continue;
+    csl = true;
+    // as fits_recover_the_synthetic_campaign: tolerance 1e-4 for the windows' tails
+    EXPECT_NEAR(f["params"]["Gamma"].get<double>(), 0.805, 1e-4);
+    EXPECT_NEAR(f["params"]["gamma"].get<double>(), -0.0108, 1e-4);
+    EXPECT_EQ(f["params"]["n"].get<int>(), 4);
+    EXPECT_EQ(f["params"]["tests_box"], nlohmann::json::array({"DEM-SS-D-100"}));
+    EXPECT_EQ(f["params"]["tests_periodic"].size(), 3u);
+  }
+  EXPECT_TRUE(csl) << index.dump(1);
+  const std::string html = slurp(dir / "r" / "report.html");
+  EXPECT_NE(html.find("<td>CSL-PDSS-200</td><td>periodic cell</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td>DEM-SS-D-100</td><td>box</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td>1 / 3</td>"), std::string::npos) << "box / periodic count of the fit";
+  // Figures 10-12 are of the box's plates: the box test, not the first periodic one
+  EXPECT_NE(html.find("Micromechanics of DEM-SS-D-100"), std::string::npos);
+  EXPECT_NE(slurp(dir / "r" / "figures" / "csl_dem.csv").find("periodic cell"), std::string::npos);
+}
