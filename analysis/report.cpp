@@ -336,6 +336,7 @@ ReportResult write_report(const std::vector<TestRecord>& records, const ReportOp
 
   AnalysisOptions ao;
   ao.criterion = campaign_criterion(records, o);
+  if (o.steady_window) ao.steady.window_gamma = *o.steady_window;  // checked by the caller
   say("fitting: critical states, failure line, cycles to liquefaction, CSR-N");
   const CampaignAnalysis an = analyse_campaign(records, ao);
   FigurePlan plan = plan_figures(records, an, o.micro_test);
@@ -383,8 +384,9 @@ ReportResult write_report(const std::vector<TestRecord>& records, const ReportOp
     << kCheckScript << "\n</head><body>\n<h1>" << esc(title) << "</h1>\n<p class=\"meta\">"
     << records.size() << " tests; made by " << esc(version_string())
     << ". Liquefaction criterion: <code>" << esc(std::string(criterion_name(ao.criterion)))
-    << "</code>. Stresses are those on the top wall; figures as in Ciantia, Previtali &amp; Cakir "
-       "(2021).</p>\n"
+    << "</code>. Critical state: steady over the last " << num(ao.steady.window_gamma, "%.3g")
+    << " of shear strain. Stresses are those on the top wall (of the cell in a periodic test); "
+       "figures as in Ciantia, Previtali &amp; Cakir (2021).</p>\n"
     << "<nav><a href=\"#tests\">Tests and state parameter</a> &middot; <a "
        "href=\"#critical\">Critical state and failure line</a> &middot; "
        "<a href=\"#cyclic\">Cyclic tests and CSR&ndash;N</a> &middot; <a "
@@ -427,6 +429,10 @@ ReportResult write_report(const std::vector<TestRecord>& records, const ReportOp
                     {"params", r.params}});
   index["fits"] = fits;
   index["criterion"] = std::string(criterion_name(ao.criterion));
+  index["steady_state"] = {{"window_gamma", ao.steady.window_gamma},
+                           {"max_stress_ratio_change", ao.steady.max_stress_ratio_change},
+                           {"max_e_change", ao.steady.max_e_change},
+                           {"max_sigma_z_relative_change", ao.steady.max_sigma_z_relative_change}};
   std::ofstream(o.out_dir / "report.json") << index.dump(2) << '\n';
   return result;
 }

@@ -18,6 +18,9 @@ struct ReportOptions {
   // the campaign's liquefaction criterion for CSR-N; unset: the tests' common
   // spec `stop.liquefaction`, else the default (gamma_da_7.5)
   std::optional<LiquefactionCriterion> criterion;
+  // the strain window over which a monotonic test must be steady to count as at its
+  // critical state (SteadyStateCriteria::window_gamma); unset: the default 0.05
+  std::optional<double> steady_window;
   std::string micro_test;  // test for Figs. 10-12; empty: chosen as the paper did
   std::string gnuplot;     // program; empty: find_gnuplot()
   std::function<void(const std::string&)> progress;  // one line per step, may be empty

@@ -1,6 +1,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "analysis/fit_rows.h"
 #include "analysis/report.h"
@@ -50,6 +51,7 @@ struct ReportArgs {
   std::string out = "report";
   std::string criterion;
   std::string micro_test;
+  std::optional<double> steady_window;
   bool quiet = false;
 };
 
@@ -72,6 +74,9 @@ void register_report(CLI::App& app, Context& ctx) {
       "(default: the tests' stop.liquefaction, else gamma_da_7.5)");
   cmd->add_option("--micro-test", args->micro_test,
                   "Test id for Figs. 10-12 (default: DEM-SS-U-200 or the nearest)");
+  cmd->add_option("--steady-window", args->steady_window,
+                  "Shear strain over which a monotonic test must be steady to be at its critical "
+                  "state (default 0.05; e.g. 0.2 for tests sheared to 1.0)");
   cmd->add_flag("--quiet", args->quiet, "No progress lines");
   cmd->callback([args, &ctx] {
     if (args->campaign.empty() && args->dirs.empty())
@@ -80,6 +85,13 @@ void register_report(CLI::App& app, Context& ctx) {
     analysis::ReportOptions o;
     o.out_dir = args->out;
     o.micro_test = args->micro_test;
+    if (args->steady_window) {
+      if (!(*args->steady_window > 0 && *args->steady_window <= 2))
+        throw InputError("command line", "--steady-window",
+                         "must be in (0, 2] (a shear strain), got " +
+                             std::to_string(*args->steady_window));
+      o.steady_window = args->steady_window;
+    }
     if (!args->criterion.empty())
       o.criterion = analysis::parse_criterion(args->criterion, "command line", "--criterion");
     if (!args->quiet)

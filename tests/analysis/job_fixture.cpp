@@ -53,10 +53,12 @@ Columns monotonic(const SyntheticTest& t, const SyntheticCsl& csl) {
       drained ? t.sigma_z0_kPa : 100.0 * std::pow((t.e0 - csl.Gamma) / csl.gamma, 1 / 0.7);
   const double e_end = drained ? csl.e_cs(t.sigma_z0_kPa) : t.e0;
   for (int i = 0; i < t.rows; ++i) {
-    const double g = 0.25 * i / (t.rows - 1);
+    const double g = t.gamma_max * i / (t.rows - 1);
     const double approach = std::exp(-g / 0.025);
     const double sigma = sigma_cs + (t.sigma_z0_kPa - sigma_cs) * approach;
-    const double e = e_end + (t.e0 - e_end) * approach;
+    // the wobble stands for the rearrangements of a small DEM specimen at critical state
+    const double e = e_end + (t.e0 - e_end) * approach +
+                     t.e_wobble * std::sin(2 * std::numbers::pi * g / 0.03);
     // a small peak above the critical ratio for these dense states
     const double ratio =
         t.tan_phi * (1 - std::exp(-g / 0.01)) * (1 + 0.15 * g / 0.03 * std::exp(1 - g / 0.03));

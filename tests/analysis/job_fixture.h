@@ -25,6 +25,8 @@ struct SyntheticTest {
   int rows = 400;
   bool snapshots = false;  // write three snapshots with particles and contacts
   int particles = 240;
+  double gamma_max = 0.25;  // monotonic only
+  double e_wobble = 0;      // monotonic: amplitude of a wobble in e of period 0.03 in gamma
 };
 
 // Writes DIR/summary.json and DIR/test.h5 for one synthetic test.

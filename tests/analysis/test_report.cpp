@@ -290,3 +290,36 @@ TEST(ReportCommand, periodic_cell_tests_enter_the_csl_and_are_marked_apart_from_
   EXPECT_NE(html.find("Micromechanics of DEM-SS-D-100"), std::string::npos);
   EXPECT_NE(slurp(dir / "r" / "figures" / "csl_dem.csv").find("periodic cell"), std::string::npos);
 }
+
+TEST(ReportCommand, steady_window_widens_the_critical_state_window_for_long_tests) {
+  // Tests sheared to gamma 1.0 whose e wobbles by +-0.004 (period 0.03) about the CSL, as
+  // a small DEM cell's does: over the default last 0.05 of strain the wobble reads as a
+  // trend of 0.0029 (> 0.002, not at critical state); over the last 0.2 as 0.0007.
+  TempDir dir;
+  std::vector<fs::path> dirs;
+  for (double s : {100.0, 200.0, 400.0}) {
+    const std::string id = "P-" + std::to_string(static_cast<int>(s));
+    dirs.push_back(dir / id);
+    shearlab::test::SyntheticTest t{id, "periodic_drained_simple_shear", 0.75, s, 0, 0, 0.6, 400,
+                                    false, 240};
+    t.gamma_max = 1.0;
+    t.e_wobble = 0.004;
+    shearlab::test::write_job_dir(dirs.back(), t);
+  }
+  std::string from = " --from-dirs";
+  for (const auto& d : dirs) from.append(" ").append(q(d));
+  auto csl_n = [&](const std::string& extra, const fs::path& out) {
+    const auto r = run_shearlab("report --quiet --out " + q(out) + extra + from);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const auto index = nlohmann::json::parse(slurp(out / "report.json"));
+    int n = 0;
+    for (const auto& f : index["fits"])
+      if (f["kind"] == "csl") n = f["params"]["n"].get<int>();
+    return std::pair{n, index["steady_state"]["window_gamma"].get<double>()};
+  };
+  EXPECT_EQ(csl_n("", dir / "default"), std::pair(0, 0.05));
+  EXPECT_EQ(csl_n(" --steady-window 0.2", dir / "wide"), std::pair(3, 0.2));
+  const auto bad = run_shearlab("report --quiet --steady-window 0 --out " + q(dir / "bad") + from);
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--steady-window"), std::string::npos) << bad.output;
+}
