@@ -336,7 +336,10 @@ ReportResult write_report(const std::vector<TestRecord>& records, const ReportOp
 
   AnalysisOptions ao;
   ao.criterion = campaign_criterion(records, o);
-  if (o.steady_window) ao.steady.window_gamma = *o.steady_window;  // checked by the caller
+  // checked by the caller
+  if (o.steady_window) ao.steady.window_gamma = *o.steady_window;
+  if (o.steady_e_change) ao.steady.max_e_change = *o.steady_e_change;
+  if (o.steady_ratio_change) ao.steady.max_stress_ratio_change = *o.steady_ratio_change;
   say("fitting: critical states, failure line, cycles to liquefaction, CSR-N");
   const CampaignAnalysis an = analyse_campaign(records, ao);
   FigurePlan plan = plan_figures(records, an, o.micro_test);
@@ -384,8 +387,11 @@ ReportResult write_report(const std::vector<TestRecord>& records, const ReportOp
     << kCheckScript << "\n</head><body>\n<h1>" << esc(title) << "</h1>\n<p class=\"meta\">"
     << records.size() << " tests; made by " << esc(version_string())
     << ". Liquefaction criterion: <code>" << esc(std::string(criterion_name(ao.criterion)))
-    << "</code>. Critical state: steady over the last " << num(ao.steady.window_gamma, "%.3g")
-    << " of shear strain. Stresses are those on the top wall (of the cell in a periodic test); "
+    << "</code>. Critical state: over the last " << num(ao.steady.window_gamma, "%.3g")
+    << " of shear strain, e changes by at most " << num(ao.steady.max_e_change, "%.3g")
+    << ", &tau;/&sigma;'<sub>z</sub> by " << num(ao.steady.max_stress_ratio_change, "%.3g")
+    << " and &sigma;'<sub>z</sub> by " << num(100 * ao.steady.max_sigma_z_relative_change, "%.3g")
+    << " %. Stresses are those on the top wall (of the cell in a periodic test); "
        "figures as in Ciantia, Previtali &amp; Cakir (2021).</p>\n"
     << "<nav><a href=\"#tests\">Tests and state parameter</a> &middot; <a "
        "href=\"#critical\">Critical state and failure line</a> &middot; "

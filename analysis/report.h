@@ -21,6 +21,8 @@ struct ReportOptions {
   // the strain window over which a monotonic test must be steady to count as at its
   // critical state (SteadyStateCriteria::window_gamma); unset: the default 0.05
   std::optional<double> steady_window;
+  // the largest changes over that window (SteadyStateCriteria); unset: the defaults
+  std::optional<double> steady_e_change, steady_ratio_change;
   std::string micro_test;  // test for Figs. 10-12; empty: chosen as the paper did
   std::string gnuplot;     // program; empty: find_gnuplot()
   std::function<void(const std::string&)> progress;  // one line per step, may be empty

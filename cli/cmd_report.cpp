@@ -51,7 +51,7 @@ struct ReportArgs {
   std::string out = "report";
   std::string criterion;
   std::string micro_test;
-  std::optional<double> steady_window;
+  std::optional<double> steady_window, steady_e_change, steady_ratio_change;
   bool quiet = false;
 };
 
@@ -77,6 +77,10 @@ void register_report(CLI::App& app, Context& ctx) {
   cmd->add_option("--steady-window", args->steady_window,
                   "Shear strain over which a monotonic test must be steady to be at its critical "
                   "state (default 0.05; e.g. 0.2 for tests sheared to 1.0)");
+  cmd->add_option("--steady-e-change", args->steady_e_change,
+                  "Largest change of e over that window at a critical state (default 0.002)");
+  cmd->add_option("--steady-ratio-change", args->steady_ratio_change,
+                  "Largest change of tau/sigma'_z over that window (default 0.02)");
   cmd->add_flag("--quiet", args->quiet, "No progress lines");
   cmd->callback([args, &ctx] {
     if (args->campaign.empty() && args->dirs.empty())
@@ -85,13 +89,15 @@ void register_report(CLI::App& app, Context& ctx) {
     analysis::ReportOptions o;
     o.out_dir = args->out;
     o.micro_test = args->micro_test;
-    if (args->steady_window) {
-      if (!(*args->steady_window > 0 && *args->steady_window <= 2))
-        throw InputError("command line", "--steady-window",
-                         "must be in (0, 2] (a shear strain), got " +
-                             std::to_string(*args->steady_window));
-      o.steady_window = args->steady_window;
-    }
+    const auto check = [](const std::optional<double>& v, const char* name, double hi) {
+      if (v && !(*v > 0 && *v <= hi))
+        throw InputError("command line", name,
+                         "must be in (0, " + std::to_string(hi) + "], got " + std::to_string(*v));
+      return v;
+    };
+    o.steady_window = check(args->steady_window, "--steady-window", 2.0);
+    o.steady_e_change = check(args->steady_e_change, "--steady-e-change", 1.0);
+    o.steady_ratio_change = check(args->steady_ratio_change, "--steady-ratio-change", 1.0);
     if (!args->criterion.empty())
       o.criterion = analysis::parse_criterion(args->criterion, "command line", "--criterion");
     if (!args->quiet)

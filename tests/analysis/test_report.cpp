@@ -291,7 +291,7 @@ TEST(ReportCommand, periodic_cell_tests_enter_the_csl_and_are_marked_apart_from_
   EXPECT_NE(slurp(dir / "r" / "figures" / "csl_dem.csv").find("periodic cell"), std::string::npos);
 }
 
-TEST(ReportCommand, steady_window_widens_the_critical_state_window_for_long_tests) {
+TEST(ReportCommand, steady_state_options_set_the_critical_state_window_and_limits) {
   // Tests sheared to gamma 1.0 whose e wobbles by +-0.004 (period 0.03) about the CSL, as
   // a small DEM cell's does: over the default last 0.05 of strain the wobble reads as a
   // trend of 0.0029 (> 0.002, not at critical state); over the last 0.2 as 0.0007.
@@ -319,6 +319,12 @@ TEST(ReportCommand, steady_window_widens_the_critical_state_window_for_long_test
   };
   EXPECT_EQ(csl_n("", dir / "default"), std::pair(0, 0.05));
   EXPECT_EQ(csl_n(" --steady-window 0.2", dir / "wide"), std::pair(3, 0.2));
+  // or the default window with a looser limit on e: 0.0029 < 0.004
+  EXPECT_EQ(csl_n(" --steady-e-change 0.004", dir / "loose"), std::pair(3, 0.05));
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "loose" / "report.json"))["steady_state"]
+                                 ["max_e_change"]
+                                     .get<double>(),
+            0.004);
   const auto bad = run_shearlab("report --quiet --steady-window 0 --out " + q(dir / "bad") + from);
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   EXPECT_NE(bad.output.find("--steady-window"), std::string::npos) << bad.output;
