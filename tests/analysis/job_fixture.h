@@ -15,7 +15,8 @@ struct SyntheticCsl {
 
 struct SyntheticTest {
   std::string test_id;
-  std::string protocol;  // drained_monotonic | undrained_monotonic | undrained_cyclic
+  std::string protocol;  // drained_monotonic | undrained_monotonic | undrained_cyclic |
+                         // periodic_drained_simple_shear (as drained) | periodic_simple_shear
   double e0 = 0.75;
   double sigma_z0_kPa = 200;
   double csr = 0;        // cyclic only
@@ -24,6 +25,8 @@ struct SyntheticTest {
   int rows = 400;
   bool snapshots = false;  // write three snapshots with particles and contacts
   int particles = 240;
+  double gamma_max = 0.25;  // monotonic only
+  double e_wobble = 0;      // monotonic: amplitude of a wobble in e of period 0.03 in gamma
 };
 
 // Writes DIR/summary.json and DIR/test.h5 for one synthetic test.
