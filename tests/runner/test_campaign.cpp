@@ -77,10 +77,15 @@ TEST(Campaign, demo_is_small_and_covers_every_protocol_it_needs) {
     EXPECT_LE(j.spec["specimen"]["length_mm"].get<double>(), 25.0) << j.test_id;
     EXPECT_LE(j.spec["specimen"]["height_mm"].get<double>(), 10.0) << j.test_id;
   }
-  EXPECT_EQ(protocols["drained_monotonic"], 2);
+  EXPECT_EQ(protocols["drained_monotonic"], 3);  // 100 and 200 kPa, and 200 with glued-grain plates
   EXPECT_EQ(protocols["undrained_monotonic"], 1);
   EXPECT_EQ(protocols["periodic_simple_shear"], 1);
+  EXPECT_EQ(protocols["periodic_drained_simple_shear"], 1);
   EXPECT_GE(protocols["undrained_cyclic"], 2);  // two CSRs: a CSR-N curve
+  int glued = 0;
+  for (const auto& j : c.jobs)
+    if (j.spec["material"].value("plate_roughness", "flat") == "glued_grains") ++glued;
+  EXPECT_EQ(glued, 1);
 }
 
 TEST(Campaign, matrix_expands_the_cartesian_product_with_generated_ids) {
