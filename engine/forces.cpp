@@ -23,7 +23,12 @@ namespace {
 // root, divisions, the slip tests) left the core waiting; lanes keep it busy.
 constexpr int kLanes = 64;
 
-struct Batch {
+// Page-aligned: the batch lives on the stack, and where it fell relative to a 4 KiB page
+// moved with unrelated changes to the callers' frames; the same pair loop and lane pass
+// then ran 8-11 % apart (perf: both functions slower, identical code). Aligned, one
+// thread runs as fast as the best placement measured (10,000 steps, rolling off
+// 4.80 s against 5.2-5.4 s unaligned in the same build).
+struct alignas(4096) Batch {
   int n = 0;
   alignas(64) std::uint32_t pair[kLanes];
   alignas(64) double dx[kLanes], dy[kLanes], dz[kLanes], dist2[kLanes];
