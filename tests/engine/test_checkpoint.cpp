@@ -6,35 +6,10 @@
 #include "core/errors.h"
 #include "engine/io/checkpoint.h"
 #include "tests/engine/dense_packing.h"
+#include "tests/engine/identical_states.h"
 #include "tests/support/temp_dir.h"
 
 using namespace shearlab::engine;
-
-namespace {
-
-void expect_identical(const Simulation& a, const Simulation& b) {
-  const auto& pa = a.particles();
-  const auto& pb = b.particles();
-  ASSERT_EQ(pa.size(), pb.size());
-  const std::size_t bytes = pa.size() * sizeof(Vec3);
-  EXPECT_EQ(0, std::memcmp(pa.position.data(), pb.position.data(), bytes));
-  EXPECT_EQ(0, std::memcmp(pa.velocity.data(), pb.velocity.data(), bytes));
-  EXPECT_EQ(0, std::memcmp(pa.angular_velocity.data(), pb.angular_velocity.data(), bytes));
-  EXPECT_EQ(0, std::memcmp(pa.rotation.data(), pb.rotation.data(), bytes));
-  const EnergyReport ea = a.energy(), eb = b.energy();
-  EXPECT_EQ(ea.kinetic, eb.kinetic);
-  EXPECT_EQ(ea.elastic, eb.elastic);
-  EXPECT_EQ(ea.ledger.friction_dissipated, eb.ledger.friction_dissipated);
-  EXPECT_EQ(ea.ledger.boundary_work, eb.ledger.boundary_work);
-  EXPECT_EQ(a.time(), b.time());
-  EXPECT_EQ(a.step_count(), b.step_count());
-  for (std::size_t w = 0; w < a.wall_count(); ++w) {
-    EXPECT_EQ(a.wall_load(w).force, b.wall_load(w).force);
-    EXPECT_EQ(a.wall(w).point, b.wall(w).point);
-  }
-}
-
-}  // namespace
 
 TEST(Checkpoint, restart_of_a_sheared_periodic_run_is_bit_identical) {
   shearlab::test::TempDir dir;
@@ -47,7 +22,7 @@ TEST(Checkpoint, restart_of_a_sheared_periodic_run_is_bit_identical) {
   ASSERT_GT(a.neighbor_builds(), builds_before);  // the restart must also cross rebuilds
   Simulation b = load_checkpoint((dir / "cp.h5").string());
   b.step(4000);
-  expect_identical(a, b);
+  test::expect_identical_states(a, b);
   EXPECT_EQ(a.rng()(), b.rng()());
 }
 
@@ -85,7 +60,7 @@ TEST(Checkpoint, restart_with_walls_gravity_and_damping_is_bit_identical) {
   Simulation b = load_checkpoint((dir / "cp.h5").string());
   EXPECT_EQ(b.wall(1).name, "hinged side");
   b.step(4000);
-  expect_identical(a, b);
+  test::expect_identical_states(a, b);
 }
 
 TEST(Checkpoint, missing_file_is_an_input_error) {

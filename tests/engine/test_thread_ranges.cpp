@@ -7,6 +7,7 @@
 #include "engine/neighbors.h"
 #include "engine/thread_ranges.h"
 #include "tests/engine/dense_packing.h"
+#include "tests/engine/identical_states.h"
 
 namespace shearlab::engine {
 namespace {
@@ -68,23 +69,6 @@ TEST(ThreadRanges, fewer_blocks_than_threads_give_one_range_per_block) {
   EXPECT_EQ(tr.ranges(), 2u);
 }
 
-void expect_identical(const Simulation& a, const Simulation& b) {
-  const auto& pa = a.particles();
-  const auto& pb = b.particles();
-  ASSERT_EQ(pa.size(), pb.size());
-  const std::size_t bytes = pa.size() * sizeof(Vec3);
-  EXPECT_EQ(0, std::memcmp(pa.position.data(), pb.position.data(), bytes));
-  EXPECT_EQ(0, std::memcmp(pa.velocity.data(), pb.velocity.data(), bytes));
-  EXPECT_EQ(0, std::memcmp(pa.angular_velocity.data(), pb.angular_velocity.data(), bytes));
-  EXPECT_EQ(0, std::memcmp(pa.force.data(), pb.force.data(), bytes));
-  EXPECT_EQ(0, std::memcmp(pa.torque.data(), pb.torque.data(), bytes));
-  const auto& la = a.energy().ledger;
-  const auto& lb = b.energy().ledger;
-  EXPECT_EQ(la.friction_dissipated, lb.friction_dissipated);
-  EXPECT_EQ(la.rolling_dissipated, lb.rolling_dissipated);
-  EXPECT_EQ(la.dashpot_dissipated, lb.dashpot_dissipated);
-  EXPECT_EQ(la.boundary_work, lb.boundary_work);
-}
 
 TEST(Determinism, three_ranges_with_crossing_pairs_give_the_one_thread_bits) {
   // 1,000 spheres in random order: about half the pairs of a range cross into another,
@@ -96,7 +80,7 @@ TEST(Determinism, three_ranges_with_crossing_pairs_give_the_one_thread_bits) {
   a.step(1500);
   b.step(1500);
   ASSERT_GT(a.neighbor_builds(), 1u);
-  expect_identical(a, b);
+  test::expect_identical_states(a, b);
 }
 
 }  // namespace
