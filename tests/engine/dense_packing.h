@@ -51,4 +51,12 @@ inline void start_simple_shear(Simulation& sim, double rate) {
   sim.set_shear_rate(rate);
 }
 
+// The dense packing sheared at 10 1/s for `steps` steps on `threads` threads.
+inline Simulation sheared_dense_packing(std::size_t n, int threads, std::uint64_t steps) {
+  Simulation sim = dense_periodic_packing(n, 0.58, threads);
+  start_simple_shear(sim, 10.0);
+  sim.step(steps);
+  return sim;
+}
+
 }  // namespace shearlab::engine::test

@@ -1,7 +1,6 @@
 // A run split at a checkpoint and restarted equals the uninterrupted run bit for bit.
 #include <gtest/gtest.h>
 
-#include <cstring>
 
 #include "core/errors.h"
 #include "engine/io/checkpoint.h"

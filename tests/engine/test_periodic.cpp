@@ -3,10 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <numbers>
 
 #include "tests/engine/dense_packing.h"
+#include "tests/engine/identical_states.h"
 
 using namespace shearlab::engine;
 
@@ -118,21 +118,10 @@ TEST(Momentum, is_conserved_to_round_off_in_a_periodic_box_without_walls) {
 }
 
 TEST(Determinism, one_and_two_threads_give_bit_identical_states) {
-  Simulation a = test::dense_periodic_packing(600, 0.58, 1);
-  Simulation b = test::dense_periodic_packing(600, 0.58, 2);
-  test::start_simple_shear(a, 10.0);
-  test::start_simple_shear(b, 10.0);
-  a.step(3000);
-  b.step(3000);
+  const Simulation a = test::sheared_dense_packing(600, 1, 3000);
+  const Simulation b = test::sheared_dense_packing(600, 2, 3000);
   ASSERT_GT(a.neighbor_builds(), 1u);
-  const auto& pa = a.particles();
-  const auto& pb = b.particles();
-  ASSERT_EQ(pa.size(), pb.size());
-  EXPECT_EQ(0, std::memcmp(pa.position.data(), pb.position.data(), pa.size() * sizeof(Vec3)));
-  EXPECT_EQ(0, std::memcmp(pa.velocity.data(), pb.velocity.data(), pa.size() * sizeof(Vec3)));
-  EXPECT_EQ(0, std::memcmp(pa.angular_velocity.data(), pb.angular_velocity.data(), pa.size() * sizeof(Vec3)));
-  EXPECT_EQ(a.energy().ledger.friction_dissipated, b.energy().ledger.friction_dissipated);
-  EXPECT_EQ(a.energy().ledger.boundary_work, b.energy().ledger.boundary_work);
+  test::expect_identical_states(a, b);
 }
 
 TEST(ContactHistory, survives_neighbour_rebuilds) {

@@ -2,7 +2,6 @@
 // no bit: forces, torques and every energy sum are those of one thread.
 #include <gtest/gtest.h>
 
-#include <cstring>
 
 #include "engine/neighbors.h"
 #include "engine/thread_ranges.h"
@@ -73,12 +72,8 @@ TEST(ThreadRanges, fewer_blocks_than_threads_give_one_range_per_block) {
 TEST(Determinism, three_ranges_with_crossing_pairs_give_the_one_thread_bits) {
   // 1,000 spheres in random order: about half the pairs of a range cross into another,
   // every one of them computed ahead and added at its place.
-  Simulation a = test::dense_periodic_packing(1000, 0.58, 1);
-  Simulation b = test::dense_periodic_packing(1000, 0.58, 3);
-  test::start_simple_shear(a, 10.0);
-  test::start_simple_shear(b, 10.0);
-  a.step(1500);
-  b.step(1500);
+  const Simulation a = test::sheared_dense_packing(1000, 1, 1500);
+  const Simulation b = test::sheared_dense_packing(1000, 3, 1500);
   ASSERT_GT(a.neighbor_builds(), 1u);
   test::expect_identical_states(a, b);
 }
