@@ -5,6 +5,20 @@
 
 namespace shearlab::engine::test {
 
+// Given stiffnesses kn and kn / 2, friction 0.5, no rolling resistance, no damping, one
+// thread: the plainest contact law, for tests with analytic answers.
+inline SimulationSettings plain_linear_settings(double kn) {
+  SimulationSettings s;
+  s.contact.stiffness_rule = StiffnessRule::given;
+  s.contact.kn = kn;
+  s.contact.ks = kn / 2;
+  s.contact.friction = 0.5;
+  s.contact.rolling_resistance = false;
+  s.local_damping = 0.0;
+  s.threads = 1;
+  return s;
+}
+
 inline SimulationSettings bench_like_settings(int threads) {
   SimulationSettings s;
   s.contact.stiffness_rule = StiffnessRule::given;

@@ -16,18 +16,6 @@ using namespace shearlab::engine;
 
 namespace {
 
-SimulationSettings plain(double kn) {
-  SimulationSettings s;
-  s.contact.stiffness_rule = StiffnessRule::given;
-  s.contact.kn = kn;
-  s.contact.ks = kn / 2;
-  s.contact.friction = 0.5;
-  s.contact.rolling_resistance = false;
-  s.local_damping = 0.0;
-  s.threads = 1;
-  return s;
-}
-
 Wall floor_plane() {
   Wall w;
   w.name = "floor";
@@ -56,7 +44,7 @@ Simulation dragged_packing(int threads) {
 TEST(AttachedParticle, moves_rigidly_with_a_translating_and_turning_wall) {
   // Its coordinates in the wall's frame stay what they were (to round-off, 1e-12 m over 2000
   // steps), while a free particle next to it would not move at all.
-  Simulation sim(plain(1e5));
+  Simulation sim(engine::test::plain_linear_settings(1e5));
   sim.add_wall(floor_plane());
   const std::size_t i = sim.add_particle({.position = Vec3(2e-3, 0, -0.2e-3), .radius = 1e-3});
   sim.attach_to_wall(i, 0);
@@ -81,7 +69,7 @@ TEST(AttachedParticle, passes_the_weight_of_a_grain_resting_on_it_to_its_wall) {
   // A free grain on an attached one, under gravity, damped to rest: the wall carries its weight
   // (1e-3 relative: the residual oscillation) through one contact, reported as the wall's.
   const double r = 1e-3, g = 9.81;
-  SimulationSettings s = plain(1e4);
+  SimulationSettings s = engine::test::plain_linear_settings(1e4);
   s.local_damping = 0.7;
   s.gravity = Vec3(0, 0, -g);
   s.timestep = 2e-6;
@@ -112,7 +100,7 @@ TEST(AttachedParticle, its_contacts_do_work_on_the_free_grains_as_the_walls_do) 
   // grain's damping-free inertia, no gravity): the boundary work equals the kinetic energy it
   // gains plus what the contact stores and dissipates (5e-3 relative).
   const double r = 1e-3;
-  SimulationSettings s = plain(1e4);
+  SimulationSettings s = engine::test::plain_linear_settings(1e4);
   s.timestep = 2e-6;
   s.contact.normal_damping_ratio = 0.2;
   Simulation sim(s);
@@ -170,7 +158,7 @@ TEST(AttachedParticle, a_checkpoint_keeps_the_attachments_and_the_run_continues_
 }
 
 TEST(AttachedParticle, attaching_to_a_missing_wall_or_particle_names_it) {
-  Simulation sim(plain(1e5));
+  Simulation sim(engine::test::plain_linear_settings(1e5));
   sim.add_wall(floor_plane());
   sim.add_particle({.position = Vec3(0, 0, 1e-3), .radius = 1e-3});
   EXPECT_THROW(sim.attach_to_wall(0, 1), InputError);

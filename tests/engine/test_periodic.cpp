@@ -12,18 +12,6 @@ using namespace shearlab::engine;
 
 namespace {
 
-SimulationSettings plain(double kn) {
-  SimulationSettings s;
-  s.contact.stiffness_rule = StiffnessRule::given;
-  s.contact.kn = kn;
-  s.contact.ks = kn / 2;
-  s.contact.friction = 0.5;
-  s.contact.rolling_resistance = false;
-  s.local_damping = 0.0;
-  s.threads = 1;
-  return s;
-}
-
 PeriodicCell cube(double side) {
   PeriodicCell c;
   c.hi = Vec3::Constant(side);
@@ -41,7 +29,7 @@ Vec3 momentum(const Simulation& sim) {
 
 TEST(PeriodicCell, spheres_collide_across_the_boundary_and_wrap_back_into_the_box) {
   const double r = 1e-3, side = 10e-3, v0 = 0.1, kn = 1e5;
-  SimulationSettings s = plain(kn);
+  SimulationSettings s = test::plain_linear_settings(kn);
   const double m = 2650 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const double tc = std::numbers::pi * std::sqrt(m / 2 / kn);
   s.timestep = tc / 1000;
@@ -70,7 +58,7 @@ TEST(PeriodicCell, spheres_collide_across_the_boundary_and_wrap_back_into_the_bo
 
 TEST(PeriodicCell, sheared_image_is_offset_by_the_strain_and_moves_with_the_shear_velocity) {
   const double r = 1e-3, side = 10e-3, kn = 1e5, rate = 10.0;
-  SimulationSettings s = plain(kn);
+  SimulationSettings s = test::plain_linear_settings(kn);
   s.timestep = 1e-7;
   PeriodicCell c = cube(side);
   c.shear_rate = rate;
@@ -128,7 +116,7 @@ TEST(ContactHistory, survives_neighbour_rebuilds) {
   // A sphere pressed on another and sheared slowly keeps its shear spring when the list
   // is rebuilt (forced here by moving a third, far away sphere).
   const double r = 1e-3, kn = 1e5;
-  SimulationSettings s = plain(kn);
+  SimulationSettings s = test::plain_linear_settings(kn);
   s.timestep = 1e-7;
   s.skin = 0.1 * r;
   s.contact.friction = 10.0;  // no slip
