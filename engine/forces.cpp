@@ -43,11 +43,7 @@ struct alignas(4096) Batch {
   alignas(64) double tix[kLanes], tiy[kLanes], tiz[kLanes], tjx[kLanes], tjy[kLanes], tjz[kLanes];
   alignas(64) double slip[kLanes], roll[kLanes], dash[kLanes];
   alignas(64) double sliding[kLanes], rolling_slip[kLanes], large_turn[kLanes];  // 1 or 0
-};
-
-// What the threaded loop adds to a batch.
-struct ThreadedBatch : Batch {
-  // Threaded runs: a lane's index into the crossing loads (crossing_chunk), and crossing
+  // A lane's index into the crossing loads (crossing_chunk, threaded runs), and crossing
   // pairs computed before whose loads go in before lane side_lane[e] (pair_range).
   alignas(64) std::uint32_t lane_load[kLanes];
   int ns = 0;
@@ -142,176 +138,6 @@ void evaluate_batch(Batch& b, const PairMixing& mix, bool ratio_damping, double 
     ratio_damping ? evaluate_batch_ratio(b, mix, dt) : evaluate_batch_plain(b, mix, dt);
 }
 
-// ---- One thread: the loop as it was before the threaded rework, kept verbatim because
-// the rework's single-range form measured 5-8 % slower on one thread (the lane pass ran
-// 11 % longer with the same instructions; not understood). Energies per chunk of
-// kPairChunk pairs; the threaded path below reproduces exactly these sums.
-struct PairTorques {  // unused with Scatter = true (the only instance)
-  Vec3 on[2] = {Vec3::Zero(), Vec3::Zero()};
-};
-
-// Pass 3 for the lanes of one batch. Every array is a restrict parameter: captured by a
-// lambda or shared into an OpenMP region, the same pointers lose that promise and the
-// compiler reloads them after every store (seen in the profile).
-template <bool Scatter, bool Rolling>
-SHEARLAB_INLINE void serial_write_back(Batch& b, const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell,
-                                double dt, bool record, const std::uint32_t* __restrict first,
-                                const std::uint32_t* __restrict second, const Image* __restrict image,
-                                contact::History* __restrict history, std::uint8_t* __restrict state,
-                                Vec3* __restrict pair_force, PairTorques* __restrict pair_torque,
-                                Vec3* __restrict fsum, Vec3* __restrict tsum, EnergyIncrement& energy) {
-  evaluate_batch<Rolling>(b, mix, ratio_damping, dt);
-  double friction = energy.friction, rolling = energy.rolling, dashpot = energy.dashpot, boundary = energy.boundary;
-  for (int c = 0; c < b.n; ++c) {
-    const std::uint32_t k = b.pair[c];
-    if (b.large_turn[c] != 0.0) {  // rare: redo this lane with the exact rescale
-      const contact::History& h = history[k];
-      b.sx[c] = h.shear_force.x(), b.sy[c] = h.shear_force.y(), b.sz[c] = h.shear_force.z();
-      b.mx[c] = h.rolling_moment.x(), b.my[c] = h.rolling_moment.y(), b.mz[c] = h.rolling_moment.z();
-      if (ratio_damping)
-        evaluate_lane<Rolling, true, true>(b, c, mix, dt);
-      else
-        evaluate_lane<Rolling, false, true>(b, c, mix, dt);
-    }
-    const Vec3 f(b.fx[c], b.fy[c], b.fz[c]);
-    history[k].shear_force = Vec3(b.sx[c], b.sy[c], b.sz[c]);
-    history[k].rolling_moment = Vec3(b.mx[c], b.my[c], b.mz[c]);
-    state[k] = static_cast<std::uint8_t>(kTouching | (b.sliding[c] != 0.0 ? kSliding : 0) |
-                                         (b.rolling_slip[c] != 0.0 ? kRollingSlip : 0));
-    if (!Scatter || record) pair_force[k] = f;
-    const Vec3 ti(b.tix[c], b.tiy[c], b.tiz[c]);
-    const Vec3 tj(b.tjx[c], b.tjy[c], b.tjz[c]);
-    if constexpr (Scatter) {
-      const std::uint32_t i = first[k], j = second[k];
-      fsum[i] -= f;
-      tsum[i] += ti;
-      fsum[j] += f;
-      tsum[j] += tj;
-    } else {
-      (void)first, (void)second, (void)fsum, (void)tsum;
-      pair_torque[k].on[0] = ti;
-      pair_torque[k].on[1] = tj;
-    }
-    friction += b.slip[c];
-    rolling += b.roll[c];
-    dashpot += b.dash[c];
-    // Work of the sheared boundary: the image moves with the shear velocity.
-    const Image im = image[k];
-    if (im[2] != 0) boundary -= f.dot(cell.image_velocity(im)) * dt;
-  }
-  energy.friction = friction, energy.rolling = rolling, energy.dashpot = dashpot, energy.boundary = boundary;
-  b.n = 0;
-}
-
-// Passes 1 to 3 over the pairs [k0, k1) (one chunk), with the energy sums of the chunk.
-template <bool Scatter, bool Rolling>
-EnergyIncrement serial_pair_chunk(std::size_t k0, std::size_t k1, Batch& b, const PairMixing& mix, bool ratio_damping,
-                           const PeriodicCell& cell, double dt, bool record, const std::uint32_t* __restrict first,
-                           const std::uint32_t* __restrict second, const Image* __restrict image,
-                           contact::History* __restrict history, std::uint8_t* __restrict state,
-                           Vec3* __restrict pair_force, PairTorques* __restrict pair_torque,
-                           const Vec3* __restrict x, const Vec3* __restrict v, const Vec3* __restrict w,
-                           const double* __restrict r, const double* __restrict mass,
-                           const double* __restrict mu_r, Vec3* __restrict fsum, Vec3* __restrict tsum) {
-  EnergyIncrement sum;
-  b.n = 0;
-  for (std::size_t k = k0; k < k1; ++k) {
-    const std::uint32_t i = first[k];
-    const std::uint32_t j = second[k];
-    const Image im = image[k];
-    const bool imaged = (im[0] | im[1] | im[2]) != 0;
-    const Vec3 shift = imaged ? cell.image_shift(im) : Vec3(Vec3::Zero());
-    const Vec3 d = x[j] + shift - x[i];
-    const double rsum = r[i] + r[j];
-    const double dist2 = d.squaredNorm();
-    if (dist2 >= rsum * rsum) {
-      // Apart: the contact (and its memory) ends, as in PFC and LAMMPS. A pair that
-      // was apart already holds zeros: no need to write them again.
-      if (state[k] == 0) continue;
-      state[k] = 0;
-      history[k] = contact::History{};
-      pair_force[k] = Vec3::Zero();  // also when not recording: apart means zero
-      if constexpr (!Scatter) pair_torque[k] = PairTorques{};
-      continue;
-    }
-    const int l = b.n++;
-    b.pair[l] = static_cast<std::uint32_t>(k);
-    b.dx[l] = d.x(), b.dy[l] = d.y(), b.dz[l] = d.z();
-    b.dist2[l] = dist2;
-    b.ri[l] = r[i], b.rj[l] = r[j];
-    b.mi[l] = mass[i], b.mj[l] = mass[j];
-    b.mui[l] = mu_r[i], b.muj[l] = mu_r[j];
-    const Vec3 dv = v[j] - v[i];
-    const Vec3 u = imaged ? cell.image_velocity(im) : Vec3(Vec3::Zero());
-    b.vx[l] = dv.x(), b.vy[l] = dv.y(), b.vz[l] = dv.z();
-    b.ux[l] = u.x(), b.uy[l] = u.y(), b.uz[l] = u.z();
-    b.wix[l] = w[i].x(), b.wiy[l] = w[i].y(), b.wiz[l] = w[i].z();
-    b.wjx[l] = w[j].x(), b.wjy[l] = w[j].y(), b.wjz[l] = w[j].z();
-    const contact::History& h = history[k];
-    b.sx[l] = h.shear_force.x(), b.sy[l] = h.shear_force.y(), b.sz[l] = h.shear_force.z();
-    b.mx[l] = h.rolling_moment.x(), b.my[l] = h.rolling_moment.y(), b.mz[l] = h.rolling_moment.z();
-    if (b.n == kLanes)
-      serial_write_back<Scatter, Rolling>(b, mix, ratio_damping, cell, dt, record, first, second, image, history, state,
-                                   pair_force, pair_torque, fsum, tsum, sum);
-  }
-  serial_write_back<Scatter, Rolling>(b, mix, ratio_damping, cell, dt, record, first, second, image, history, state,
-                               pair_force, pair_torque, fsum, tsum, sum);
-  return sum;
-}
-
-// Scatter = true (one thread): each pair adds its force and torques to its two particles
-// straight away, in ascending pair order -- the order the threaded path reproduces.
-template <bool Scatter, bool Rolling>
-EnergyIncrement serial_pair_forces_in_chunks(Particles& p, const PeriodicCell& cell_in, const ContactModel& model_in, double dt,
-                            PairList& pairs, std::vector<EnergyIncrement>& chunks, int threads, bool record) {
-  const PairMixing mix(model_in);
-  const bool ratio_damping = mix.ratio_damping();
-  const PeriodicCell cell = cell_in;
-  const std::size_t m = pairs.size();
-  const std::size_t nchunks = (m + kPairChunk - 1) / kPairChunk;
-  if (chunks.size() < nchunks) chunks.resize(nchunks);
-  EnergyIncrement* chunk_sums = chunks.data();
-  if constexpr (Scatter) {
-    (void)threads;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      p.force[i].setZero();
-      p.torque[i].setZero();
-    }
-  }
-  const std::uint32_t* first = pairs.first.data();
-  const std::uint32_t* second = pairs.second.data();
-  const Image* image = pairs.image.data();
-  contact::History* history = pairs.history.data();
-  std::uint8_t* state = pairs.state.data();
-  Vec3* pair_force = pairs.force.data();
-  PairTorques* pair_torque = nullptr;
-  const Vec3* x = p.position.data();
-  const Vec3* v = p.velocity.data();
-  const Vec3* w = p.angular_velocity.data();
-  const double* r = p.radius.data();
-  const double* mass = p.mass.data();
-  const double* mu_r = p.rolling_friction.data();
-  Vec3* fsum = p.force.data();
-  Vec3* tsum = p.torque.data();
-
-#pragma omp parallel num_threads(threads) if (!Scatter && nchunks > 1)
-  {
-    Batch b;  // per thread, on its stack: the step allocates nothing
-    // Dynamic: the chunks' costs differ with their touching pairs; each chunk's results go
-    // to its own slots, so which thread computes it does not change a bit.
-#pragma omp for schedule(dynamic, 2)
-    for (std::size_t c = 0; c < nchunks; ++c) {
-      chunk_sums[c] = serial_pair_chunk<Scatter, Rolling>(c * kPairChunk, std::min(m, (c + 1) * kPairChunk), b, mix, ratio_damping,
-                                                   cell, dt, record, first, second, image, history, state,
-                                                   pair_force, pair_torque, x, v, w, r, mass, mu_r, fsum, tsum);
-    }
-  }
-  EnergyIncrement total;
-  for (std::size_t c = 0; c < nchunks; ++c) total += chunk_sums[c];
-  return total;
-}
-
-
 // The arrays of the pair loop, each a restrict parameter of the functions below: captured
 // by a lambda or shared into an OpenMP region, the same pointers lose that promise and the
 // compiler reloads them after every store (seen in the profile).
@@ -348,7 +174,7 @@ SHEARLAB_INLINE void store_history(const Batch& b, int c, contact::History* __re
 }
 
 // One pair's energies: summed into its chunk's running sums, or kept for later (deferred).
-SHEARLAB_INLINE void add_energy(ThreadedBatch& b, bool defer, double slip, double roll, double dash, bool has_boundary,
+SHEARLAB_INLINE void add_energy(Batch& b, bool defer, double slip, double roll, double dash, bool has_boundary,
                                 double boundary_term, double& friction, double& rolling, double& dashpot,
                                 double& boundary) {
   if (defer) {
@@ -362,7 +188,7 @@ SHEARLAB_INLINE void add_energy(ThreadedBatch& b, bool defer, double slip, doubl
 }
 
 // A crossing pair's loads on its first body, as the one-thread loop adds them.
-SHEARLAB_INLINE void add_crossing(ThreadedBatch& b, int e, bool defer, const PeriodicCell& cell, double dt,
+SHEARLAB_INLINE void add_crossing(Batch& b, int e, bool defer, const PeriodicCell& cell, double dt,
                                   const std::uint32_t* __restrict first, const Image* __restrict image,
                                   const Vec3* __restrict pair_force, const CrossingLoad* __restrict load,
                                   Vec3* __restrict fsum, Vec3* __restrict tsum, double& friction, double& rolling,
@@ -381,7 +207,7 @@ SHEARLAB_INLINE void add_crossing(ThreadedBatch& b, int e, bool defer, const Per
 
 // The same for a crossing pair at the end of an earlier chunk of the batch (whose sums
 // are already stored).
-SHEARLAB_INLINE void add_crossing_to(ThreadedBatch& b, int e, const PeriodicCell& cell, double dt,
+SHEARLAB_INLINE void add_crossing_to(Batch& b, int e, const PeriodicCell& cell, double dt,
                                      const std::uint32_t* __restrict first, const Image* __restrict image,
                                      const Vec3* __restrict pair_force, const CrossingLoad* __restrict load,
                                      Vec3* __restrict fsum, Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
@@ -395,7 +221,7 @@ SHEARLAB_INLINE void add_crossing_to(ThreadedBatch& b, int e, const PeriodicCell
 // holds crossing pairs computed before (side entries): their loads on the first body go
 // in at their place in that order.
 template <bool Rolling>
-SHEARLAB_INLINE void write_back(ThreadedBatch& b, const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell,
+SHEARLAB_INLINE void write_back(Batch& b, const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell,
                                 double dt, bool record, SHEARLAB_PAIR_ARRAYS, const CrossingLoad* __restrict load,
                                 Vec3* __restrict fsum, Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
   evaluate_batch<Rolling>(b, mix, ratio_damping, dt);
@@ -485,7 +311,7 @@ SHEARLAB_INLINE void end_contact(std::size_t k, contact::History* __restrict his
 // beyond range_end was computed before (crossing_chunk): it only adds its stored loads on
 // the first body; `cursor` counts those pairs (their index into `load`).
 template <bool Rolling>
-void pair_range(std::size_t k_begin, std::size_t k_end, std::uint32_t range_end, std::uint32_t cursor, ThreadedBatch& b,
+void pair_range(std::size_t k_begin, std::size_t k_end, std::uint32_t range_end, std::uint32_t cursor, Batch& b,
                 const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell, double dt, bool record,
                 SHEARLAB_PAIR_ARRAYS, const CrossingLoad* __restrict load, SHEARLAB_PARTICLE_ARRAYS,
                 Vec3* __restrict fsum, Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
@@ -539,7 +365,7 @@ void pair_range(std::size_t k_begin, std::size_t k_end, std::uint32_t range_end,
 }
 
 template <bool Rolling>
-SHEARLAB_INLINE void store_crossing(ThreadedBatch& b, const PairMixing& mix, bool ratio_damping, double dt,
+SHEARLAB_INLINE void store_crossing(Batch& b, const PairMixing& mix, bool ratio_damping, double dt,
                                     contact::History* __restrict history, std::uint8_t* __restrict state,
                                     Vec3* __restrict pair_force, CrossingLoad* __restrict load) {
   evaluate_batch<Rolling>(b, mix, ratio_damping, dt);
@@ -560,7 +386,7 @@ SHEARLAB_INLINE void store_crossing(ThreadedBatch& b, const PairMixing& mix, boo
 // The crossing pairs [q0, q1) of a threaded run: passes 1 and 2, and their results kept
 // (history, state, force, and the rest of their loads in `load`) for pair_range to add.
 template <bool Rolling>
-void crossing_chunk(std::size_t q0, std::size_t q1, const std::uint32_t* __restrict crossing, ThreadedBatch& b,
+void crossing_chunk(std::size_t q0, std::size_t q1, const std::uint32_t* __restrict crossing, Batch& b,
                     const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell, double dt,
                     SHEARLAB_PAIR_ARRAYS, CrossingLoad* __restrict load, SHEARLAB_PARTICLE_ARRAYS) {
   b.n = 0;
@@ -583,6 +409,26 @@ void crossing_chunk(std::size_t q0, std::size_t q1, const std::uint32_t* __restr
     if (b.n == kLanes) store_crossing<Rolling>(b, mix, ratio_damping, dt, history, state, pair_force, load);
   }
   store_crossing<Rolling>(b, mix, ratio_damping, dt, history, state, pair_force, load);
+}
+
+// One thread: the whole list as a single range (nothing crosses, nothing is deferred).
+template <bool Rolling>
+EnergyIncrement serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing& mix, double dt,
+                                   PairList& pairs, EnergyIncrement* chunk_sums, bool record) {
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    p.force[i].setZero();
+    p.torque[i].setZero();
+  }
+  Batch b;  // on the stack: the step allocates nothing
+  pair_range<Rolling>(0, pairs.size(), static_cast<std::uint32_t>(n), 0, b, mix, mix.ratio_damping(), cell, dt,
+                      record, pairs.first.data(), pairs.second.data(), pairs.image.data(), pairs.history.data(),
+                      pairs.state.data(), pairs.force.data(), nullptr, p.position.data(), p.velocity.data(),
+                      p.angular_velocity.data(), p.radius.data(), p.mass.data(), p.rolling_friction.data(),
+                      p.force.data(), p.torque.data(), chunk_sums);
+  EnergyIncrement total;
+  for (std::size_t c = 0; c < (pairs.size() + kPairChunk - 1) / kPairChunk; ++c) total += chunk_sums[c];
+  return total;
 }
 
 // More threads (thread_ranges.h): the crossing pairs first, shared out dynamically; then
@@ -622,7 +468,7 @@ EnergyIncrement threaded_pair_forces(Particles& p, const PeriodicCell& cell, con
 
 #pragma omp parallel num_threads(threads)
   {
-    ThreadedBatch b;  // per thread, on its stack: the step allocates nothing
+    Batch b;  // per thread, on its stack: the step allocates nothing
 #pragma omp for schedule(dynamic, 1)
     for (std::size_t s = 0; s < nslices; ++s)
       crossing_chunk<Rolling>(s * kSlice, std::min(ncross, (s + 1) * kSlice), crossing, b, mix, ratio_damping, cell,
@@ -679,8 +525,8 @@ EnergyIncrement compute_pair_forces(Particles& p, const PeriodicCell& cell_in, c
   if (chunks.size() < nchunks) chunks.resize(nchunks);
   const bool rolling = model.rolling_resistance;
   if (threads <= 1 || ranges.ranges() < 2)
-    return rolling ? serial_pair_forces_in_chunks<true, true>(p, cell_in, model, dt, pairs, chunks, 1, record_pair_forces)
-                   : serial_pair_forces_in_chunks<true, false>(p, cell_in, model, dt, pairs, chunks, 1, record_pair_forces);
+    return rolling ? serial_pair_forces<true>(p, cell, mix, dt, pairs, chunks.data(), record_pair_forces)
+                   : serial_pair_forces<false>(p, cell, mix, dt, pairs, chunks.data(), record_pair_forces);
   return rolling
              ? threaded_pair_forces<true>(p, cell, mix, dt, pairs, ranges, chunks.data(), threads, record_pair_forces)
              : threaded_pair_forces<false>(p, cell, mix, dt, pairs, ranges, chunks.data(), threads,

@@ -24,7 +24,7 @@ inline Vec3 local_damping(const Vec3& f, const Vec3& rate, double alpha) {
 // the loop as it was (a test per particle in it measured 5-8 % slower on one thread).
 template <bool Attached>
 MotionIncrement advance(Particles& p, const WallContactList& walls, const MotionSettings& s,
-                        const std::vector<Vec3>& reference, MotionScratch& scratch, int threads, bool pairs_summed) {
+                        const std::vector<Vec3>& reference, MotionScratch& scratch, int threads) {
   const std::size_t n = p.size();
   const std::size_t nchunks = (n + kChunk - 1) / kChunk;
   if (scratch.chunks.size() < nchunks) scratch.chunks.resize(nchunks);
@@ -38,10 +38,8 @@ MotionIncrement advance(Particles& p, const WallContactList& walls, const Motion
     MotionScratch::Chunk sum;
     const std::size_t end = std::min(n, (c + 1) * kChunk);
     for (std::size_t i = c * kChunk; i < end; ++i) {
-      // (A runtime choice on purpose: the plain `Vec3 f = p.force[i]` compiled to a loop
-      // that made the whole one-thread step 6-10 % slower, measured A/B, not understood.)
-      Vec3 f = pairs_summed ? p.force[i] : Vec3(Vec3::Zero());
-      Vec3 t = pairs_summed ? p.torque[i] : Vec3(Vec3::Zero());
+      Vec3 f = p.force[i];  // the pair sums (compute_pair_forces), then the walls
+      Vec3 t = p.torque[i];
       for (std::uint32_t k = walls.particle_offset[i]; k < walls.particle_offset[i + 1]; ++k) {
         f += walls.force[k];
         t += walls.torque[k];
@@ -87,10 +85,9 @@ MotionIncrement advance(Particles& p, const WallContactList& walls, const Motion
 }  // namespace
 
 MotionIncrement advance_particles(Particles& p, const WallContactList& walls, const MotionSettings& s,
-                                  const std::vector<Vec3>& reference, MotionScratch& scratch, int threads,
-                                  bool pairs_summed) {
-  return p.driver_wall.empty() ? advance<false>(p, walls, s, reference, scratch, threads, pairs_summed)
-                               : advance<true>(p, walls, s, reference, scratch, threads, pairs_summed);
+                                  const std::vector<Vec3>& reference, MotionScratch& scratch, int threads) {
+  return p.driver_wall.empty() ? advance<false>(p, walls, s, reference, scratch, threads)
+                               : advance<true>(p, walls, s, reference, scratch, threads);
 }
 
 double stable_timestep(const Particles& p, const ContactModel& model, bool walls, double safety) {

@@ -22,9 +22,8 @@ struct MotionIncrement {
   double max_displacement = 0.0;    // m, largest |x - x_ref|
 };
 
-// Adds each particle's wall contacts to its pair sums (in particles.force/torque, from
-// compute_pair_forces; pairs_summed = false starts from zero instead: no pair loop ran),
-// stores the totals there, and advances velocities and positions.
+// Adds each particle's wall contacts to its pair sums (already in particles.force/torque,
+// from compute_pair_forces), stores the totals there, and advances velocities and positions.
 struct MotionScratch {
   struct Chunk {
     double damping = 0.0, body = 0.0, max_d2 = 0.0;
@@ -33,8 +32,7 @@ struct MotionScratch {
 };
 
 MotionIncrement advance_particles(Particles& p, const WallContactList& walls, const MotionSettings& s,
-                                  const std::vector<Vec3>& reference, MotionScratch& scratch, int threads,
-                                  bool pairs_summed = true);
+                                  const std::vector<Vec3>& reference, MotionScratch& scratch, int threads);
 
 // dt = safety * min over particles sqrt(m / (kn + ks)), with the stiffest contact a
 // particle of that size could have (a wall if there are walls). Density scaling enters

@@ -231,8 +231,7 @@ void Simulation::step(std::uint64_t n) {
     if (!walls_.empty())
       e += compute_wall_forces(particles_, walls_, settings_.contact, dt_, neighbors_.wall_contacts(), wall_loads_);
     const MotionIncrement mi = advance_particles(particles_, neighbors_.wall_contacts(), motion,
-                                                 neighbors_.reference_position(), motion_scratch_, threads_,
-                                                 /*pairs_summed=*/true);
+                                                 neighbors_.reference_position(), motion_scratch_, threads_);
     max_displacement_ = mi.max_displacement;
     if (!attached_.empty()) {
       e.boundary += load_walls_from_attached(particles_, attached_, walls_, neighbors_.pairs(), wall_loads_, dt_);

@@ -30,6 +30,34 @@ void expect_identical(const std::vector<SeriesRow>& a, const std::vector<SeriesR
   }
 }
 
+// Runs t whole into one folder, and into another stopped at the first checkpoint past 90 %
+// of the steps (after generation and consolidation) and then resumed.
+struct StopAndResume {
+  TestSummary whole, again;
+  std::uint64_t stopped_at = 0;
+  bool checkpoint_left = false;  // checkpoint.h5 present after the stop
+};
+StopAndResume stop_and_resume(const TestDefinition& t, const test::TempDir& reference,
+                              const test::TempDir& resumed) {
+  StopAndResume out;
+  RunOptions o;
+  o.threads = 1;
+  o.out_dir = reference.path();
+  out.whole = run_simple_shear_test(t, o);
+  o.out_dir = resumed.path();
+  int checkpoints = 0;
+  o.after_checkpoint = [&](std::uint64_t step) {
+    if (++checkpoints == 1 || step < static_cast<std::uint64_t>(out.whole.steps) * 9 / 10) return;
+    out.stopped_at = step;
+    throw Stop{};
+  };
+  EXPECT_THROW(run_simple_shear_test(t, o), Stop);
+  out.checkpoint_left = std::filesystem::exists(resumed / "checkpoint.h5");
+  o.after_checkpoint = nullptr;
+  if (out.stopped_at > 0) out.again = run_simple_shear_test(t, o);
+  return out;
+}
+
 }  // namespace
 
 TEST(Resume, a_run_stopped_after_a_checkpoint_resumes_to_the_identical_end) {
@@ -37,26 +65,10 @@ TEST(Resume, a_run_stopped_after_a_checkpoint_resumes_to_the_identical_end) {
   t.shear.gamma_max = 0.03;
   t.numerics.checkpoint_interval_s = 0.0;  // a checkpoint after every chunk of steps
   test::TempDir reference, resumed;
-  RunOptions o;
-  o.threads = 1;
-  o.out_dir = reference.path();
-  const auto whole = run_simple_shear_test(t, o);
-
-  o.out_dir = resumed.path();
-  int checkpoints = 0;
-  std::uint64_t stopped_at = 0;
-  o.after_checkpoint = [&](std::uint64_t step) {
-    // Stop during shear, well after generation and consolidation.
-    if (++checkpoints == 1 || step < static_cast<std::uint64_t>(whole.steps) * 9 / 10) return;
-    stopped_at = step;
-    throw Stop{};
-  };
-  EXPECT_THROW(run_simple_shear_test(t, o), Stop);
-  ASSERT_GT(stopped_at, 0u);
-  ASSERT_TRUE(std::filesystem::exists(resumed / "checkpoint.h5"));
-  o.after_checkpoint = nullptr;
-  const auto again = run_simple_shear_test(t, o);
-  EXPECT_EQ(again.steps, whole.steps);
+  const StopAndResume r = stop_and_resume(t, reference, resumed);
+  ASSERT_GT(r.stopped_at, 0u);
+  ASSERT_TRUE(r.checkpoint_left);
+  EXPECT_EQ(r.again.steps, r.whole.steps);
   expect_identical(series_of(reference.path()), series_of(resumed.path()));
   EXPECT_FALSE(std::filesystem::exists(resumed / "checkpoint.h5"));
 }
@@ -68,24 +80,10 @@ TEST(Resume, a_run_with_glued_grain_plates_resumes_to_the_identical_end) {
   t.shear.gamma_max = 0.03;
   t.numerics.checkpoint_interval_s = 0.0;
   test::TempDir reference, resumed;
-  RunOptions o;
-  o.threads = 1;
-  o.out_dir = reference.path();
-  const auto whole = run_simple_shear_test(t, o);
-  o.out_dir = resumed.path();
-  int checkpoints = 0;
-  std::uint64_t stopped_at = 0;
-  o.after_checkpoint = [&](std::uint64_t step) {
-    if (++checkpoints == 1 || step < static_cast<std::uint64_t>(whole.steps) * 9 / 10) return;
-    stopped_at = step;
-    throw Stop{};
-  };
-  EXPECT_THROW(run_simple_shear_test(t, o), Stop);
-  ASSERT_GT(stopped_at, 0u);
-  o.after_checkpoint = nullptr;
-  const auto again = run_simple_shear_test(t, o);
-  EXPECT_EQ(again.steps, whole.steps);
-  EXPECT_EQ(again.n_particles, whole.n_particles);
+  const StopAndResume r = stop_and_resume(t, reference, resumed);
+  ASSERT_GT(r.stopped_at, 0u);
+  EXPECT_EQ(r.again.steps, r.whole.steps);
+  EXPECT_EQ(r.again.n_particles, r.whole.n_particles);
   expect_identical(series_of(reference.path()), series_of(resumed.path()));
 }
 
