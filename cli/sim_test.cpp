@@ -160,7 +160,8 @@ json summary_to_json(const TestSummary& s) {
       {"stop_reason", s.stop_reason},
       {"generation",
        {{"automatic", s.generation_automatic}, {"friction", s.generation_friction},
-        {"friction_scale", s.generation_friction_scale}, {"e", s.generation_e}}},
+        {"friction_scale", s.generation_friction_scale}, {"e", s.generation_e},
+        {"target_e", s.generation_e0}, {"passes", s.generation_passes}}},
       {"failure_line_tan_phi", s.failure_line_tan_phi},
   };
 }

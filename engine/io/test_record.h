@@ -79,6 +79,8 @@ struct TestSummary {
   // rolling friction when the radii reached their sizes; e of the box then (= e0 target).
   bool generation_automatic = false;
   double generation_friction = 0, generation_friction_scale = 1, generation_e = 0;
+  double generation_e0 = 0;  // the last pass's generation target
+  int generation_passes = 1;
   // The failure line's tan(phi) the failure_line criterion used (an ASSUMPTION, 0.6).
   double failure_line_tan_phi = 0;
 };

@@ -43,6 +43,7 @@ void TestRun::consolidate() {
     s_.constrained_modulus = strain > 0 ? (sigma - s_.sigma_half) / strain : 0.0;
     s_.e_consolidated = void_ratio(volume(), d_.solids);
     s_.sigma_consolidated = sigma;
+    if (generate_again()) return;
     if (std::abs(s_.e_consolidated - t_.specimen.e0) > 0.05)
       throw InputError(
           t_.source, "specimen.e0",

@@ -9,7 +9,7 @@
 
 namespace shearlab::engine::detail {
 
-Derived derive(const TestDefinition& t) {
+Derived derive(const TestDefinition& t, double e0_generation) {
   Derived d;
   d.d_max = t.psd.d_max();
   d.d50 = t.psd.diameter_at_passing(0.5);
@@ -20,8 +20,14 @@ Derived derive(const TestDefinition& t) {
     d.plates = plate_grain_layout(d.geometry, d.r50, t.source);
     d.plate_volume = 2.0 * static_cast<double>(d.plates.count()) * d.plates.protruding_volume();
   }
-  const double box = d.geometry.length * d.geometry.height * d.geometry.thickness - d.plate_volume;
+  const double area = d.geometry.length * d.geometry.thickness;
+  const double box = area * d.geometry.height - d.plate_volume;
+  // The grains are the same in every pass (sampled to fill the nominal box at e0); a later
+  // pass grows them in a box as much taller as its target is looser, so that consolidation
+  // brings the specimen back near its nominal height.
   d.radii = sample_radii(t.psd, box / (1.0 + t.specimen.e0), t.seed);
+  if (e0_generation != t.specimen.e0)
+    d.geometry.height = (box * (1.0 + e0_generation) / (1.0 + t.specimen.e0) + d.plate_volume) / area;
   if (d.radii.empty())
     throw InputError(t.source, "specimen", "the specimen is too small for a single grain");
   d.solids = solid_volume(d.radii);
@@ -50,6 +56,7 @@ void TestRun::build() {
   // Automatic generation starts at the material's own friction (the loosest packing that
   // friction holds) and lowers it; a given generation friction is used throughout.
   const bool automatic = !t_.specimen.generation_friction;
+  if (s_.e0_generation == 0) s_.e0_generation = t_.specimen.e0;
   s_.generation_friction = automatic ? t_.material.friction : *t_.specimen.generation_friction;
   s_.friction_scale = 1.0;
   s_.radius_factor = o_.growth.initial_radius_factor;
@@ -178,7 +185,7 @@ void TestRun::grow_under_pressure() {
   // after level_max_steps once it carries at least half of p_gen.
   const bool timed_out =
       s_.stage_steps >= g.level_max_steps && (p > 0.5 * target || s_.radius_factor >= cap);
-  const double e = void_ratio_at_radius_factor(t_.specimen.e0, s_.radius_factor);
+  const double e = void_ratio_at_radius_factor(s_.e0_generation, s_.radius_factor);
   report("generation", 0.06 * std::clamp((s_.radius_factor - g.initial_radius_factor) /
                                              (1.0 - g.initial_radius_factor),
                                          0.0, 1.0));
@@ -222,14 +229,20 @@ void TestRun::grow_under_pressure() {
 }
 
 void TestRun::throw_unreachable_e0() const {
-  char range[320];
+  char pass_note[160] = "";
+  if (s_.generation_pass > 1)
+    std::snprintf(pass_note, sizeof pass_note,
+                  " (generation pass %d: aimed there so that K0 consolidation ends at e0 = %.3f; "
+                  "the previous pass consolidated to %.3f)",
+                  s_.generation_pass, t_.specimen.e0, s_.e_consolidated_before);
+  char range[480];
   std::snprintf(range, sizeof range,
                 "unreachable: these grains, grown to carry %.0f kPa, pack between e %s %.3f "
                 "(frictionless%s) and e = %.3f (the material's sliding and rolling friction); "
-                "asked for e0 = %.3f",
+                "asked for e0 = %.3f%s",
                 o_.growth.pressure_fraction * t_.sigma_z0 * kPa, s_.densest_is_bound ? "<" : "=",
                 s_.e_densest, s_.densest_is_bound ? ", as far as the radii may grow here" : "",
-                s_.e_loosest, t_.specimen.e0);
+                s_.e_loosest, s_.e0_generation, pass_note);
   throw InputError(t_.source, "specimen.e0", range);
 }
 
@@ -252,5 +265,27 @@ void TestRun::settle() {
     enter(Stage::consolidation);
   }
   report("generation", 0.06);
+}
+// After consolidation: if e missed e0 by more than the tolerance, start generation again
+// with radii sampled for a corrected target (K0 consolidation compresses a loose packing
+// by a few hundredths, a dense one by less). Returns false when this pass is kept.
+bool TestRun::generate_again() {
+  const GrowthSettings& g = o_.growth;
+  const double miss = s_.e_consolidated - t_.specimen.e0;
+  if (std::abs(miss) <= g.e0_tolerance || s_.generation_pass >= g.max_generation_passes)
+    return false;
+  const double next =
+      next_generation_target(t_.specimen.e0, s_.e0_generation, s_.e_consolidated,
+                             s_.e0_generation_before, s_.e_consolidated_before, s_.generation_pass);
+  State fresh;
+  fresh.generation_pass = s_.generation_pass + 1;
+  fresh.e0_generation = next;
+  fresh.e0_generation_before = s_.e0_generation;
+  fresh.e_consolidated_before = s_.e_consolidated;
+  fresh.earlier_pass_steps = s_.earlier_pass_steps + static_cast<std::int64_t>(sim_->step_count());
+  s_ = fresh;
+  d_ = derive(t_, s_.e0_generation);
+  build();
+  return true;
 }
 }  // namespace shearlab::engine::detail

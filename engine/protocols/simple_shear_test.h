@@ -17,7 +17,8 @@ struct RunOptions {
   bool terminal = false;  // draw a progress bar instead of plain lines
   int threads = 0;        // OpenMP threads, 0 = default
   GrowthSettings growth;
-  // Tests only: called after each checkpoint is written (e.g. to stop a run there).
+  // Tests only: called after each checkpoint is written (e.g. to stop a run there), with
+  // the steps so far (all generation passes counted).
   std::function<void(std::uint64_t step)> after_checkpoint;
 };
 

@@ -104,4 +104,12 @@ double unbalanced_force_ratio(const Simulation& sim) {
          (contact_sum / static_cast<double>(contacts));
 }
 
+double next_generation_target(double e0, double aimed, double reached, double aimed_before,
+                              double reached_before, int passes_done) {
+  double slope = 1.0;
+  if (passes_done >= 2 && aimed != aimed_before)
+    slope = std::clamp((reached - reached_before) / (aimed - aimed_before), 0.3, 1.5);
+  return aimed + (e0 - reached) / slope;
+}
+
 }  // namespace shearlab::engine

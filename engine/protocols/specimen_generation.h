@@ -35,7 +35,17 @@ struct GrowthSettings {
   double friction_step = 0.7;           // first friction reduction: mu <- 0.7 mu
   double radius_tolerance = 1e-3;       // radii within this of their size: e0 reached (de ~ 0.005)
   int level_max_steps = 20000;          // at most this long at one friction before lowering it
+  // e0 is the void ratio after K0 consolidation: a specimen that consolidates further than
+  // this from it is generated again, aimed looser (or denser) by the miss.
+  double e0_tolerance = 0.005;
+  int max_generation_passes = 3;
 };
+
+// The generation target of the next pass, from the passes so far (aimed, reached after
+// consolidation): the first correction assumes the same compression, later ones follow
+// the secant through the last two passes (its slope kept within [0.3, 1.5]).
+double next_generation_target(double e0, double aimed, double reached, double aimed_before,
+                              double reached_before, int passes_done);
 
 // Places spheres of the given radii without overlap, uniformly in the box [lo, hi]
 // (periodic along y: overlaps are checked through that boundary), reproducibly from a

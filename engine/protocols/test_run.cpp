@@ -26,6 +26,7 @@ TestSummary TestRun::run() {
     rows_ = std::move(c.rows);
     snapshots_ = std::move(c.snapshots);
     tracker_.restore(c.tracker);
+    if (s_.e0_generation != t_.specimen.e0) d_ = derive(t_, s_.e0_generation);  // a later pass
     restore_box();
     wall_time_before_ = s_.wall_time_s;
   } else {
@@ -120,7 +121,7 @@ void TestRun::maybe_checkpoint() {
                          snapshots_,
                          tracker_.state()};
   write_run_checkpoint(o_.out_dir / "checkpoint.h5", view);
-  if (o_.after_checkpoint) o_.after_checkpoint(sim_->step_count());
+  if (o_.after_checkpoint) o_.after_checkpoint(s_.earlier_pass_steps + sim_->step_count());
 }
 
 void TestRun::finish_outputs() {

@@ -49,7 +49,8 @@ struct Derived {
   double plate_mu_r = 0;    // their rolling friction: the specimen's mean mu_r
 };
 
-Derived derive(const TestDefinition& t);
+// e0_generation: the void ratio the radii are sampled for (e0 in the first pass).
+Derived derive(const TestDefinition& t, double e0_generation);
 
 // The contact model of the material with a given sliding friction (reduced while radii grow).
 ContactModel contact_model(const MaterialDefinition& m, double friction);
@@ -59,7 +60,7 @@ class TestRun {
   TestRun(const TestDefinition& t, const RunOptions& o)
       : t_(t),
         o_(o),
-        d_(derive(t)),
+        d_(derive(t, t.specimen.e0)),
         progress_(o.out_dir / "progress.json", o.progress_out, o.terminal),
         started_(std::chrono::steady_clock::now()),
         last_checkpoint_(started_) {}
@@ -82,6 +83,11 @@ class TestRun {
     double level_radius_factor = 0, friction_log_step = 0;
     double e_loosest = 0, e_densest = 0;
     double e_generated = 0;  // e of the box when generation ended
+    // Generation passes (the specimen is generated again while consolidation misses e0):
+    // this pass's target, and the previous pass's target and consolidated e.
+    int generation_pass = 1;
+    double e0_generation = 0, e0_generation_before = 0, e_consolidated_before = 0;
+    std::int64_t earlier_pass_steps = 0;  // steps of the passes before this one
     bool range_only = false, densest_is_bound = false;
     std::int64_t stage_steps = 0;
     int converged_checks = 0;
@@ -112,6 +118,7 @@ class TestRun {
   void set_rolling_friction_scale(double scale);
   std::size_t specimen_count() const { return d_.radii.size(); }
   [[noreturn]] void throw_unreachable_e0() const;
+  bool generate_again();
   void settle();
 
   // ---- K0 consolidation (consolidation_stage.cpp)

@@ -15,7 +15,7 @@ TestSummary TestRun::summary() const {
   s.spec_hash = t_.spec_hash;
   s.engine_version = t_.engine_version;
   s.n_particles = static_cast<std::int64_t>(specimen_count());  // the plates' glued grains not counted
-  s.steps = static_cast<std::int64_t>(sim_->step_count());
+  s.steps = s_.earlier_pass_steps + static_cast<std::int64_t>(sim_->step_count());
   s.wall_time_s = wall_time();
   s.threads = o_.threads > 0 ? o_.threads : omp_get_max_threads();
   s.e0 = s_.e_consolidated;
@@ -23,6 +23,8 @@ TestSummary TestRun::summary() const {
   s.generation_friction = s_.generation_friction;
   s.generation_friction_scale = s.generation_automatic ? s_.friction_scale : 1.0;
   s.generation_e = s_.e_generated;
+  s.generation_e0 = s_.e0_generation;
+  s.generation_passes = s_.generation_pass;
   s.failure_line_tan_phi = tracker_.thresholds().failure_stress_ratio;
   s.sigma_z0_kPa = s_.sigma_consolidated * kPa;
   if (is_cyclic(t_.protocol)) {
@@ -50,21 +52,27 @@ TestSummary TestRun::summary() const {
       }
     }
     if (!is_cyclic(t_.protocol)) {
-      // Critical state: stress ratio and void ratio flat over the last 5 % of strain.
+      // Critical state: stress ratio and void ratio flat over the last 5 % of strain. It is
+      // a state of the material, judged on the whole specimen's stress (Love-Weber, as in
+      // the periodic cell): in the box the top plate's ratio keeps falling as the hinged
+      // side walls tilt and carry a growing share of the load (docs/apparatus.md).
+      auto specimen_ratio = [](const SeriesRow& r) {
+        return r.sigma_z_specimen_kPa > 0 ? r.tau_specimen_kPa / r.sigma_z_specimen_kPa : 0.0;
+      };
       const double from = rows_.back().gamma - 0.05;
       double q_lo = INFINITY, q_hi = -INFINITY, e_lo = INFINITY, e_hi = -INFINITY, q_sum = 0,
              e_sum = 0, s_sum = 0;
       int n = 0;
       for (const auto& r : rows_) {
         if (r.gamma < from) continue;
-        const double q = ratio(r);
+        const double q = specimen_ratio(r);
         q_lo = std::min(q_lo, q);
         q_hi = std::max(q_hi, q);
         e_lo = std::min(e_lo, r.e);
         e_hi = std::max(e_hi, r.e);
         q_sum += q;
         e_sum += r.e;
-        s_sum += r.sigma_z_top_kPa;
+        s_sum += r.sigma_z_specimen_kPa;
         ++n;
       }
       if (n >= 3 && from > 0) {

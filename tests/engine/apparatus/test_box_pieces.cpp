@@ -95,3 +95,16 @@ TEST(Generation, placed_spheres_do_not_overlap_even_across_the_periodic_side) {
   }
   EXPECT_EQ(x, place_without_overlap(radii, {0, 0, 0}, {0.014, 0.005, 0.01}, false, true, false, 3));
 }
+
+TEST(Generation, the_next_pass_is_aimed_off_by_the_consolidation_miss) {
+  // Pass 1 aimed at e0 0.95 and consolidated to 0.93: pass 2 aims at 0.97 (the same
+  // compression assumed).
+  EXPECT_NEAR(next_generation_target(0.95, 0.95, 0.93, 0.0, 0.0, 1), 0.97, 1e-12);
+  // Pass 2 aimed at 0.97 and reached 0.945: the compression grew with the target, the secant
+  // through both passes (slope 0.75) says 0.97 + 0.005 / 0.75.
+  EXPECT_NEAR(next_generation_target(0.95, 0.97, 0.945, 0.95, 0.93, 2), 0.97 + 0.005 / 0.75, 1e-12);
+  // A secant far from 1 (noise of two close passes) is held within [0.3, 1.5].
+  EXPECT_NEAR(next_generation_target(0.95, 0.951, 0.94, 0.95, 0.93, 2), 0.951 + 0.01 / 1.5, 1e-12);
+  // Too dense: aim denser.
+  EXPECT_LT(next_generation_target(0.70, 0.70, 0.71, 0.0, 0.0, 1), 0.70);
+}

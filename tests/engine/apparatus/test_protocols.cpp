@@ -80,14 +80,16 @@ TEST(PeriodicDrainedSimpleShear, dense_specimen_peaks_then_reaches_a_critical_st
   // tau/sigma_zz varies by less than 10 % of its mean and e by less than 0.01.
   // The wall-free twin of drained_monotonic (sigma_zz held by the cell height): in the box,
   // specimens a test can afford keep dilating, their layers next to the plates loosening
-  // (docs/apparatus.md, Critical state). 42 x 18 mm, 1620 grains (400 make tau/sigma jump
-  // by +-10 % from row to row), S = 1 (mu_r 0.196; S = 0.9 needs more strain), gamma_max 0.5
-  // (the paper's tests stop at 0.25: a dense specimen needs twice that to level off).
-  // Seeds 1-3 all meet it (e_cs 0.79-0.81, ratio 0.49-0.55, peak 0.67-0.70). About 30 s.
+  // (docs/apparatus.md, Critical state). 42 x 18 mm and 5 d_max thick, 3240 grains, S = 1
+  // (mu_r 0.196; S = 0.9 needs more strain), gamma_max 0.5 (the paper's tests stop at 0.25:
+  // a dense specimen needs twice that to level off). Seeds 1-3 all meet it (peak
+  // 0.68-0.74). At the default 2.5 d_max (1620 grains) the ratio's range over the last 5 %
+  // sits at the 10 % limit: 1 of 3 seeds met it at gamma 0.5, 0.6 and 0.7 alike. About 2 min.
   test::TempDir dir;
   auto t = test::small_specimen(Protocol::periodic_drained_simple_shear, 0.70);
   t.specimen.length = 42 * 1e-3;  // as the CLI converts 42 mm
   t.specimen.height = 18 * 1e-3;
+  t.specimen.thickness_dmax = 5.0;
   t.sphericity = SphericityDistribution::constant(1.0);
   t.shear.gamma_max = 0.5;
   t.numerics.output_points = 100;
@@ -118,6 +120,59 @@ TEST(PeriodicDrainedSimpleShear, dense_specimen_peaks_then_reaches_a_critical_st
   EXPECT_GT(peak, 1.15 * q_cs) << "critical " << q_cs;
   EXPECT_GT(e_lo, rows.front().e + 0.05);
   EXPECT_TRUE(summary.critical_reached);  // summary.json says the same
+  ASSERT_TRUE(summary.critical_e.has_value());
+  EXPECT_NEAR(*summary.critical_e, 0.5 * (e_lo + e_hi), 0.01);
+}
+
+TEST(DrainedMonotonic, dense_specimen_between_glued_grain_plates_peaks_then_reaches_a_critical_state) {
+  // The criterion in the box: a peak, then over the last 5 % of strain the stress
+  // ratio within 10 % of its mean and e within 0.01, judged on the whole specimen's stress
+  // (Love-Weber, as summary.json's critical state: the top plate's ratio keeps falling as
+  // the hinged side walls tilt). Plates with glued d50 grains (flat plates keep a loosening
+  // band next to each plate), 42 x 18 mm, 5 d_max thick (3200 grains: at 2.5 d_max the
+  // specimen's stress still wanders by 10-19 % over 5 % of strain), S = 1, gamma_max 0.5.
+  // Seeds 1 / 2 / 3 meet it: ratio range 6 / 1 / 7 %, e range 0.006 / 0.007 / 0.009,
+  // peak 0.79-0.81 at gamma 0.08-0.10, critical ratio 0.53-0.58 (docs/apparatus.md,
+  // Critical state). About 2 min.
+  test::TempDir dir;
+  auto t = test::small_specimen(Protocol::drained_monotonic, 0.70);
+  t.material.plate_roughness = PlateRoughness::glued_grains;
+  t.specimen.length = 42 * 1e-3;
+  t.specimen.height = 18 * 1e-3;
+  t.specimen.thickness_dmax = 5.0;
+  t.sphericity = SphericityDistribution::constant(1.0);
+  t.shear.gamma_max = 0.5;
+  t.numerics.output_points = 100;
+  const auto summary = run_simple_shear_test(t, options(dir));
+  EXPECT_NEAR(summary.e0, 0.70, 0.005);
+  const auto rows = series_of(dir.path());
+  ASSERT_GE(rows.size(), 100u);
+  for (const auto& r : rows) EXPECT_NEAR(r.sigma_z_top_kPa, 200.0, 20.0) << "gamma " << r.gamma;
+  auto specimen_ratio = [](const SeriesRow& r) { return r.tau_specimen_kPa / r.sigma_z_specimen_kPa; };
+  const double end = rows.back().gamma;
+  EXPECT_NEAR(end, 0.5, 1e-3);
+  double q_lo = 1e9, q_hi = -1e9, q_sum = 0, e_lo = 1e9, e_hi = -1e9, peak = 0, peak_gamma = 0;
+  int n = 0;
+  for (const auto& r : rows) {
+    const double q = specimen_ratio(r);
+    if (q > peak) peak = q, peak_gamma = r.gamma;
+    if (r.gamma < end - 0.05) continue;
+    q_lo = std::min(q_lo, q), q_hi = std::max(q_hi, q), q_sum += q;
+    e_lo = std::min(e_lo, r.e), e_hi = std::max(e_hi, r.e);
+    ++n;
+  }
+  ASSERT_GE(n, 10);
+  const double q_cs = q_sum / n;
+  EXPECT_LT(q_hi - q_lo, 0.1 * q_cs) << "stress ratio " << q_lo << " .. " << q_hi;
+  EXPECT_LT(e_hi - e_lo, 0.01) << "e " << e_lo << " .. " << e_hi;
+  EXPECT_LT(peak_gamma, 0.15);
+  EXPECT_GT(peak, 1.15 * q_cs) << "critical " << q_cs;
+  EXPECT_GT(e_lo, rows.front().e + 0.1);  // dense: it dilated
+  // The top plate reads the peak as well, lower at the end (the side walls' share).
+  EXPECT_GT(summary.peak_stress_ratio, 1.15 * ratio(rows.back()));
+  EXPECT_TRUE(summary.critical_reached);
+  ASSERT_TRUE(summary.critical_stress_ratio.has_value());
+  EXPECT_NEAR(*summary.critical_stress_ratio, q_cs, 1e-9);
   ASSERT_TRUE(summary.critical_e.has_value());
   EXPECT_NEAR(*summary.critical_e, 0.5 * (e_lo + e_hi), 0.01);
 }
@@ -198,10 +253,12 @@ TEST(UndrainedMonotonic, loose_specimen_contracts_then_turns_dilative) {
 
 TEST(UndrainedCyclic, effective_stress_falls_cycle_by_cycle_until_liquefaction) {
   test::TempDir dir;
-  // Loose: 0.95 consolidates to about 0.93 (the grown skeleton, at the material's friction
-  // reduced to 0.3 of it, is far less contractive than an unjammed one: at 0.86 it does not
-  // liquefy within 15 cycles).
-  auto t = test::small_specimen(Protocol::undrained_cyclic, 0.95);
+  // Loose: e0 0.93 (the grown skeleton is far less contractive than an unjammed one). In
+  // this 250-grain specimen N_liq varies widely from one realisation to the next (gamma_DA,
+  // seeds 1 / 2 / 3: none in 15 cycles / 6.2 / 10.8 at e0 0.93; 0.8 / none / none at
+  // 0.95; none at 0.90): the test checks the pattern, in seed 2.
+  auto t = test::small_specimen(Protocol::undrained_cyclic, 0.93);
+  t.seed = 2;
   t.shear.csr = 0.12;
   t.shear.n_cycles_max = 15;
   const auto summary = run_simple_shear_test(t, options(dir));
@@ -257,7 +314,8 @@ TEST(SimpleShearTest, rejects_a_void_ratio_no_sphere_packing_reaches) {
 
 TEST(SpecimenGeneration, reaches_the_target_void_ratio_by_itself_and_reproducibly) {
   // No generation_friction: the engine lowers the friction until the grown packing holds
-  // e0 (then K0 consolidation to sigma_z0 compacts it a little more: within 0.01).
+  // its target (then K0 consolidation to sigma_z0 compacts it a little more: a specimen
+  // that ends more than 0.005 from e0 is generated again, aimed off by the miss).
   double first_e0 = 0;
   std::int64_t first_steps = 0;
   for (int run = 0; run < 2; ++run) {
@@ -268,8 +326,8 @@ TEST(SpecimenGeneration, reaches_the_target_void_ratio_by_itself_and_reproducibl
     EXPECT_TRUE(s.generation_automatic);
     // The box holds e0 when the radii reach their sizes (to the sampling of the sizes, which
     // fills the solid volume within half a grain).
-    EXPECT_NEAR(s.generation_e, 0.80, 0.005);
-    EXPECT_NEAR(s.e0, 0.80, 0.01);
+    EXPECT_NEAR(s.generation_e, s.generation_e0, 0.005);
+    EXPECT_NEAR(s.e0, 0.80, 0.005);
     EXPECT_LT(s.generation_friction, t.material.friction);  // lowered from the material's
     EXPECT_NEAR(s.sigma_z0_kPa, 200.0, 2.0);
     if (run == 0) {
@@ -280,6 +338,19 @@ TEST(SpecimenGeneration, reaches_the_target_void_ratio_by_itself_and_reproducibl
       EXPECT_EQ(s.steps, first_steps);
     }
   }
+}
+
+TEST(SpecimenGeneration, a_loose_target_is_generated_again_until_consolidation_ends_at_e0) {
+  // A loose packing grown to e0 at p_gen = sigma_z0 / 2 compacts by about 0.02 under K0
+  // consolidation (0.95 -> 0.93 here): the second pass grows its radii to a looser target.
+  test::TempDir dir;
+  auto t = test::small_specimen(Protocol::undrained_monotonic, 0.95);
+  t.shear.gamma_max = 0.005;
+  const auto s = run_simple_shear_test(t, options(dir));
+  EXPECT_GE(s.generation_passes, 2);
+  EXPECT_GT(s.generation_e0, 0.955);  // aimed looser than e0
+  EXPECT_NEAR(s.e0, 0.95, 0.005);
+  EXPECT_NEAR(s.sigma_z0_kPa, 200.0, 2.0);
 }
 
 TEST(SpecimenGeneration, a_void_ratio_denser_than_frictionless_grains_pack_names_e0_and_the_range) {

@@ -30,15 +30,15 @@ void expect_identical(const std::vector<SeriesRow>& a, const std::vector<SeriesR
   }
 }
 
-// Runs t whole into one folder, and into another stopped at the first checkpoint past 90 %
-// of the steps (after generation and consolidation) and then resumed.
+// Runs t whole into one folder, and into another stopped at the first checkpoint past a
+// fraction of the steps (90 %: after generation and consolidation) and then resumed.
 struct StopAndResume {
   TestSummary whole, again;
   std::uint64_t stopped_at = 0;
   bool checkpoint_left = false;  // checkpoint.h5 present after the stop
 };
 StopAndResume stop_and_resume(const TestDefinition& t, const test::TempDir& reference,
-                              const test::TempDir& resumed) {
+                              const test::TempDir& resumed, double stop_fraction = 0.9) {
   StopAndResume out;
   RunOptions o;
   o.threads = 1;
@@ -47,7 +47,7 @@ StopAndResume stop_and_resume(const TestDefinition& t, const test::TempDir& refe
   o.out_dir = resumed.path();
   int checkpoints = 0;
   o.after_checkpoint = [&](std::uint64_t step) {
-    if (++checkpoints == 1 || step < static_cast<std::uint64_t>(out.whole.steps) * 9 / 10) return;
+    if (++checkpoints == 1 || step < stop_fraction * static_cast<double>(out.whole.steps)) return;
     out.stopped_at = step;
     throw Stop{};
   };
@@ -120,4 +120,22 @@ TEST(Resume, a_sigkilled_cyclic_test_resumes_to_the_identical_end) {
   EXPECT_EQ(sa["steps"], sb["steps"]);
   EXPECT_EQ(sa["n_liq"], sb["n_liq"]);
   EXPECT_EQ(sa["final"], sb["final"]);
+}
+
+TEST(Resume, a_run_stopped_in_its_second_generation_pass_resumes_to_the_identical_end) {
+  // A loose target is generated twice (e0 is reached after consolidation); the stop falls
+  // in the second pass, whose radii the resumed run must sample again from its target.
+  auto t = test::small_specimen(Protocol::undrained_monotonic, 0.95);
+  t.shear.gamma_max = 0.005;
+  t.numerics.checkpoint_interval_s = 0.0;
+  test::TempDir reference, resumed;
+  const StopAndResume r = stop_and_resume(t, reference, resumed, 0.6);
+  ASSERT_GE(r.whole.generation_passes, 2);
+  ASSERT_GT(r.stopped_at, 0u);
+  ASSERT_TRUE(r.checkpoint_left);
+  EXPECT_EQ(r.again.steps, r.whole.steps);
+  EXPECT_EQ(r.again.e0, r.whole.e0);
+  EXPECT_EQ(r.again.generation_passes, r.whole.generation_passes);
+  EXPECT_EQ(r.again.n_particles, r.whole.n_particles);
+  expect_identical(series_of(reference.path()), series_of(resumed.path()));
 }
