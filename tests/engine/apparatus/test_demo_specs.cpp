@@ -18,6 +18,7 @@ const char* kDemo[] = {"DEMO-SS-D-100", "DEMO-SS-D-200", "DEMO-SS-U-200", "DEMO-
 
 TEST(DemoSpecs, every_spec_resolves_without_issues) {
   for (const char* name : kDemo) EXPECT_NO_THROW(shearlab::runner::resolve_test_spec(load(name), kSpecs + name));
-  EXPECT_NO_THROW(shearlab::runner::resolve_test_spec(load("DEM-CSS-U-200-012"), kSpecs + "DEM-CSS-U-200-012"));
+  for (const char* name : {"DEM-CSS-U-200-012", "DEM-CSS-U-200-012-psi-0.06"})
+    EXPECT_NO_THROW(shearlab::runner::resolve_test_spec(load(name), kSpecs + name)) << name;
 }
 
