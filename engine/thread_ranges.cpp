@@ -18,7 +18,7 @@ void release(std::vector<T>& v) {
 
 std::size_t ThreadRanges::memory_bytes() const {
   return bytes(begin) + bytes(crossing) + bytes(crossing_offset) + bytes(incoming_offset) + bytes(incoming) +
-         bytes(load) + bytes(deferred) + bytes(deferred_count);
+         bytes(load) + bytes(deferred) + bytes(deferred_count) + bytes(by_second_offset) + bytes(by_second_first);
 }
 
 void ThreadRanges::clear() {
@@ -30,15 +30,79 @@ void ThreadRanges::clear() {
   release(load);
   release(deferred);
   release(deferred_count);
+  release(by_second_offset);
+  release(by_second_first);
 }
+
+namespace {
+// Pairs of block `second_block` (by second body) whose first body is at or after `from`.
+std::size_t pairs_from(const ThreadRanges& t, std::size_t second_block, std::uint32_t from) {
+  const auto b = t.by_second_first.begin() + t.by_second_offset[second_block];
+  const auto e = t.by_second_first.begin() + t.by_second_offset[second_block + 1];
+  return static_cast<std::size_t>(e - std::lower_bound(b, e, from));
+}
+
+// A range's work in pair units: its own pairs (both bodies in it) at full cost, and the
+// pairs it owns that cross out of it at kCrossingCost (computed by all threads before,
+// but walked again in the range's loop to add their loads in order). Measured with the
+// bench's 5,000 spheres, 2 threads: the first range, which owns the crossing pairs, took
+// 10-15 % longer than the second when cut by own pairs alone, and as much less when cut
+// by all the pairs it owns.
+constexpr double kCrossingCost = 0.5;
+
+// Greedy cut: each range takes blocks while its work stays within `limit` (at least one
+// block). Returns the number of ranges; writes their first blocks if `firsts`.
+std::size_t greedy_cut(const ThreadRanges& t, const PairList& pairs, std::size_t n, std::size_t blocks,
+                       double limit, std::vector<std::uint32_t>* firsts) {
+  std::size_t count = 0;
+  for (std::size_t b = 0; b < blocks;) {
+    if (firsts) firsts->push_back(static_cast<std::uint32_t>(b));
+    ++count;
+    const std::uint32_t from = static_cast<std::uint32_t>(b * kParticleBlock);
+    std::size_t own = 0, e = b;
+    for (; e < blocks; ++e) {
+      const std::size_t add = pairs_from(t, e, from);
+      const std::size_t owned = pairs.first_offset[std::min(n, (e + 1) * kParticleBlock)] - pairs.first_offset[from];
+      const double work = static_cast<double>(own + add) + kCrossingCost * static_cast<double>(owned - own - add);
+      if (e > b && work > limit) break;
+      own += add;
+    }
+    b = e;
+  }
+  return count;
+}
+}  // namespace
 
 void build_thread_ranges(std::size_t n, const PairList& pairs, int threads, ThreadRanges& out) {
   const std::size_t blocks = (n + kParticleBlock - 1) / kParticleBlock;
-  const std::size_t r_count = std::max<std::size_t>(1, std::min<std::size_t>(threads > 1 ? threads : 1, blocks));
-  out.begin.resize(r_count + 1);
-  for (std::size_t r = 0; r < r_count; ++r)
-    out.begin[r] = static_cast<std::uint32_t>(std::min(n, kParticleBlock * ((r * blocks) / r_count)));
-  out.begin[r_count] = static_cast<std::uint32_t>(n);
+  const std::size_t wanted = std::max<std::size_t>(1, std::min<std::size_t>(threads > 1 ? threads : 1, blocks));
+  out.begin.clear();
+  if (wanted == 1) {
+    out.begin.push_back(0);
+  } else {
+    // The pairs bucketed by the block of their second body (first bodies ascending, as the
+    // list is sorted by first).
+    out.by_second_offset.assign(blocks + 1, 0);
+    for (std::uint32_t k = 0; k < pairs.size(); ++k) ++out.by_second_offset[pairs.second[k] / kParticleBlock + 1];
+    for (std::size_t b = 0; b < blocks; ++b) out.by_second_offset[b + 1] += out.by_second_offset[b];
+    out.by_second_first.resize(pairs.size());
+    out.begin.assign(out.by_second_offset.begin(), out.by_second_offset.end() - 1);  // fill cursors
+    for (std::uint32_t k = 0; k < pairs.size(); ++k)
+      out.by_second_first[out.begin[pairs.second[k] / kParticleBlock]++] = pairs.first[k];
+    // Work limits in half pairs: the bisection ends on the smallest that needs no more
+    // ranges than threads.
+    std::size_t lo = 0, hi = 2 * pairs.size();
+    while (lo < hi) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      if (greedy_cut(out, pairs, n, blocks, 0.5 * static_cast<double>(mid), nullptr) <= wanted) hi = mid;
+      else lo = mid + 1;
+    }
+    out.begin.clear();
+    greedy_cut(out, pairs, n, blocks, 0.5 * static_cast<double>(lo), &out.begin);
+    for (std::uint32_t& b : out.begin) b *= kParticleBlock;
+  }
+  const std::size_t r_count = out.begin.size();
+  out.begin.push_back(static_cast<std::uint32_t>(n));
 
   // Crossing pairs, range by range (so ascending), and how many each range receives.
   out.crossing.clear();

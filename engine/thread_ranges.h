@@ -16,7 +16,7 @@
 namespace shearlab::engine {
 
 // Ranges start at multiples of this many particles (fewer, larger pieces to cut at).
-constexpr std::uint32_t kParticleBlock = 128;
+constexpr std::uint32_t kParticleBlock = 64;
 // Energies are summed per chunk of this many pairs, whatever the thread count.
 constexpr std::size_t kPairChunk = 512;
 
@@ -44,14 +44,20 @@ struct ThreadRanges {
   std::vector<CrossingLoad> load;              // per crossing pair, this step
   std::vector<DeferredEnergy> deferred;        // kPairChunk per range
   std::vector<std::uint32_t> deferred_count;   // per range, this step
+  // Scratch of the cut: per block of second bodies, the first bodies of its pairs, ascending.
+  std::vector<std::uint32_t> by_second_offset, by_second_first;
 
   std::size_t ranges() const { return begin.size() < 2 ? 0 : begin.size() - 1; }
   std::size_t memory_bytes() const;
   void clear();
 };
 
-// Cuts n particles into at most `threads` ranges of whole blocks with about equal numbers
-// of particles, and lists the crossing pairs of `pairs` (built for those n particles).
+// Cuts n particles into at most `threads` ranges of whole blocks with about equal work,
+// and lists the crossing pairs of `pairs` (built for those n particles). A range's work
+// is its own pairs (second body in it too) plus half the pairs it owns that cross out of
+// it: those are computed by all threads before, then walked again by their range to add
+// their loads in order (a cut by particle count left the first range, which owns the
+// pairs across the periodic boundary, 10-15 % more to do).
 void build_thread_ranges(std::size_t n, const PairList& pairs, int threads, ThreadRanges& out);
 
 }  // namespace shearlab::engine

@@ -61,6 +61,35 @@ TEST(ThreadRanges, ranges_are_whole_blocks_and_list_exactly_the_crossing_pairs) 
   EXPECT_EQ(tr.load.size(), tr.crossing.size());
 }
 
+TEST(ThreadRanges, the_cut_balances_pairs_not_particles) {
+  // The first quarter of the particles has ten times the pairs of the rest: two ranges by
+  // particle count would leave the first with most of the work.
+  const std::size_t n = 16 * kParticleBlock;
+  PairList l;
+  l.first_offset.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t span = i < n / 4 ? 20 : 2;
+    for (std::size_t j = i + 1; j <= i + span && j < n; ++j) {
+      l.first.push_back(static_cast<std::uint32_t>(i));
+      l.second.push_back(static_cast<std::uint32_t>(j));
+    }
+    l.first_offset[i + 1] = static_cast<std::uint32_t>(l.first.size());
+  }
+  ThreadRanges tr;
+  build_thread_ranges(n, l, 2, tr);
+  ASSERT_EQ(tr.ranges(), 2u);
+  const std::uint32_t cut = tr.begin[1];
+  EXPECT_LT(cut, n / 2);
+  // Each range's own pairs (both bodies in it) within one block's worth of pairs of the
+  // other's: the cut is as even as whole blocks allow.
+  std::size_t own0 = 0, own1 = 0;
+  for (std::size_t k = 0; k < l.size(); ++k) {
+    if (l.second[k] < cut) ++own0;
+    if (l.first[k] >= cut) ++own1;
+  }
+  EXPECT_LT(std::max(own0, own1) - std::min(own0, own1), 20u * kParticleBlock) << own0 << " / " << own1;
+}
+
 TEST(ThreadRanges, fewer_blocks_than_threads_give_one_range_per_block) {
   const PairList l = chain(2 * kParticleBlock, 3);
   ThreadRanges tr;
