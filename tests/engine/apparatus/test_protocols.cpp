@@ -25,6 +25,43 @@ RunOptions options(const test::TempDir& dir) {
   return o;
 }
 double ratio(const SeriesRow& r) { return r.tau_top_kPa / r.sigma_z_top_kPa; }
+double specimen_ratio(const SeriesRow& r) { return r.tau_specimen_kPa / r.sigma_z_specimen_kPa; }
+
+// A dense specimen sized for the critical-state tests: 42 x 18 mm, 5 d_max thick (3200
+// grains), S = 1 (mu_r 0.196; S = 0.9 needs more strain), e0 0.70, gamma_max 0.5.
+TestDefinition critical_state_specimen(Protocol protocol) {
+  auto t = test::small_specimen(protocol, 0.70);
+  t.specimen.length = 42 * 1e-3;  // as the CLI converts 42 mm
+  t.specimen.height = 18 * 1e-3;
+  t.specimen.thickness_dmax = 5.0;
+  t.sphericity = SphericityDistribution::constant(1.0);
+  t.shear.gamma_max = 0.5;
+  t.numerics.output_points = 100;
+  return t;
+}
+
+// The whole specimen's stress ratio over a run: its peak, and its range and e's range over
+// the last 5 % of strain (the critical-state window).
+struct CriticalWindow {
+  double peak = 0, peak_gamma = 0;
+  double q_lo = 1e9, q_hi = -1e9, q_mean = 0, e_lo = 1e9, e_hi = -1e9;
+  int rows = 0;
+};
+CriticalWindow critical_window(const std::vector<SeriesRow>& rows) {
+  CriticalWindow w;
+  const double end = rows.back().gamma;
+  double q_sum = 0;
+  for (const auto& r : rows) {
+    const double q = specimen_ratio(r);
+    if (q > w.peak) w.peak = q, w.peak_gamma = r.gamma;
+    if (r.gamma < end - 0.05) continue;
+    w.q_lo = std::min(w.q_lo, q), w.q_hi = std::max(w.q_hi, q), q_sum += q;
+    w.e_lo = std::min(w.e_lo, r.e), w.e_hi = std::max(w.e_hi, r.e);
+    ++w.rows;
+  }
+  w.q_mean = q_sum / std::max(1, w.rows);
+  return w;
+}
 }  // namespace
 
 TEST(DrainedMonotonic, dense_specimen_peaks_then_holds_a_steady_stress_ratio) {
@@ -78,50 +115,34 @@ TEST(PeriodicDrainedSimpleShear, dense_specimen_peaks_then_reaches_a_critical_st
   // The criterion: a peak, then stress ratio and void ratio flat over the last 5 %
   // of strain. Tolerance (as summary.json's critical flag): over the last 5 % of strain
   // tau/sigma_zz varies by less than 10 % of its mean and e by less than 0.01.
-  // The wall-free twin of drained_monotonic (sigma_zz held by the cell height): in the box,
-  // specimens a test can afford keep dilating, their layers next to the plates loosening
-  // (docs/apparatus.md, Critical state). 42 x 18 mm and 5 d_max thick, 3240 grains, S = 1
-  // (mu_r 0.196; S = 0.9 needs more strain), gamma_max 0.5 (the paper's tests stop at 0.25:
-  // a dense specimen needs twice that to level off). Seeds 1-3 all meet it (peak
+  // The wall-free twin of drained_monotonic (sigma_zz held by the cell height): in the box
+  // with flat plates, specimens a test can afford keep dilating, their layers next to the
+  // plates loosening (docs/apparatus.md, Critical state). critical_state_specimen: 3240
+  // grains (the paper's tests stop at gamma 0.25: a dense specimen needs twice that to
+  // level off). Seeds 1-3 all meet it (peak
   // 0.68-0.74). At the default 2.5 d_max (1620 grains) the ratio's range over the last 5 %
   // sits at the 10 % limit: 1 of 3 seeds met it at gamma 0.5, 0.6 and 0.7 alike. About 2 min.
   test::TempDir dir;
-  auto t = test::small_specimen(Protocol::periodic_drained_simple_shear, 0.70);
-  t.specimen.length = 42 * 1e-3;  // as the CLI converts 42 mm
-  t.specimen.height = 18 * 1e-3;
-  t.specimen.thickness_dmax = 5.0;
-  t.sphericity = SphericityDistribution::constant(1.0);
-  t.shear.gamma_max = 0.5;
-  t.numerics.output_points = 100;
+  const auto t = critical_state_specimen(Protocol::periodic_drained_simple_shear);
   const auto summary = run_simple_shear_test(t, options(dir));
   EXPECT_NEAR(summary.e0, 0.70, 0.01);
   const auto rows = series_of(dir.path());
   ASSERT_GE(rows.size(), 100u);
   // sigma_zz held by the cell's height servo (it lags with the dilation rate).
   for (const auto& r : rows) EXPECT_NEAR(r.sigma_z_top_kPa, 200.0, 12.0) << "gamma " << r.gamma;
-  const double end = rows.back().gamma;
-  EXPECT_NEAR(end, 0.5, 1e-3);
-  double q_lo = 1e9, q_hi = -1e9, q_sum = 0, e_lo = 1e9, e_hi = -1e9, peak = 0, peak_gamma = 0;
-  int n = 0;
-  for (const auto& r : rows) {
-    if (ratio(r) > peak) peak = ratio(r), peak_gamma = r.gamma;
-    if (r.gamma < end - 0.05) continue;
-    q_lo = std::min(q_lo, ratio(r)), q_hi = std::max(q_hi, ratio(r)), q_sum += ratio(r);
-    e_lo = std::min(e_lo, r.e), e_hi = std::max(e_hi, r.e);
-    ++n;
-  }
-  ASSERT_GE(n, 10);
-  const double q_cs = q_sum / n;
-  EXPECT_LT(q_hi - q_lo, 0.1 * q_cs) << "stress ratio " << q_lo << " .. " << q_hi;
-  EXPECT_LT(e_hi - e_lo, 0.01) << "e " << e_lo << " .. " << e_hi;
+  EXPECT_NEAR(rows.back().gamma, 0.5, 1e-3);
+  const CriticalWindow w = critical_window(rows);  // in the cell, specimen = top plate columns
+  ASSERT_GE(w.rows, 10);
+  EXPECT_LT(w.q_hi - w.q_lo, 0.1 * w.q_mean) << "stress ratio " << w.q_lo << " .. " << w.q_hi;
+  EXPECT_LT(w.e_hi - w.e_lo, 0.01) << "e " << w.e_lo << " .. " << w.e_hi;
   // Dense: a peak early, at least 15 % above the critical stress ratio, and dilation to a
   // critical void ratio well looser than e0.
-  EXPECT_LT(peak_gamma, 0.15);
-  EXPECT_GT(peak, 1.15 * q_cs) << "critical " << q_cs;
-  EXPECT_GT(e_lo, rows.front().e + 0.05);
+  EXPECT_LT(w.peak_gamma, 0.15);
+  EXPECT_GT(w.peak, 1.15 * w.q_mean) << "critical " << w.q_mean;
+  EXPECT_GT(w.e_lo, rows.front().e + 0.05);
   EXPECT_TRUE(summary.critical_reached);  // summary.json says the same
   ASSERT_TRUE(summary.critical_e.has_value());
-  EXPECT_NEAR(*summary.critical_e, 0.5 * (e_lo + e_hi), 0.01);
+  EXPECT_NEAR(*summary.critical_e, 0.5 * (w.e_lo + w.e_hi), 0.01);
 }
 
 TEST(DrainedMonotonic, dense_specimen_between_glued_grain_plates_peaks_then_reaches_a_critical_state) {
@@ -135,46 +156,28 @@ TEST(DrainedMonotonic, dense_specimen_between_glued_grain_plates_peaks_then_reac
   // peak 0.79-0.81 at gamma 0.08-0.10, critical ratio 0.53-0.58 (docs/apparatus.md,
   // Critical state). About 2 min.
   test::TempDir dir;
-  auto t = test::small_specimen(Protocol::drained_monotonic, 0.70);
+  auto t = critical_state_specimen(Protocol::drained_monotonic);
   t.material.plate_roughness = PlateRoughness::glued_grains;
-  t.specimen.length = 42 * 1e-3;
-  t.specimen.height = 18 * 1e-3;
-  t.specimen.thickness_dmax = 5.0;
-  t.sphericity = SphericityDistribution::constant(1.0);
-  t.shear.gamma_max = 0.5;
-  t.numerics.output_points = 100;
   const auto summary = run_simple_shear_test(t, options(dir));
   EXPECT_NEAR(summary.e0, 0.70, 0.005);
   const auto rows = series_of(dir.path());
   ASSERT_GE(rows.size(), 100u);
   for (const auto& r : rows) EXPECT_NEAR(r.sigma_z_top_kPa, 200.0, 20.0) << "gamma " << r.gamma;
-  auto specimen_ratio = [](const SeriesRow& r) { return r.tau_specimen_kPa / r.sigma_z_specimen_kPa; };
-  const double end = rows.back().gamma;
-  EXPECT_NEAR(end, 0.5, 1e-3);
-  double q_lo = 1e9, q_hi = -1e9, q_sum = 0, e_lo = 1e9, e_hi = -1e9, peak = 0, peak_gamma = 0;
-  int n = 0;
-  for (const auto& r : rows) {
-    const double q = specimen_ratio(r);
-    if (q > peak) peak = q, peak_gamma = r.gamma;
-    if (r.gamma < end - 0.05) continue;
-    q_lo = std::min(q_lo, q), q_hi = std::max(q_hi, q), q_sum += q;
-    e_lo = std::min(e_lo, r.e), e_hi = std::max(e_hi, r.e);
-    ++n;
-  }
-  ASSERT_GE(n, 10);
-  const double q_cs = q_sum / n;
-  EXPECT_LT(q_hi - q_lo, 0.1 * q_cs) << "stress ratio " << q_lo << " .. " << q_hi;
-  EXPECT_LT(e_hi - e_lo, 0.01) << "e " << e_lo << " .. " << e_hi;
-  EXPECT_LT(peak_gamma, 0.15);
-  EXPECT_GT(peak, 1.15 * q_cs) << "critical " << q_cs;
-  EXPECT_GT(e_lo, rows.front().e + 0.1);  // dense: it dilated
+  EXPECT_NEAR(rows.back().gamma, 0.5, 1e-3);
+  const CriticalWindow w = critical_window(rows);
+  ASSERT_GE(w.rows, 10);
+  EXPECT_LT(w.q_hi - w.q_lo, 0.1 * w.q_mean) << "stress ratio " << w.q_lo << " .. " << w.q_hi;
+  EXPECT_LT(w.e_hi - w.e_lo, 0.01) << "e " << w.e_lo << " .. " << w.e_hi;
+  EXPECT_LT(w.peak_gamma, 0.15);
+  EXPECT_GT(w.peak, 1.15 * w.q_mean) << "critical " << w.q_mean;
+  EXPECT_GT(w.e_lo, rows.front().e + 0.1);  // dense: it dilated
   // The top plate reads the peak as well, lower at the end (the side walls' share).
   EXPECT_GT(summary.peak_stress_ratio, 1.15 * ratio(rows.back()));
   EXPECT_TRUE(summary.critical_reached);
   ASSERT_TRUE(summary.critical_stress_ratio.has_value());
-  EXPECT_NEAR(*summary.critical_stress_ratio, q_cs, 1e-9);
+  EXPECT_NEAR(*summary.critical_stress_ratio, w.q_mean, 1e-9);
   ASSERT_TRUE(summary.critical_e.has_value());
-  EXPECT_NEAR(*summary.critical_e, 0.5 * (e_lo + e_hi), 0.01);
+  EXPECT_NEAR(*summary.critical_e, 0.5 * (w.e_lo + w.e_hi), 0.01);
 }
 
 TEST(DrainedMonotonic, rough_plates_carry_a_higher_peak_and_their_grains_stay_out_of_the_specimen) {
