@@ -105,6 +105,7 @@ TestDefinition test_definition_from_json(const json& r, const std::string& sourc
   t.shear.strain_rate = number_or_null(sh.at("strain_rate_per_s"));
   t.shear.period = number_or_null(sh.at("period_s"));
   t.stop = *liquefaction_criterion_from_name(r.at("stop").at("liquefaction").get<std::string>());
+  t.failure_line_tan_phi = r.at("stop").at("failure_line_tan_phi").get<double>();
 
   const json& n = r.at("numerics");
   t.numerics.timestep_safety = n.at("timestep_safety").get<double>();

@@ -208,6 +208,10 @@ std::vector<SpecField> build_table() {
                                  "liquefaction criterion that stops a cyclic test"),
                            {"gamma_da_7.5", "gamma_sa_3.75", "ru_0.95", "failure_line"}),
                    "gamma_da_7.5"));
+  add(with_default(field("stop.failure_line_tan_phi", T::number, "-", oc(0, 5),
+                         "tan(phi) of the failure_line criterion |tau| = sigma'_z tan(phi) (ASSUMED "
+                         "0.6: the paper gives no phi for its DEM)"),
+                   0.6));
 
   // numerics
   add(with_default(field("numerics.timestep_safety", T::number, "-", oc(0, 1),

@@ -17,7 +17,8 @@ struct LiquefactionThresholds {
   double gamma_single_amplitude = 0.0375;
   double pore_pressure_ratio = 0.95;
   // ASSUMPTION: the paper names the failure line tau = sigma'_z tan(phi) without giving phi
-  // for its DEM; tan(phi) = 0.6 (phi about 31 deg) unless set from a drained test's fit.
+  // for its DEM; tan(phi) = 0.6 (phi about 31 deg) unless the spec sets
+  // stop.failure_line_tan_phi (from a drained test's fit, say).
   double failure_stress_ratio = 0.6;
 };
 

@@ -82,6 +82,7 @@ struct TestDefinition {
   double sigma_z0 = 200e3;  // [Pa]
   ShearDefinition shear;
   LiquefactionCriterion stop = LiquefactionCriterion::gamma_da_7_5;
+  double failure_line_tan_phi = 0.6;  // ASSUMPTION (LiquefactionThresholds)
   NumericsDefinition numerics;
   // Identity, stored with the results.
   std::string source;     // where the spec came from (errors name it)

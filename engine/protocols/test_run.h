@@ -61,6 +61,7 @@ class TestRun {
       : t_(t),
         o_(o),
         d_(derive(t, t.specimen.e0)),
+        tracker_(LiquefactionThresholds{.failure_stress_ratio = t.failure_line_tan_phi}),
         progress_(o.out_dir / "progress.json", o.progress_out, o.terminal),
         started_(std::chrono::steady_clock::now()),
         last_checkpoint_(started_) {}

@@ -72,6 +72,33 @@ TEST(SimTest, bad_input_is_an_error_naming_the_field) {
   spec["material"]["plate_roughness"] = "glued_grains";  // read, then refused without plates
   spec["protocol"] = "periodic_drained_simple_shear";
   expect_input_error(spec, "material.plate_roughness");
+  spec = small_spec();
+  spec["stop"]["failure_line_tan_phi"] = 0.0;  // allowed (0, 5]
+  expect_input_error(spec, "stop.failure_line_tan_phi");
+}
+
+TEST(SimTest, the_failure_line_is_the_specs) {
+  // The summary reports the spec's tan(phi), and a cyclic test stopped by the failure_line
+  // criterion uses it: at 0.1, below CSR 0.12, the path crosses it in the first quarter
+  // cycle (|tau| / sigma'_z reaches the CSR at the load's first peak); at the default 0.6
+  // this dense specimen would not reach it in a cycle (its r_u stays under 0.1).
+  TempDir dir;
+  auto cyclic = json::parse(R"({
+    "test_id": "cli-cyclic", "protocol": "undrained_cyclic",
+    "specimen": {"length_mm": 14, "height_mm": 10, "e0": 0.75},
+    "consolidation": {"sigma_z0_kPa": 200},
+    "shear": {"csr": 0.12, "n_cycles_max": 1, "inertial_number_max": 1e-2},
+    "stop": {"liquefaction": "failure_line", "failure_line_tan_phi": 0.1},
+    "numerics": {"output_points": 40}
+  })");
+  const auto out = dir / "cyclic";
+  const auto r = run_shearlab("sim '" + write(dir, cyclic) + "' --out '" + out.string() + "' --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json s = read_json(out / "summary.json");
+  EXPECT_DOUBLE_EQ(s["failure_line_tan_phi"].get<double>(), 0.1);
+  EXPECT_NE(s["stop_reason"].get<std::string>().find("failure_line"), std::string::npos) << s.dump();
+  ASSERT_FALSE(s["n_liq"]["failure_line"].is_null()) << s.dump();
+  EXPECT_LT(s["n_liq"]["failure_line"].get<double>(), 0.3);
 }
 
 TEST(SimTest, writes_test_h5_xdmf_summary_and_progress) {
