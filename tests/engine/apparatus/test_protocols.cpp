@@ -62,6 +62,17 @@ CriticalWindow critical_window(const std::vector<SeriesRow>& rows) {
   w.q_mean = q_sum / std::max(1, w.rows);
   return w;
 }
+
+// The criterion (as summary.json's critical flag): over the last 5 % of strain the
+// ratio within 10 % of its mean and e within 0.01; dense: a peak early, at least 15 %
+// above the critical ratio.
+void expect_peak_then_critical_state(const CriticalWindow& w) {
+  ASSERT_GE(w.rows, 10);
+  EXPECT_LT(w.q_hi - w.q_lo, 0.1 * w.q_mean) << "stress ratio " << w.q_lo << " .. " << w.q_hi;
+  EXPECT_LT(w.e_hi - w.e_lo, 0.01) << "e " << w.e_lo << " .. " << w.e_hi;
+  EXPECT_LT(w.peak_gamma, 0.15);
+  EXPECT_GT(w.peak, 1.15 * w.q_mean) << "critical " << w.q_mean;
+}
 }  // namespace
 
 TEST(DrainedMonotonic, dense_specimen_peaks_then_holds_a_steady_stress_ratio) {
@@ -132,14 +143,8 @@ TEST(PeriodicDrainedSimpleShear, dense_specimen_peaks_then_reaches_a_critical_st
   for (const auto& r : rows) EXPECT_NEAR(r.sigma_z_top_kPa, 200.0, 12.0) << "gamma " << r.gamma;
   EXPECT_NEAR(rows.back().gamma, 0.5, 1e-3);
   const CriticalWindow w = critical_window(rows);  // in the cell, specimen = top plate columns
-  ASSERT_GE(w.rows, 10);
-  EXPECT_LT(w.q_hi - w.q_lo, 0.1 * w.q_mean) << "stress ratio " << w.q_lo << " .. " << w.q_hi;
-  EXPECT_LT(w.e_hi - w.e_lo, 0.01) << "e " << w.e_lo << " .. " << w.e_hi;
-  // Dense: a peak early, at least 15 % above the critical stress ratio, and dilation to a
-  // critical void ratio well looser than e0.
-  EXPECT_LT(w.peak_gamma, 0.15);
-  EXPECT_GT(w.peak, 1.15 * w.q_mean) << "critical " << w.q_mean;
-  EXPECT_GT(w.e_lo, rows.front().e + 0.05);
+  expect_peak_then_critical_state(w);
+  EXPECT_GT(w.e_lo, rows.front().e + 0.05);  // dilated to a critical e well looser than e0
   EXPECT_TRUE(summary.critical_reached);  // summary.json says the same
   ASSERT_TRUE(summary.critical_e.has_value());
   EXPECT_NEAR(*summary.critical_e, 0.5 * (w.e_lo + w.e_hi), 0.01);
@@ -165,11 +170,7 @@ TEST(DrainedMonotonic, dense_specimen_between_glued_grain_plates_peaks_then_reac
   for (const auto& r : rows) EXPECT_NEAR(r.sigma_z_top_kPa, 200.0, 20.0) << "gamma " << r.gamma;
   EXPECT_NEAR(rows.back().gamma, 0.5, 1e-3);
   const CriticalWindow w = critical_window(rows);
-  ASSERT_GE(w.rows, 10);
-  EXPECT_LT(w.q_hi - w.q_lo, 0.1 * w.q_mean) << "stress ratio " << w.q_lo << " .. " << w.q_hi;
-  EXPECT_LT(w.e_hi - w.e_lo, 0.01) << "e " << w.e_lo << " .. " << w.e_hi;
-  EXPECT_LT(w.peak_gamma, 0.15);
-  EXPECT_GT(w.peak, 1.15 * w.q_mean) << "critical " << w.q_mean;
+  expect_peak_then_critical_state(w);
   EXPECT_GT(w.e_lo, rows.front().e + 0.1);  // dense: it dilated
   // The top plate reads the peak as well, lower at the end (the side walls' share).
   EXPECT_GT(summary.peak_stress_ratio, 1.15 * ratio(rows.back()));
