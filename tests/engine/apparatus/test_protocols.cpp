@@ -40,6 +40,25 @@ TestDefinition critical_state_specimen(Protocol protocol) {
   return t;
 }
 
+// Runs a critical_state_specimen and checks what both critical-state tests expect of the
+// run itself: e0 within e0_tolerance of 0.70, sigma_z held at 200 kPa within sigma_tolerance
+// by the servo, shear to gamma 0.5. Returns the summary and the series.
+struct DenseRun {
+  TestSummary summary;
+  std::vector<SeriesRow> rows;
+};
+DenseRun run_dense_to_gamma_half(const TestDefinition& t, const test::TempDir& dir, double e0_tolerance,
+                                 double sigma_tolerance) {
+  DenseRun run{run_simple_shear_test(t, options(dir)), {}};
+  EXPECT_NEAR(run.summary.e0, 0.70, e0_tolerance);
+  run.rows = series_of(dir.path());
+  for (const auto& r : run.rows) EXPECT_NEAR(r.sigma_z_top_kPa, 200.0, sigma_tolerance) << "gamma " << r.gamma;
+  if (!run.rows.empty()) {
+    EXPECT_NEAR(run.rows.back().gamma, 0.5, 1e-3);
+  }
+  return run;
+}
+
 // The whole specimen's stress ratio over a run: its peak, and its range and e's range over
 // the last 5 % of strain (the critical-state window).
 struct CriticalWindow {
@@ -134,14 +153,10 @@ TEST(PeriodicDrainedSimpleShear, dense_specimen_peaks_then_reaches_a_critical_st
   // 0.68-0.74). At the default 2.5 d_max (1620 grains) the ratio's range over the last 5 %
   // sits at the 10 % limit: 1 of 3 seeds met it at gamma 0.5, 0.6 and 0.7 alike. About 2 min.
   test::TempDir dir;
-  const auto t = critical_state_specimen(Protocol::periodic_drained_simple_shear);
-  const auto summary = run_simple_shear_test(t, options(dir));
-  EXPECT_NEAR(summary.e0, 0.70, 0.01);
-  const auto rows = series_of(dir.path());
-  ASSERT_GE(rows.size(), 100u);
   // sigma_zz held by the cell's height servo (it lags with the dilation rate).
-  for (const auto& r : rows) EXPECT_NEAR(r.sigma_z_top_kPa, 200.0, 12.0) << "gamma " << r.gamma;
-  EXPECT_NEAR(rows.back().gamma, 0.5, 1e-3);
+  const auto [summary, rows] = run_dense_to_gamma_half(
+      critical_state_specimen(Protocol::periodic_drained_simple_shear), dir, 0.01, 12.0);
+  ASSERT_GE(rows.size(), 100u);
   const CriticalWindow w = critical_window(rows);  // in the cell, specimen = top plate columns
   expect_peak_then_critical_state(w);
   EXPECT_GT(w.e_lo, rows.front().e + 0.05);  // dilated to a critical e well looser than e0
@@ -163,12 +178,8 @@ TEST(DrainedMonotonic, dense_specimen_between_glued_grain_plates_peaks_then_reac
   test::TempDir dir;
   auto t = critical_state_specimen(Protocol::drained_monotonic);
   t.material.plate_roughness = PlateRoughness::glued_grains;
-  const auto summary = run_simple_shear_test(t, options(dir));
-  EXPECT_NEAR(summary.e0, 0.70, 0.005);
-  const auto rows = series_of(dir.path());
+  const auto [summary, rows] = run_dense_to_gamma_half(t, dir, 0.005, 20.0);
   ASSERT_GE(rows.size(), 100u);
-  for (const auto& r : rows) EXPECT_NEAR(r.sigma_z_top_kPa, 200.0, 20.0) << "gamma " << r.gamma;
-  EXPECT_NEAR(rows.back().gamma, 0.5, 1e-3);
   const CriticalWindow w = critical_window(rows);
   expect_peak_then_critical_state(w);
   EXPECT_GT(w.e_lo, rows.front().e + 0.1);  // dense: it dilated
