@@ -23,6 +23,14 @@ namespace {
 // root, divisions, the slip tests) left the core waiting; lanes keep it busy.
 constexpr int kLanes = 64;
 
+// Software prefetch in the pair loop, for lists past the caches: with 135,000 particles
+// (110 MB) the loop waited on the second particle's data and the pair's history (perf:
+// the first loads of each), and prefetching them kPrefetch pairs ahead ran 15-20 % faster
+// (`shearlab bench --tile 3`); with 5,000 (4 MB, mostly in the core's 2 MB L2 and the L3
+// slice next to it) the same prefetches cost 2-3 %. So they are on above kPrefetchFrom.
+constexpr std::size_t kPrefetch = 16;
+constexpr std::size_t kPrefetchFrom = 20000;  // particles
+
 // Page-aligned: the batch lives on the stack, and where it fell relative to a 4 KiB page
 // moved with unrelated changes to the callers' frames; the same pair loop and lane pass
 // then ran 8-11 % apart (perf: both functions slower, identical code). Aligned, one
@@ -310,7 +318,7 @@ SHEARLAB_INLINE void end_contact(std::size_t k, contact::History* __restrict his
 // the one-thread loop). Batches run on across chunks. A pair whose second body is at or
 // beyond range_end was computed before (crossing_chunk): it only adds its stored loads on
 // the first body; `cursor` counts those pairs (their index into `load`).
-template <bool Rolling>
+template <bool Rolling, bool Prefetch>
 void pair_range(std::size_t k_begin, std::size_t k_end, std::uint32_t range_end, std::uint32_t cursor, Batch& b,
                 const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell, double dt, bool record,
                 SHEARLAB_PAIR_ARRAYS, const CrossingLoad* __restrict load, SHEARLAB_PARTICLE_ARRAYS,
@@ -332,6 +340,19 @@ void pair_range(std::size_t k_begin, std::size_t k_end, std::uint32_t range_end,
     for (std::size_t k = k0; k < k1; ++k) {
       const std::uint32_t i = first[k];
       const std::uint32_t j = second[k];
+      if constexpr (Prefetch) {
+        // The particles of the pair kPrefetch ahead, and its history further ahead.
+        const std::uint32_t jp = second[std::min(k + kPrefetch, k_end - 1)];
+        __builtin_prefetch(&x[jp]);
+        __builtin_prefetch(&v[jp]);
+        __builtin_prefetch(&w[jp]);
+        __builtin_prefetch(&r[jp]);
+        __builtin_prefetch(&mass[jp]);
+        __builtin_prefetch(&mu_r[jp]);
+        __builtin_prefetch(&fsum[jp], 1);
+        __builtin_prefetch(&tsum[jp], 1);
+        __builtin_prefetch(&history[std::min(k + 2 * kPrefetch, k_end - 1)], 1);
+      }
       if (j >= range_end) {
         const std::uint32_t q = cursor++;
         if (state[k] & kTouching) {
@@ -421,11 +442,11 @@ EnergyIncrement serial_pair_forces(Particles& p, const PeriodicCell& cell, const
     p.torque[i].setZero();
   }
   Batch b;  // on the stack: the step allocates nothing
-  pair_range<Rolling>(0, pairs.size(), static_cast<std::uint32_t>(n), 0, b, mix, mix.ratio_damping(), cell, dt,
-                      record, pairs.first.data(), pairs.second.data(), pairs.image.data(), pairs.history.data(),
-                      pairs.state.data(), pairs.force.data(), nullptr, p.position.data(), p.velocity.data(),
-                      p.angular_velocity.data(), p.radius.data(), p.mass.data(), p.rolling_friction.data(),
-                      p.force.data(), p.torque.data(), chunk_sums);
+  auto range = n >= kPrefetchFrom ? pair_range<Rolling, true> : pair_range<Rolling, false>;
+  range(0, pairs.size(), static_cast<std::uint32_t>(n), 0, b, mix, mix.ratio_damping(), cell, dt, record,
+        pairs.first.data(), pairs.second.data(), pairs.image.data(), pairs.history.data(), pairs.state.data(),
+        pairs.force.data(), nullptr, p.position.data(), p.velocity.data(), p.angular_velocity.data(),
+        p.radius.data(), p.mass.data(), p.rolling_friction.data(), p.force.data(), p.torque.data(), chunk_sums);
   EnergyIncrement total;
   for (std::size_t c = 0; c < (pairs.size() + kPairChunk - 1) / kPairChunk; ++c) total += chunk_sums[c];
   return total;
@@ -490,9 +511,9 @@ EnergyIncrement threaded_pair_forces(Particles& p, const PeriodicCell& cell, con
         tsum[j] += load[q].torque_second;
       }
       b.deferred = ranges.deferred.data() + g * kPairChunk;
-      pair_range<Rolling>(off[i0], off[i1], i1, crossing_offset[g], b, mix, ratio_damping, cell, dt, record, first,
-                          second, image, history, state, pair_force, load, x, v, w, r, mass, mu_r, fsum, tsum,
-                          chunk_sums);
+      auto range = p.size() >= kPrefetchFrom ? pair_range<Rolling, true> : pair_range<Rolling, false>;
+      range(off[i0], off[i1], i1, crossing_offset[g], b, mix, ratio_damping, cell, dt, record, first, second, image,
+            history, state, pair_force, load, x, v, w, r, mass, mu_r, fsum, tsum, chunk_sums);
       ranges.deferred_count[g] = b.ndeferred;
     }
   }

@@ -32,6 +32,7 @@ MotionIncrement advance(Particles& p, const WallContactList& walls, const Motion
   const double alpha = s.local_damping;
   const bool has_gravity = s.gravity.squaredNorm() > 0.0;
   const std::int32_t* driver_wall = p.driver_wall.data();
+  const double affine_shear = s.affine_shear, affine_z0 = s.affine_z0;
 
 #pragma omp parallel for schedule(static) num_threads(threads) if (nchunks > 1)
   for (std::size_t c = 0; c < nchunks; ++c) {
@@ -67,18 +68,23 @@ MotionIncrement advance(Particles& p, const WallContactList& walls, const Motion
       // Work over the step at the mean velocity matches the leapfrog kinetic energy change.
       if (alpha > 0.0) sum.damping -= 0.5 * dt * (fd.dot(v0 + v1) + td.dot(w0 + w1));
       if (has_gravity) sum.body += 0.5 * dt * m * s.gravity.dot(v0 + v1);
-      sum.max_d2 = std::max(sum.max_d2, (p.position[i] - reference[i]).squaredNorm());
+      Vec3 u = p.position[i] - reference[i];
+      sum.max_d2 = std::max(sum.max_d2, u.squaredNorm());
+      u.x() -= affine_shear * (reference[i].z() - affine_z0);
+      sum.max_w2 = std::max(sum.max_w2, u.squaredNorm());
     }
     scratch.chunks[c] = sum;
   }
   MotionIncrement out;
-  double max_d2 = 0.0;
+  double max_d2 = 0.0, max_w2 = 0.0;
   for (std::size_t c = 0; c < nchunks; ++c) {
     out.damping_dissipated += scratch.chunks[c].damping;
     out.body_work += scratch.chunks[c].body;
     max_d2 = std::max(max_d2, scratch.chunks[c].max_d2);
+    max_w2 = std::max(max_w2, scratch.chunks[c].max_w2);
   }
   out.max_displacement = std::sqrt(max_d2);
+  out.max_nonaffine = std::sqrt(max_w2);
   return out;
 }
 

@@ -14,19 +14,25 @@ struct MotionSettings {
   double dt = 0.0;             // s
   double local_damping = 0.0;  // alpha in [0, 1): F_d = -alpha |F| sign(v), per component
   Vec3 gravity = Vec3::Zero(); // m/s^2
+  // The affine part of the displacement since the last neighbour build, in a sheared
+  // cell: x gains affine_shear (z_ref - affine_z0) (affine_shear is the cell's shear
+  // strain since that build, as it will stand after this step).
+  double affine_shear = 0.0;
+  double affine_z0 = 0.0;
 };
 
 struct MotionIncrement {
   double damping_dissipated = 0.0;  // J
   double body_work = 0.0;           // J
   double max_displacement = 0.0;    // m, largest |x - x_ref|
+  double max_nonaffine = 0.0;       // m, largest |x - x_ref - affine part| (= the above unsheared)
 };
 
 // Adds each particle's wall contacts to its pair sums (already in particles.force/torque,
 // from compute_pair_forces), stores the totals there, and advances velocities and positions.
 struct MotionScratch {
   struct Chunk {
-    double damping = 0.0, body = 0.0, max_d2 = 0.0;
+    double damping = 0.0, body = 0.0, max_d2 = 0.0, max_w2 = 0.0;
   };
   std::vector<Chunk> chunks;
 };

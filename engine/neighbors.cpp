@@ -50,6 +50,7 @@ void NeighborList::build(Particles& p, PeriodicCell& cell, const std::vector<Wal
     wall_reach_[w] = extent + 2.0 * rmax + skin;
   }
   affine_slack_ = 0.0;
+  max_cutoff_ = 2.0 * rmax + skin;
   ++builds_;
   built_ = true;
 }
@@ -97,10 +98,18 @@ void NeighborList::keep_history(std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) old_particle_offset_[i + 1] += old_particle_offset_[i];
 }
 
-bool NeighborList::stale(double max_displacement, const PeriodicCell& cell, const std::vector<Wall>& walls,
-                         double skin) const {
+double NeighborList::shear_since_build(const PeriodicCell& cell, double shear_offset) const {
+  return cell.sheared() ? (shear_offset - reference_offset_) / cell.length().z() : 0.0;
+}
+
+bool NeighborList::stale(double max_nonaffine, double max_displacement, const PeriodicCell& cell,
+                         const std::vector<Wall>& walls, double skin) const {
   if (!built_) return true;
-  if (2.0 * max_displacement + std::abs(cell.shear_offset - reference_offset_) + affine_slack_ > skin) return true;
+  // A pair's separation d = d_ref + d_gamma d_ref,z e_x + (w_j - w_i), so |d| >= (1 -
+  // |d_gamma|) |d_ref| - 2 max|w|; with |d_ref| >= R_i + R_j + skin for every pair
+  // outside the list, none can touch while the sum below stays within the skin.
+  const double dgamma = std::abs(shear_since_build(cell, cell.shear_offset));
+  if (2.0 * max_nonaffine + dgamma * max_cutoff_ + affine_slack_ > skin) return true;
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const double turn = (walls[w].normal - wall_reference_normal_[w]).norm();
     const double travel = (walls[w].point - wall_reference_point_[w]).norm() + turn * wall_reach_[w];
@@ -313,7 +322,7 @@ void NeighborList::build_wall_candidates(const Particles& p, const std::vector<W
 
 NeighborList::State NeighborList::state() const {
   return {reference_, reference_offset_, wall_reference_point_, wall_reference_normal_, wall_reach_, affine_slack_,
-          builds_};
+          max_cutoff_, builds_};
 }
 
 void NeighborList::restore(const State& s, PairList pairs, WallContactList walls) {
@@ -323,6 +332,7 @@ void NeighborList::restore(const State& s, PairList pairs, WallContactList walls
   wall_reference_normal_ = s.wall_reference_normal;
   wall_reach_ = s.wall_reach;
   affine_slack_ = s.affine_slack;
+  max_cutoff_ = s.max_cutoff;
   builds_ = s.builds;
   pairs_ = std::move(pairs);
   walls_ = std::move(walls);

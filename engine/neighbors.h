@@ -20,10 +20,15 @@ class NeighborList {
   // moving the history of every surviving contact into the new lists.
   void build(Particles& particles, PeriodicCell& cell, const std::vector<Wall>& walls, double skin);
 
-  // True when a contact not in the lists could have formed since the last build:
-  // 2 max|dx| + |d shear offset| > skin, or max|dx| + wall travel > skin.
-  bool stale(double max_displacement, const PeriodicCell& cell, const std::vector<Wall>& walls,
-             double skin) const;
+  // True when a contact not in the lists could have formed since the last build. Pairs:
+  // 2 max|w| + |d gamma| max cutoff > skin, where w is a particle's displacement less the
+  // affine part of the cell's shear since the build (d gamma = d offset / Lz; see
+  // docs/engine.md: the bound holds for every pair and image, and unlike 2 max|dx| +
+  // |d offset| it does not grow with the box). Walls: max|dx| + wall travel > skin.
+  bool stale(double max_nonaffine, double max_displacement, const PeriodicCell& cell,
+             const std::vector<Wall>& walls, double skin) const;
+  // The cell's shear strain since the last build, given its shear offset.
+  double shear_since_build(const PeriodicCell& cell, double shear_offset) const;
 
   // How many threads the force loop runs on: with more than one, each build also cuts
   // the particles into ranges and lists the pairs that cross them (thread_ranges.h).
@@ -55,6 +60,7 @@ class NeighborList {
     std::vector<Vec3> wall_reference_normal;
     std::vector<double> wall_reach;
     double affine_slack = 0.0;
+    double max_cutoff = 0.0;
     std::uint64_t builds = 0;
   };
   State state() const;
@@ -78,6 +84,7 @@ class NeighborList {
   std::vector<std::int32_t> cell_head_, cell_next_;
   ThreadRanges ranges_;
   double affine_slack_ = 0.0;
+  double max_cutoff_ = 0.0;  // 2 max R + skin at the last build
   std::uint64_t builds_ = 0;
   bool built_ = false;
   int threads_ = 1;

@@ -217,11 +217,18 @@ void Simulation::prepare() {
 void Simulation::step(std::uint64_t n) {
   if (n == 0) return;
   prepare();
-  const MotionSettings motion{dt_, settings_.local_damping, settings_.gravity};
+  MotionSettings motion{dt_, settings_.local_damping, settings_.gravity};
   for (std::uint64_t s = 0; s < n; ++s) {
-    if (neighbors_.stale(max_displacement_, cell_, walls_, skin_)) {
+    if (neighbors_.stale(max_nonaffine_, max_displacement_, cell_, walls_, skin_)) {
       neighbors_.build(particles_, cell_, walls_, skin_);
       max_displacement_ = 0.0;
+      max_nonaffine_ = 0.0;
+    }
+    if (cell_.sheared()) {
+      // The offset as cell_.advance will leave it, the same expression to the bit.
+      const double next_offset = cell_.shear_offset + cell_.shear_rate * cell_.length().z() * dt_;
+      motion.affine_shear = neighbors_.shear_since_build(cell_, next_offset);
+      motion.affine_z0 = 0.5 * (cell_.lo.z() + cell_.hi.z());
     }
     // Attached particles take their walls' motion (runs without them skip all three calls).
     if (!attached_.empty()) prescribe_attached_velocities(particles_, attached_, walls_);
@@ -233,10 +240,16 @@ void Simulation::step(std::uint64_t n) {
     const MotionIncrement mi = advance_particles(particles_, neighbors_.wall_contacts(), motion,
                                                  neighbors_.reference_position(), motion_scratch_, threads_);
     max_displacement_ = mi.max_displacement;
+    max_nonaffine_ = mi.max_nonaffine;
     if (!attached_.empty()) {
       e.boundary += load_walls_from_attached(particles_, attached_, walls_, neighbors_.pairs(), wall_loads_, dt_);
-      max_displacement_ = std::max(max_displacement_, carry_attached_particles(particles_, attached_, walls_, dt_,
-                                                                               neighbors_.reference_position()));
+      // Attached particles move with their walls, not with the cell: their non-affine
+      // part is bounded by the whole displacement plus the affine one at |z - z0| <= Lz / 2.
+      const double carried =
+          carry_attached_particles(particles_, attached_, walls_, dt_, neighbors_.reference_position());
+      max_displacement_ = std::max(max_displacement_, carried);
+      max_nonaffine_ =
+          std::max(max_nonaffine_, carried + std::abs(motion.affine_shear) * 0.5 * cell_.length().z());
     }
     for (Wall& w : walls_) move_wall(w, dt_);
     cell_.advance(dt_);

@@ -159,7 +159,8 @@ class Simulation {
   double skin_ = 0.0;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;
-  double max_displacement_ = 0.0;
+  double max_displacement_ = 0.0;  // largest |x - x_ref| since the last build (walls)
+  double max_nonaffine_ = 0.0;     // the same less the cell's affine shear (pairs)
   int threads_ = 1;
   std::mt19937_64 rng_;
   std::vector<EnergyIncrement> force_chunks_;

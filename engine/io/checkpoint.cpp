@@ -11,7 +11,7 @@ namespace shearlab::engine {
 
 namespace {
 
-constexpr std::int64_t kFormat = 1;
+constexpr std::int64_t kFormat = 2;  // 2: the non-affine displacement and the list's largest cutoff
 
 void put_vec3(io::Hdf5File& f, const std::string& path, const std::vector<Vec3>& v) {
   f.write(path, v.empty() ? nullptr : v.data()->data(), 3 * v.size(), {v.size(), 3});
@@ -91,7 +91,8 @@ void save_checkpoint(const Simulation& sim, const std::string& path) {
     const EnergyLedger& l = sim.ledger_;
     f.write("/state/scalars", std::vector<double>{sim.dt_, sim.skin_, sim.time_, sim.max_displacement_,
                                                   l.friction_dissipated, l.rolling_dissipated, l.dashpot_dissipated,
-                                                  l.damping_dissipated, l.boundary_work, l.body_work});
+                                                  l.damping_dissipated, l.boundary_work, l.body_work,
+                                                  sim.max_nonaffine_});
     f.set_attribute("/state", "steps", static_cast<std::int64_t>(sim.steps_));
     std::ostringstream rng;
     rng << sim.rng_;
@@ -138,7 +139,7 @@ void save_checkpoint(const Simulation& sim, const std::string& path) {
     f.set_attribute("/neighbors", "built", static_cast<std::int64_t>(sim.neighbors_.built() ? 1 : 0));
     f.set_attribute("/neighbors", "builds", static_cast<std::int64_t>(ns.builds));
     put_vec3(f, "/neighbors/reference", ns.reference);
-    f.write("/neighbors/scalars", std::vector<double>{ns.reference_offset, ns.affine_slack});
+    f.write("/neighbors/scalars", std::vector<double>{ns.reference_offset, ns.affine_slack, ns.max_cutoff});
     put_vec3(f, "/neighbors/wall_reference_point", ns.wall_reference_point);
     put_vec3(f, "/neighbors/wall_reference_normal", ns.wall_reference_normal);
     put_d(f, "/neighbors/wall_reach", ns.wall_reach);
@@ -169,7 +170,10 @@ void save_checkpoint(const Simulation& sim, const std::string& path) {
 Simulation load_checkpoint(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path, "", "no such checkpoint");
   io::Hdf5File f(path, io::Hdf5File::Mode::read);
-  if (f.attribute_int("/", "format") != kFormat) throw InputError(path, "format", "unknown checkpoint format");
+  if (const std::int64_t format = f.attribute_int("/", "format"); format != kFormat)
+    throw InputError(path, "format",
+                     "checkpoint format " + std::to_string(format) + " is not this version's (" +
+                         std::to_string(kFormat) + "): written by another shearlab version, start the run afresh");
   SimulationSettings s;
   const auto cm = get_d(f, "/settings/contact");
   ContactModel& m = s.contact;
@@ -210,6 +214,7 @@ Simulation load_checkpoint(const std::string& path) {
   sim.time_ = sc[2];
   sim.max_displacement_ = sc[3];
   sim.ledger_ = {sc[4], sc[5], sc[6], sc[7], sc[8], sc[9]};
+  sim.max_nonaffine_ = sc[10];
   sim.steps_ = static_cast<std::uint64_t>(f.attribute_int("/state", "steps"));
   std::istringstream rng(f.attribute_string("/state", "rng"));
   rng >> sim.rng_;
@@ -267,6 +272,7 @@ Simulation load_checkpoint(const std::string& path) {
     const auto nsc = get_d(f, "/neighbors/scalars");
     ns.reference_offset = nsc[0];
     ns.affine_slack = nsc[1];
+    ns.max_cutoff = nsc[2];
     get_vec3(f, "/neighbors/wall_reference_point", ns.wall_reference_point);
     get_vec3(f, "/neighbors/wall_reference_normal", ns.wall_reference_normal);
     f.read("/neighbors/wall_reach", ns.wall_reach);

@@ -135,3 +135,83 @@ TEST(ContactHistory, survives_neighbour_rebuilds) {
   EXPECT_NEAR(fs.norm(), kn / 2 * u, 1e-3 * kn / 2 * u);  // 0.1 %
   EXPECT_LT(fs.x(), 0.0);  // it resists the motion of the upper sphere
 }
+
+namespace {
+
+// Touching pairs by brute force over all pairs and the images around the box, with the
+// Lees-Edwards offset the next step will use.
+std::size_t touching_pairs_brute_force(const Simulation& sim) {
+  const auto& x = sim.particles().position;
+  const auto& r = sim.particles().radius;
+  const PeriodicCell& c = sim.cell();
+  const Vec3 l = c.length();
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::size_t j = i + 1; j < x.size(); ++j)
+      for (int iz = -1; iz <= 1; ++iz)
+        for (int iy = -1; iy <= 1; ++iy)
+          for (int ix = -3; ix <= 3; ++ix) {
+            const Vec3 d = x[j] + Vec3(ix * l.x() + iz * c.shear_offset, iy * l.y(), iz * l.z()) - x[i];
+            if (d.norm() < r[i] + r[j]) ++n;
+          }
+  return n;
+}
+
+// The same packing copied n x n x n: every copy moves as the original (the same local
+// state everywhere), in a box n times as high.
+Simulation tiled(const Simulation& sim, int n) {
+  PeriodicCell c = sim.cell();
+  const Vec3 l = c.length();
+  c.hi = c.lo + n * l;
+  Simulation out(sim.settings(), c);
+  const Particles& p = sim.particles();
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b)
+      for (int d = 0; d < n; ++d)
+        for (std::size_t i = 0; i < p.size(); ++i)
+          out.add_particle({.position = p.position[i] + Vec3(a * l.x(), b * l.y(), d * l.z()),
+                            .radius = p.radius[i],
+                            .rolling_friction = p.rolling_friction[i]});
+  return out;
+}
+
+}  // namespace
+
+TEST(NeighborList, a_sheared_cell_finds_every_contact) {
+  // Sheared fast (200 1/s: the top of the cell moves a skin in a few hundred steps), the
+  // list is checked against brute force every 20 steps, across several rebuilds.
+  Simulation sim = test::dense_periodic_packing(300, 0.6, 1);
+  test::start_simple_shear(sim, 200.0);
+  sim.step(1);
+  const std::uint64_t builds0 = sim.neighbor_builds();
+  const int checks = 150, every = 20;
+  std::size_t checked = 0;
+  for (int k = 0; k < checks; ++k) {
+    sim.step(every - 1);
+    const std::size_t expected = touching_pairs_brute_force(sim);
+    sim.step(1);
+    ASSERT_EQ(sim.contact_count(), expected) << "check " << k;
+    checked += expected;
+  }
+  ASSERT_GT(checked, 100u * checks);
+  EXPECT_GE(sim.neighbor_builds() - builds0, 4u);  // the criterion was exercised
+}
+
+TEST(NeighborList, rebuilds_of_a_sheared_cell_do_not_grow_with_its_height) {
+  // Rebuilds follow the motion relative to the affine field (and the strain times the
+  // largest cutoff), so the same local state in a box twice as high rebuilds as often. The
+  // earlier test 2 max|dx| + |d offset| > skin rebuilt in proportion to the height (here 6
+  // and 10 times; now 4 and 4).
+  const Simulation base = test::dense_periodic_packing(300, 0.6, 1);
+  std::uint64_t builds[2] = {0, 0};
+  for (int n = 1; n <= 2; ++n) {
+    Simulation sim = tiled(base, n);
+    test::start_simple_shear(sim, 50.0);
+    sim.step(1);
+    const std::uint64_t b0 = sim.neighbor_builds();
+    sim.step(3000);
+    builds[n - 1] = sim.neighbor_builds() - b0;
+  }
+  EXPECT_GE(builds[0], 2u);
+  EXPECT_LE(builds[1], builds[0] + 1) << "one box: " << builds[0];
+}
