@@ -385,6 +385,12 @@ void pair_range(std::size_t k_begin, std::size_t k_end, std::uint32_t range_end,
   write_back<Rolling>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, load, fsum, tsum, energy);
 }
 
+// The pair loop for a run of n particles: with prefetching past the caches (kPrefetchFrom).
+template <bool Rolling>
+auto pair_range_for(std::size_t n) {
+  return n >= kPrefetchFrom ? pair_range<Rolling, true> : pair_range<Rolling, false>;
+}
+
 template <bool Rolling>
 SHEARLAB_INLINE void store_crossing(Batch& b, const PairMixing& mix, bool ratio_damping, double dt,
                                     contact::History* __restrict history, std::uint8_t* __restrict state,
@@ -442,7 +448,7 @@ EnergyIncrement serial_pair_forces(Particles& p, const PeriodicCell& cell, const
     p.torque[i].setZero();
   }
   Batch b;  // on the stack: the step allocates nothing
-  auto range = n >= kPrefetchFrom ? pair_range<Rolling, true> : pair_range<Rolling, false>;
+  auto range = pair_range_for<Rolling>(n);
   range(0, pairs.size(), static_cast<std::uint32_t>(n), 0, b, mix, mix.ratio_damping(), cell, dt, record,
         pairs.first.data(), pairs.second.data(), pairs.image.data(), pairs.history.data(), pairs.state.data(),
         pairs.force.data(), nullptr, p.position.data(), p.velocity.data(), p.angular_velocity.data(),
@@ -511,7 +517,7 @@ EnergyIncrement threaded_pair_forces(Particles& p, const PeriodicCell& cell, con
         tsum[j] += load[q].torque_second;
       }
       b.deferred = ranges.deferred.data() + g * kPairChunk;
-      auto range = p.size() >= kPrefetchFrom ? pair_range<Rolling, true> : pair_range<Rolling, false>;
+      auto range = pair_range_for<Rolling>(p.size());
       range(off[i0], off[i1], i1, crossing_offset[g], b, mix, ratio_damping, cell, dt, record, first, second, image,
             history, state, pair_force, load, x, v, w, r, mass, mu_r, fsum, tsum, chunk_sums);
       ranges.deferred_count[g] = b.ndeferred;
