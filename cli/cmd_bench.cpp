@@ -211,18 +211,7 @@ void run_bench(const BenchOptions& o) {
   std::vector<ParticleSpec> specs = load_or_make(o, side);
   if (o.tile < 1 || o.tile > 20) throw InputError("command line", "--tile", "must be in [1, 20]");
   if (o.tile > 1) {
-    // Periodic copies side by side: the same local structure at tile^3 times the size.
-    std::vector<ParticleSpec> tiled;
-    tiled.reserve(specs.size() * o.tile * o.tile * o.tile);
-    for (int a = 0; a < o.tile; ++a)
-      for (int b = 0; b < o.tile; ++b)
-        for (int c = 0; c < o.tile; ++c)
-          for (ParticleSpec s : specs) {
-            for (int k = 0; k < 3; ++k) s.position[k] -= side * std::floor(s.position[k] / side);
-            s.position += side * Vec3(a, b, c);
-            tiled.push_back(s);
-          }
-    specs.swap(tiled);
+    specs = periodic_tiling(specs, Vec3::Zero(), Vec3::Constant(side), o.tile);
     side *= o.tile;
   }
   if (o.sort) sort_spatially(specs, side);

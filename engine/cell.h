@@ -39,10 +39,13 @@ struct PeriodicCell {
     return {im[2] * shear_rate * length().z(), 0.0, 0.0};
   }
 
+  // The Lees-Edwards offset one step of dt from now (what advance(dt) leaves).
+  double offset_after(double dt) const { return shear_offset + shear_rate * length().z() * dt; }
+
   // Advance the Lees-Edwards offset by one step.
   void advance(double dt) {
     if (!sheared()) return;
-    shear_offset += shear_rate * length().z() * dt;
+    shear_offset = offset_after(dt);
     shear_strain += shear_rate * dt;
   }
 

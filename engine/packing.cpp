@@ -93,4 +93,20 @@ std::uint64_t compress_periodic(Simulation& sim, double target, std::uint64_t se
   return steps;
 }
 
+std::vector<ParticleSpec> periodic_tiling(const std::vector<ParticleSpec>& specs, const Vec3& lo, const Vec3& length,
+                                          int n) {
+  std::vector<ParticleSpec> out;
+  out.reserve(specs.size() * static_cast<std::size_t>(n * n * n));
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b)
+      for (int c = 0; c < n; ++c)
+        for (ParticleSpec s : specs) {
+          for (int k = 0; k < 3; ++k)
+            s.position[k] -= length[k] * std::floor((s.position[k] - lo[k]) / length[k]);
+          s.position += Vec3(a * length.x(), b * length.y(), c * length.z());
+          out.push_back(s);
+        }
+  return out;
+}
+
 }  // namespace shearlab::engine

@@ -23,4 +23,10 @@ std::uint64_t compress_periodic(Simulation& sim, double target, std::uint64_t se
 
 double solid_fraction(const Simulation& sim);
 
+// n x n x n periodic copies of a packing in the box [lo, lo + length): each particle is
+// first wrapped into the box, then shifted by whole box lengths. The same local structure
+// everywhere, n^3 times the particles, in a box n times as long each way.
+std::vector<ParticleSpec> periodic_tiling(const std::vector<ParticleSpec>& specs, const Vec3& lo, const Vec3& length,
+                                          int n);
+
 }  // namespace shearlab::engine

@@ -225,9 +225,8 @@ void Simulation::step(std::uint64_t n) {
       max_nonaffine_ = 0.0;
     }
     if (cell_.sheared()) {
-      // The offset as cell_.advance will leave it, the same expression to the bit.
-      const double next_offset = cell_.shear_offset + cell_.shear_rate * cell_.length().z() * dt_;
-      motion.affine_shear = neighbors_.shear_since_build(cell_, next_offset);
+      // Measured against the offset this step's cell_.advance leaves.
+      motion.affine_shear = neighbors_.shear_since_build(cell_, cell_.offset_after(dt_));
       motion.affine_z0 = 0.5 * (cell_.lo.z() + cell_.hi.z());
     }
     // Attached particles take their walls' motion (runs without them skip all three calls).

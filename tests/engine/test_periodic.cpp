@@ -157,21 +157,18 @@ std::size_t touching_pairs_brute_force(const Simulation& sim) {
   return n;
 }
 
-// The same packing copied n x n x n: every copy moves as the original (the same local
-// state everywhere), in a box n times as high.
+// The same packing copied n x n x n (periodic_tiling): every copy moves as the original,
+// in a box n times as high.
 Simulation tiled(const Simulation& sim, int n) {
   PeriodicCell c = sim.cell();
   const Vec3 l = c.length();
   c.hi = c.lo + n * l;
-  Simulation out(sim.settings(), c);
   const Particles& p = sim.particles();
-  for (int a = 0; a < n; ++a)
-    for (int b = 0; b < n; ++b)
-      for (int d = 0; d < n; ++d)
-        for (std::size_t i = 0; i < p.size(); ++i)
-          out.add_particle({.position = p.position[i] + Vec3(a * l.x(), b * l.y(), d * l.z()),
-                            .radius = p.radius[i],
-                            .rolling_friction = p.rolling_friction[i]});
+  std::vector<ParticleSpec> specs;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    specs.push_back({.position = p.position[i], .radius = p.radius[i], .rolling_friction = p.rolling_friction[i]});
+  Simulation out(sim.settings(), c);
+  for (const ParticleSpec& s : periodic_tiling(specs, sim.cell().lo, l, n)) out.add_particle(s);
   return out;
 }
 
