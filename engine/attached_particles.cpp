@@ -39,11 +39,12 @@ double load_walls_from_attached(const Particles& p, const std::vector<std::uint3
   return work;
 }
 
-double carry_attached_particles(Particles& p, const std::vector<std::uint32_t>& attached,
-                                const std::vector<Wall>& walls, double dt,
-                                const std::vector<Vec3>& reference) {
-  double max_d2 = 0.0;
+CarriedMotion carry_attached_particles(Particles& p, const std::vector<std::uint32_t>& attached,
+                                       const std::vector<Wall>& walls, double dt,
+                                       const std::vector<Vec3>& reference, double step_shear, double z0) {
+  double max_d2 = 0.0, max_e2 = 0.0;
   for (const std::uint32_t i : attached) {
+    const Vec3 x0 = p.position[i];
     const Wall& w = walls[static_cast<std::size_t>(p.driver_wall[i])];
     const double rate = w.angular_velocity.norm();
     if (rate == 0.0) {
@@ -55,8 +56,11 @@ double carry_attached_particles(Particles& p, const std::vector<std::uint32_t>& 
     }
     p.rotation[i] += dt * w.angular_velocity;
     if (!reference.empty()) max_d2 = std::max(max_d2, (p.position[i] - reference[i]).squaredNorm());
+    Vec3 e = p.position[i] - x0;
+    e.x() -= step_shear * (x0.z() - z0);
+    max_e2 = std::max(max_e2, e.squaredNorm());
   }
-  return std::sqrt(max_d2);
+  return {std::sqrt(max_d2), std::sqrt(max_e2)};
 }
 
 }  // namespace shearlab::engine

@@ -38,9 +38,15 @@ double load_walls_from_attached(const Particles& p, const std::vector<std::uint3
 // Moves each attached particle with its wall's rigid motion over dt (translation, then the
 // rotation about the moved hinge, as move_wall; called before the walls move) and turns its
 // accumulated rotation with the wall's spin. Returns the largest distance of an attached
-// particle from its `reference` position (the neighbour list's staleness test needs it).
-double carry_attached_particles(Particles& p, const std::vector<std::uint32_t>& attached,
-                                const std::vector<Wall>& walls, double dt,
-                                const std::vector<Vec3>& reference);
+// particle from its `reference` position (the neighbour list's staleness test needs it),
+// and the largest step of one less the cell's affine shear over the step (step_shear about
+// z0; the pairs' approach bound, NeighborList::close_in).
+struct CarriedMotion {
+  double max_displacement = 0.0;   // m, from the reference
+  double max_step_nonaffine = 0.0;  // m, this step
+};
+CarriedMotion carry_attached_particles(Particles& p, const std::vector<std::uint32_t>& attached,
+                                       const std::vector<Wall>& walls, double dt,
+                                       const std::vector<Vec3>& reference, double step_shear, double z0);
 
 }  // namespace shearlab::engine

@@ -26,6 +26,21 @@ struct PairList {
   std::vector<std::uint8_t> state;
   std::vector<Vec3> force;  // on `second` this step (first gets the opposite), N
   std::vector<std::uint32_t> first_offset;  // pairs of particle i as first: [off[i], off[i+1])
+  // Screening only where a contact may have formed. `approach` bounds how far any listed
+  // pair whose separation stays within `reach` (the list's largest cutoff) can have closed
+  // since the build (the sum over steps of 2 max|e| + |d gamma| reach, e a particle's step
+  // less the affine shear: NeighborList::close_in); a pair found apart with gap g needs no
+  // screening until `approach` has grown by min(g, reach - R_i - R_j) beyond its value
+  // then, and `screen_at` holds that mark (0: screen every step). Exact: a pair skipped
+  // cannot touch, so the results are those of screening every pair.
+  std::vector<double> screen_at;
+  double approach = 0.0;  // m
+  double reach = 0.0;     // m
+
+  void reset_screening() {
+    screen_at.assign(first.size(), 0.0);
+    approach = 0.0;
+  }
 
   std::size_t size() const { return first.size(); }
   void resize(std::size_t n) {
@@ -35,6 +50,7 @@ struct PairList {
     history.resize(n);
     state.resize(n);
     force.resize(n);
+    screen_at.resize(n);
   }
 };
 

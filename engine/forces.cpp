@@ -66,6 +66,10 @@ struct alignas(4096) Batch {
   std::uint32_t deferred_chunk = 0xffffffffu;
   DeferredEnergy* deferred = nullptr;
   std::uint32_t ndeferred = 0;
+  // Screening (contacts.h): the pairs' approach bound and reach this step, and the pairs of
+  // one chunk that are screened (in ascending order).
+  double approach = 0.0, reach = 0.0;
+  alignas(64) std::uint32_t screened[kPairChunk];
 };
 
 using contact::LaneVec;
@@ -152,8 +156,8 @@ void evaluate_batch(Batch& b, const PairMixing& mix, bool ratio_damping, double 
 #define SHEARLAB_PAIR_ARRAYS                                                                             \
   const std::uint32_t *__restrict first, const std::uint32_t *__restrict second,                         \
       const Image *__restrict image, contact::History *__restrict history, std::uint8_t *__restrict state, \
-      Vec3 *__restrict pair_force
-#define SHEARLAB_PAIR_ARGS first, second, image, history, state, pair_force
+      Vec3 *__restrict pair_force, double *__restrict screen_at
+#define SHEARLAB_PAIR_ARGS first, second, image, history, state, pair_force, screen_at
 #define SHEARLAB_PARTICLE_ARRAYS                                                                   \
   const Vec3 *__restrict x, const Vec3 *__restrict v, const Vec3 *__restrict w,                    \
       const double *__restrict r, const double *__restrict mass, const double *__restrict mu_r
@@ -232,6 +236,7 @@ template <bool Rolling>
 SHEARLAB_INLINE void write_back(Batch& b, const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell,
                                 double dt, bool record, SHEARLAB_PAIR_ARRAYS, const CrossingLoad* __restrict load,
                                 Vec3* __restrict fsum, Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
+  (void)screen_at;  // touching pairs keep their mark
   evaluate_batch<Rolling>(b, mix, ratio_damping, dt);
   int s = 0;
   // The energies, chunk by chunk: a chunk's running sum is continued from where the last
@@ -313,6 +318,36 @@ SHEARLAB_INLINE void end_contact(std::size_t k, contact::History* __restrict his
   pair_force[k] = Vec3::Zero();  // also when not recording: apart means zero
 }
 
+// The same, and the pair is not screened again until the approach bound has grown by its
+// gap (capped where the bound stops holding: contacts.h), less a margin far above the
+// round-off of the gap and of the bound's sums (1e-16 relative).
+SHEARLAB_INLINE void found_apart(const Batch& b, std::size_t k, double dist2, double rsum,
+                                 contact::History* __restrict history, std::uint8_t* __restrict state,
+                                 Vec3* __restrict pair_force, double* __restrict screen_at) {
+  end_contact(k, history, state, pair_force);
+  const double gap = std::min(std::sqrt(dist2), b.reach) - rsum;
+  screen_at[k] = b.approach + std::max(0.0, gap * (1.0 - 1e-6) - 1e-10 * b.reach);
+}
+
+// The pairs of [k0, k1) to screen this step, into b.screened; with Crossing, also every
+// pair whose second body is at or beyond range_end (pair_range counts those).
+template <bool Crossing>
+SHEARLAB_INLINE std::size_t pairs_to_screen(Batch& b, std::size_t k0, std::size_t k1, std::uint32_t range_end,
+                                            const std::uint32_t* __restrict second,
+                                            const double* __restrict screen_at) {
+  // Branch-free: the outcome is close to a coin toss per pair (about half are apart), and
+  // the loop that follows then sees nearly only touching pairs, a branch it predicts.
+  std::size_t n = 0;
+  const double a = b.approach;
+  for (std::size_t k = k0; k < k1; ++k) {
+    b.screened[n] = static_cast<std::uint32_t>(k);
+    bool due = screen_at[k] <= a;
+    if constexpr (Crossing) due = due | (second[k] >= range_end);
+    n += due ? 1 : 0;
+  }
+  return n;
+}
+
 // Passes 1 to 3 over one thread's range of pairs [k_begin, k_end) (those of its
 // particles), the energies into the sums of the fixed chunks of kPairChunk pairs (those of
 // the one-thread loop). Batches run on across chunks. A pair whose second body is at or
@@ -328,6 +363,8 @@ void pair_range(std::size_t k_begin, std::size_t k_end, std::uint32_t range_end,
   b.nseg = 0;
   b.ndeferred = 0;
   b.deferred_chunk = k_begin % kPairChunk != 0 ? static_cast<std::uint32_t>(k_begin / kPairChunk) : 0xffffffffu;
+  // Pairs may cross into later ranges only in threaded runs (load is null only where none do).
+  const bool crossing = load != nullptr;
   for (std::size_t c = k_begin / kPairChunk; c * kPairChunk < k_end; ++c) {
     const std::uint32_t chunk = static_cast<std::uint32_t>(c);
     if (chunk != b.deferred_chunk) energy[c] = EnergyIncrement{};
@@ -337,12 +374,15 @@ void pair_range(std::size_t k_begin, std::size_t k_end, std::uint32_t range_end,
     b.seg_start[b.nseg] = static_cast<std::uint32_t>(b.n);
     ++b.nseg;
     const std::size_t k0 = std::max(k_begin, c * kPairChunk), k1 = std::min(k_end, (c + 1) * kPairChunk);
-    for (std::size_t k = k0; k < k1; ++k) {
+    const std::size_t ns = crossing ? pairs_to_screen<true>(b, k0, k1, range_end, second, screen_at)
+                                    : pairs_to_screen<false>(b, k0, k1, range_end, second, screen_at);
+    for (std::size_t a = 0; a < ns; ++a) {
+      const std::size_t k = b.screened[a];
       const std::uint32_t i = first[k];
       const std::uint32_t j = second[k];
       if constexpr (Prefetch) {
         // The particles of the pair kPrefetch ahead, and its history further ahead.
-        const std::uint32_t jp = second[std::min(k + kPrefetch, k_end - 1)];
+        const std::uint32_t jp = second[b.screened[std::min(a + kPrefetch, ns - 1)]];
         __builtin_prefetch(&x[jp]);
         __builtin_prefetch(&v[jp]);
         __builtin_prefetch(&w[jp]);
@@ -351,7 +391,7 @@ void pair_range(std::size_t k_begin, std::size_t k_end, std::uint32_t range_end,
         __builtin_prefetch(&mu_r[jp]);
         __builtin_prefetch(&fsum[jp], 1);
         __builtin_prefetch(&tsum[jp], 1);
-        __builtin_prefetch(&history[std::min(k + 2 * kPrefetch, k_end - 1)], 1);
+        __builtin_prefetch(&history[b.screened[std::min(a + 2 * kPrefetch, ns - 1)]], 1);
       }
       if (j >= range_end) {
         const std::uint32_t q = cursor++;
@@ -373,7 +413,7 @@ void pair_range(std::size_t k_begin, std::size_t k_end, std::uint32_t range_end,
       const double rsum = r[i] + r[j];
       const double dist2 = d.squaredNorm();
       if (dist2 >= rsum * rsum) {
-        end_contact(k, history, state, pair_force);
+        found_apart(b, k, dist2, rsum, history, state, pair_force, screen_at);
         continue;
       }
       fill_lane(b, static_cast<std::uint32_t>(k), i, j, d, dist2, imaged, im, cell, history[k],
@@ -419,6 +459,7 @@ void crossing_chunk(std::size_t q0, std::size_t q1, const std::uint32_t* __restr
   b.n = 0;
   for (std::size_t q = q0; q < q1; ++q) {
     const std::uint32_t k = crossing[q];
+    if (screen_at[k] > b.approach) continue;  // apart, and cannot have closed yet
     const std::uint32_t i = first[k];
     const std::uint32_t j = second[k];
     const Image im = image[k];
@@ -428,7 +469,7 @@ void crossing_chunk(std::size_t q0, std::size_t q1, const std::uint32_t* __restr
     const double rsum = r[i] + r[j];
     const double dist2 = d.squaredNorm();
     if (dist2 >= rsum * rsum) {
-      end_contact(k, history, state, pair_force);
+      found_apart(b, k, dist2, rsum, history, state, pair_force, screen_at);
       continue;
     }
     b.lane_load[b.n] = static_cast<std::uint32_t>(q);
@@ -448,10 +489,12 @@ EnergyIncrement serial_pair_forces(Particles& p, const PeriodicCell& cell, const
     p.torque[i].setZero();
   }
   Batch b;  // on the stack: the step allocates nothing
+  b.approach = pairs.approach;
+  b.reach = pairs.reach;
   auto range = pair_range_for<Rolling>(n);
   range(0, pairs.size(), static_cast<std::uint32_t>(n), 0, b, mix, mix.ratio_damping(), cell, dt, record,
         pairs.first.data(), pairs.second.data(), pairs.image.data(), pairs.history.data(), pairs.state.data(),
-        pairs.force.data(), nullptr, p.position.data(), p.velocity.data(), p.angular_velocity.data(),
+        pairs.force.data(), pairs.screen_at.data(), nullptr, p.position.data(), p.velocity.data(), p.angular_velocity.data(),
         p.radius.data(), p.mass.data(), p.rolling_friction.data(), p.force.data(), p.torque.data(), chunk_sums);
   EnergyIncrement total;
   for (std::size_t c = 0; c < (pairs.size() + kPairChunk - 1) / kPairChunk; ++c) total += chunk_sums[c];
@@ -477,6 +520,7 @@ EnergyIncrement threaded_pair_forces(Particles& p, const PeriodicCell& cell, con
   contact::History* history = pairs.history.data();
   std::uint8_t* state = pairs.state.data();
   Vec3* pair_force = pairs.force.data();
+  double* screen_at = pairs.screen_at.data();
   const std::uint32_t* off = pairs.first_offset.data();
   const std::uint32_t* crossing = ranges.crossing.data();
   const std::uint32_t* begin = ranges.begin.data();
@@ -496,10 +540,12 @@ EnergyIncrement threaded_pair_forces(Particles& p, const PeriodicCell& cell, con
 #pragma omp parallel num_threads(threads)
   {
     Batch b;  // per thread, on its stack: the step allocates nothing
+    b.approach = pairs.approach;
+    b.reach = pairs.reach;
 #pragma omp for schedule(dynamic, 1)
     for (std::size_t s = 0; s < nslices; ++s)
       crossing_chunk<Rolling>(s * kSlice, std::min(ncross, (s + 1) * kSlice), crossing, b, mix, ratio_damping, cell,
-                              dt, first, second, image, history, state, pair_force, load, x, v, w, r, mass, mu_r);
+                              dt, first, second, image, history, state, pair_force, screen_at, load, x, v, w, r, mass, mu_r);
     // (the implied barrier: every crossing pair is done)
     const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
     for (std::size_t g = static_cast<std::size_t>(omp_get_thread_num()); g < nranges; g += team) {
@@ -519,7 +565,7 @@ EnergyIncrement threaded_pair_forces(Particles& p, const PeriodicCell& cell, con
       b.deferred = ranges.deferred.data() + g * kPairChunk;
       auto range = pair_range_for<Rolling>(p.size());
       range(off[i0], off[i1], i1, crossing_offset[g], b, mix, ratio_damping, cell, dt, record, first, second, image,
-            history, state, pair_force, load, x, v, w, r, mass, mu_r, fsum, tsum, chunk_sums);
+            history, state, pair_force, screen_at, load, x, v, w, r, mass, mu_r, fsum, tsum, chunk_sums);
       ranges.deferred_count[g] = b.ndeferred;
     }
   }

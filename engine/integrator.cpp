@@ -32,7 +32,7 @@ MotionIncrement advance(Particles& p, const WallContactList& walls, const Motion
   const double alpha = s.local_damping;
   const bool has_gravity = s.gravity.squaredNorm() > 0.0;
   const std::int32_t* driver_wall = p.driver_wall.data();
-  const double affine_shear = s.affine_shear, affine_z0 = s.affine_z0;
+  const double affine_shear = s.affine_shear, affine_z0 = s.affine_z0, step_shear = s.step_shear;
 
 #pragma omp parallel for schedule(static) num_threads(threads) if (nchunks > 1)
   for (std::size_t c = 0; c < nchunks; ++c) {
@@ -63,8 +63,15 @@ MotionIncrement advance(Particles& p, const WallContactList& walls, const Motion
       const Vec3 w1 = w0 + (dt * p.inv_inertia[i]) * (t + td);
       p.velocity[i] = v1;
       p.angular_velocity[i] = w1;
-      p.position[i] += dt * v1;
+      const Vec3 x0 = p.position[i];
+      const Vec3 x1 = x0 + dt * v1;
+      p.position[i] = x1;
       p.rotation[i] += dt * w1;
+      // The step as stored (x1 - x0, not dt v1: the pairs' approach bound must hold for
+      // the positions the force loop reads).
+      Vec3 e = x1 - x0;
+      e.x() -= step_shear * (x0.z() - affine_z0);
+      sum.max_e2 = std::max(sum.max_e2, e.squaredNorm());
       // Work over the step at the mean velocity matches the leapfrog kinetic energy change.
       if (alpha > 0.0) sum.damping -= 0.5 * dt * (fd.dot(v0 + v1) + td.dot(w0 + w1));
       if (has_gravity) sum.body += 0.5 * dt * m * s.gravity.dot(v0 + v1);
@@ -76,15 +83,17 @@ MotionIncrement advance(Particles& p, const WallContactList& walls, const Motion
     scratch.chunks[c] = sum;
   }
   MotionIncrement out;
-  double max_d2 = 0.0, max_w2 = 0.0;
+  double max_d2 = 0.0, max_w2 = 0.0, max_e2 = 0.0;
   for (std::size_t c = 0; c < nchunks; ++c) {
     out.damping_dissipated += scratch.chunks[c].damping;
     out.body_work += scratch.chunks[c].body;
     max_d2 = std::max(max_d2, scratch.chunks[c].max_d2);
     max_w2 = std::max(max_w2, scratch.chunks[c].max_w2);
+    max_e2 = std::max(max_e2, scratch.chunks[c].max_e2);
   }
   out.max_displacement = std::sqrt(max_d2);
   out.max_nonaffine = std::sqrt(max_w2);
+  out.max_step_nonaffine = std::sqrt(max_e2);
   return out;
 }
 

@@ -19,6 +19,7 @@ struct MotionSettings {
   // strain since that build, as it will stand after this step).
   double affine_shear = 0.0;
   double affine_z0 = 0.0;
+  double step_shear = 0.0;  // the cell's shear strain over this step alone (0 unsheared)
 };
 
 struct MotionIncrement {
@@ -26,13 +27,14 @@ struct MotionIncrement {
   double body_work = 0.0;           // J
   double max_displacement = 0.0;    // m, largest |x - x_ref|
   double max_nonaffine = 0.0;       // m, largest |x - x_ref - affine part| (= the above unsheared)
+  double max_step_nonaffine = 0.0;  // m, largest |dx - step_shear (z - affine_z0) e_x| of this step
 };
 
 // Adds each particle's wall contacts to its pair sums (already in particles.force/torque,
 // from compute_pair_forces), stores the totals there, and advances velocities and positions.
 struct MotionScratch {
   struct Chunk {
-    double damping = 0.0, body = 0.0, max_d2 = 0.0, max_w2 = 0.0;
+    double damping = 0.0, body = 0.0, max_d2 = 0.0, max_w2 = 0.0, max_e2 = 0.0;
   };
   std::vector<Chunk> chunks;
 };

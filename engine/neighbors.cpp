@@ -51,6 +51,8 @@ void NeighborList::build(Particles& p, PeriodicCell& cell, const std::vector<Wal
   }
   affine_slack_ = 0.0;
   max_cutoff_ = 2.0 * rmax + skin;
+  pairs_.reach = max_cutoff_;
+  pairs_.reset_screening();
   ++builds_;
   built_ = true;
 }
@@ -59,6 +61,22 @@ void NeighborList::stretch(int axis, double lo, double factor, double max_cutoff
   for (Vec3& x : reference_) x[axis] = lo + (x[axis] - lo) * factor;
   if (axis == 0) reference_offset_ *= factor;
   affine_slack_ += std::abs(1.0 - factor) * max_cutoff;
+  // d_axis scales by the factor: a pair within reach closes by at most |1 - factor| reach
+  // (over 1 - |1 - factor|, as in close_in, for the pair that was just outside it).
+  const double s = std::abs(1.0 - factor);
+  pairs_.approach += s < 0.5 ? s * pairs_.reach / (1.0 - s) : std::numeric_limits<double>::infinity();
+}
+
+void NeighborList::close_in(double max_step_nonaffine, double step_shear) {
+  // In one step d = x_j + shift - x_i changes by e_j - e_i + d gamma d_z e_x (the image
+  // shift moves by d gamma Lz per image in z), so |d| closes by at most 2 max|e| +
+  // |d gamma| |d_z|. A pair that ends the step within reach began it within reach plus
+  // that change, hence the 1 / (1 - |d gamma|). An infinite or NaN step screens every
+  // pair until the next build.
+  const double g = std::abs(step_shear);
+  const double closing = g < 0.5 ? (2.0 * max_step_nonaffine + g * pairs_.reach) / (1.0 - g)
+                                  : std::numeric_limits<double>::infinity();
+  pairs_.approach = closing >= 0.0 ? pairs_.approach + closing : std::numeric_limits<double>::infinity();
 }
 
 void NeighborList::keep_history(std::size_t n) {
@@ -335,6 +353,8 @@ void NeighborList::restore(const State& s, PairList pairs, WallContactList walls
   max_cutoff_ = s.max_cutoff;
   builds_ = s.builds;
   pairs_ = std::move(pairs);
+  pairs_.reach = max_cutoff_;
+  pairs_.reset_screening();  // exact either way: screening everything once changes nothing
   walls_ = std::move(walls);
   built_ = true;
   build_ranges();
@@ -351,6 +371,7 @@ std::size_t bytes(const std::vector<T>& v) {
 }
 std::size_t list_bytes(const PairList& l) {
   return bytes(l.first) + bytes(l.second) + bytes(l.image) + bytes(l.history) + bytes(l.state) + bytes(l.force) +
+         bytes(l.screen_at) +
          bytes(l.first_offset);
 }
 std::size_t list_bytes(const WallContactList& l) {

@@ -50,6 +50,11 @@ class NeighborList {
   // the largest cutoff, which the staleness test then counts against the skin.
   void stretch(int axis, double lo, double factor, double max_cutoff);
   bool built() const { return built_; }
+
+  // After a step: the largest step of a particle less the affine shear of the step,
+  // |dx - d gamma (z - z0) e_x|, and that step's d gamma; grows the pairs' approach bound
+  // (contacts.h) by what any listed pair can have closed in it.
+  void close_in(double max_step_nonaffine, double step_shear);
   void invalidate() { built_ = false; }
 
   // For checkpoints: the complete state that decides the next steps.

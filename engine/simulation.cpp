@@ -228,6 +228,7 @@ void Simulation::step(std::uint64_t n) {
       // Measured against the offset this step's cell_.advance leaves.
       motion.affine_shear = neighbors_.shear_since_build(cell_, cell_.offset_after(dt_));
       motion.affine_z0 = 0.5 * (cell_.lo.z() + cell_.hi.z());
+      motion.step_shear = (cell_.offset_after(dt_) - cell_.shear_offset) / cell_.length().z();
     }
     // Attached particles take their walls' motion (runs without them skip all three calls).
     if (!attached_.empty()) prescribe_attached_velocities(particles_, attached_, walls_);
@@ -240,16 +241,21 @@ void Simulation::step(std::uint64_t n) {
                                                  neighbors_.reference_position(), motion_scratch_, threads_);
     max_displacement_ = mi.max_displacement;
     max_nonaffine_ = mi.max_nonaffine;
+    double max_step = mi.max_step_nonaffine;
     if (!attached_.empty()) {
       e.boundary += load_walls_from_attached(particles_, attached_, walls_, neighbors_.pairs(), wall_loads_, dt_);
       // Attached particles move with their walls, not with the cell: their non-affine
       // part is bounded by the whole displacement plus the affine one at |z - z0| <= Lz / 2.
-      const double carried =
-          carry_attached_particles(particles_, attached_, walls_, dt_, neighbors_.reference_position());
+      const CarriedMotion cm = carry_attached_particles(particles_, attached_, walls_, dt_,
+                                                        neighbors_.reference_position(), motion.step_shear,
+                                                        motion.affine_z0);
+      const double carried = cm.max_displacement;
+      max_step = std::max(max_step, cm.max_step_nonaffine);
       max_displacement_ = std::max(max_displacement_, carried);
       max_nonaffine_ =
           std::max(max_nonaffine_, carried + std::abs(motion.affine_shear) * 0.5 * cell_.length().z());
     }
+    neighbors_.close_in(max_step, motion.step_shear);
     for (Wall& w : walls_) move_wall(w, dt_);
     cell_.advance(dt_);
     ledger_.friction_dissipated += e.friction;

@@ -194,6 +194,57 @@ TEST(NeighborList, a_sheared_cell_finds_every_contact) {
   EXPECT_GE(sim.neighbor_builds() - builds0, 4u);  // the criterion was exercised
 }
 
+// Two spheres closing on each other, checked against brute force on every step: a pair
+// found apart is not screened again until the pairs' approach bound (contacts.h) has grown
+// by its gap, and these tests fail if the bound grows by less than the pair really closes
+// (checked: with half the closing of NeighborList::close_in, or without its shear term,
+// the contact is found late or not at all).
+void expect_contact_found_on_the_step_it_forms(Simulation& sim, int steps) {
+  int first_touch = -1;
+  for (int k = 0; k < steps; ++k) {
+    const std::size_t expected = touching_pairs_brute_force(sim);
+    if (expected > 0 && first_touch < 0) first_touch = k;
+    sim.step(1);
+    ASSERT_EQ(sim.contact_count(), expected) << "step " << k;
+  }
+  // The pair was apart for a long while first (so it went unscreened), then touched.
+  EXPECT_GT(first_touch, steps / 4);
+  EXPECT_LT(first_touch, steps - 10);
+}
+
+TEST(NeighborList, screening_finds_a_head_on_contact_on_the_step_it_forms) {
+  // Gap 0.3 mm closed at 2 x 0.1 m/s: touches after 1500 steps of 1 us.
+  const double r = 1e-3, side = 10e-3, v0 = 0.1;
+  SimulationSettings s = test::plain_linear_settings(1e5);
+  s.timestep = 1e-6;
+  s.skin = 0.4e-3;
+  Simulation sim(s, cube(side));
+  sim.add_particle({.position = Vec3(5e-3 - r - 0.15e-3, 5e-3, 5e-3), .radius = r, .velocity = Vec3(v0, 0, 0)});
+  sim.add_particle({.position = Vec3(5e-3 + r + 0.15e-3, 5e-3, 5e-3), .radius = r, .velocity = Vec3(-v0, 0, 0)});
+  expect_contact_found_on_the_step_it_forms(sim, 1700);
+  EXPECT_EQ(sim.neighbor_builds(), 1u);  // one list throughout: the screening did the work
+}
+
+TEST(NeighborList, screening_finds_a_contact_that_the_shear_alone_brings) {
+  // Both spheres ride the affine field (no motion relative to it, so only the shear term
+  // of the bound grows): the image of the bottom one, 1.9 r above the top one in z, slides
+  // towards it in x at 1000 1/s x 1.9 r and touches once |dx| < 0.62 r.
+  const double r = 1e-3, side = 10e-3, rate = 1000.0;
+  SimulationSettings s = test::plain_linear_settings(1e5);
+  s.timestep = 1e-7;
+  s.skin = 0.4e-3;
+  PeriodicCell c = cube(side);
+  Simulation sim(s, c);
+  const double z_top = side - 0.95 * r, z_bottom = 0.95 * r;
+  // Image of the bottom one at x_bottom + offset (0): 0.62 r + 0.1 mm behind the top one.
+  const double x_top = 5e-3, x_bottom = x_top - 0.62 * r - 0.1e-3;
+  sim.add_particle({.position = Vec3(x_top, 5e-3, z_top), .radius = r});
+  sim.add_particle({.position = Vec3(x_bottom, 5e-3, z_bottom), .radius = r});
+  test::start_simple_shear(sim, rate);
+  // Closing speed in x: rate * 1.9 r = 1.9 m/s, 0.1 mm in about 530 steps.
+  expect_contact_found_on_the_step_it_forms(sim, 700);
+}
+
 TEST(NeighborList, rebuilds_of_a_sheared_cell_do_not_grow_with_its_height) {
   // Rebuilds follow the motion relative to the affine field (and the strain times the
   // largest cutoff), so the same local state in a box twice as high rebuilds as often. The
