@@ -67,18 +67,22 @@ MotionIncrement advance(Particles& p, const WallContactList& walls, const Motion
       const Vec3 x1 = x0 + dt * v1;
       p.position[i] = x1;
       p.rotation[i] += dt * w1;
-      // The step as stored (x1 - x0, not dt v1: the pairs' approach bound must hold for
-      // the positions the force loop reads).
-      Vec3 e = x1 - x0;
-      e.x() -= step_shear * (x0.z() - affine_z0);
-      sum.max_e2 = std::max(sum.max_e2, e.squaredNorm());
       // Work over the step at the mean velocity matches the leapfrog kinetic energy change.
       if (alpha > 0.0) sum.damping -= 0.5 * dt * (fd.dot(v0 + v1) + td.dot(w0 + w1));
       if (has_gravity) sum.body += 0.5 * dt * m * s.gravity.dot(v0 + v1);
-      Vec3 u = p.position[i] - reference[i];
-      sum.max_d2 = std::max(sum.max_d2, u.squaredNorm());
-      u.x() -= affine_shear * (reference[i].z() - affine_z0);
-      sum.max_w2 = std::max(sum.max_w2, u.squaredNorm());
+      // The norms below less their affine x parts, in scalars: written as u.x() -= ... on a
+      // Vec3, the compiler stored one lane and reloaded the pair (a failed store forward,
+      // 18 % of this loop in perf).
+      const Vec3 u = x1 - reference[i];
+      const double uyz = u.y() * u.y() + u.z() * u.z();
+      sum.max_d2 = std::max(sum.max_d2, u.x() * u.x() + uyz);
+      const double wx = u.x() - affine_shear * (reference[i].z() - affine_z0);
+      sum.max_w2 = std::max(sum.max_w2, wx * wx + uyz);
+      // The step as stored (x1 - x0, not dt v1: the pairs' approach bound must hold for
+      // the positions the force loop reads), less the affine shear of the step.
+      const Vec3 e = x1 - x0;
+      const double ex = e.x() - step_shear * (x0.z() - affine_z0);
+      sum.max_e2 = std::max(sum.max_e2, ex * ex + (e.y() * e.y() + e.z() * e.z()));
     }
     scratch.chunks[c] = sum;
   }
