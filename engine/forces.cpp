@@ -125,10 +125,12 @@ SHEARLAB_INLINE void evaluate_lanes(Batch& b, const PairMixing& mix, double dt) 
   for (int c = 0; c < n; ++c) evaluate_lane<Rolling, RatioDamping, false>(b, c, mix, dt);
 }
 
-// Compiled twice: for CPUs with AVX2 (4 lanes) and for any x86-64 (SSE2, 2 lanes); the
-// loader picks one at start-up. Lane arithmetic is IEEE either way and nothing is
-// contracted into FMAs (CMakeLists.txt), so both give the same bits.
-#define SHEARLAB_LANES_CLONES [[gnu::target_clones("avx2", "default")]]
+// Compiled three times: for CPUs with AVX-512 (8 lanes), with AVX2 (4 lanes) and for any
+// x86-64 (SSE2, 2 lanes); the loader picks one at start-up. Lane arithmetic is IEEE in
+// each and nothing is contracted into FMAs (CMakeLists.txt), so all give the same bits
+// (checked: the bench's --series output is identical). AVX-512 over AVX2: +7 % on the
+// shared workload (median of 8 alternating runs).
+#define SHEARLAB_LANES_CLONES [[gnu::target_clones("avx512f", "avx2", "default")]]
 SHEARLAB_LANES_CLONES void evaluate_batch_rolling(Batch& b, const PairMixing& mix, double dt) {
   evaluate_lanes<true, false>(b, mix, dt);
 }
