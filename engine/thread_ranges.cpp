@@ -18,7 +18,8 @@ void release(std::vector<T>& v) {
 
 std::size_t ThreadRanges::memory_bytes() const {
   return bytes(begin) + bytes(crossing) + bytes(crossing_offset) + bytes(incoming_offset) + bytes(incoming) +
-         bytes(load) + bytes(deferred) + bytes(deferred_count) + bytes(by_second_offset) + bytes(by_second_first);
+         bytes(load) + bytes(deferred) + bytes(deferred_count) + bytes(by_second_offset) + bytes(by_second_first) + bytes(by_second_work_after) +
+         bytes(work_before);
 }
 
 void ThreadRanges::clear() {
@@ -32,14 +33,18 @@ void ThreadRanges::clear() {
   release(deferred_count);
   release(by_second_offset);
   release(by_second_first);
+  release(by_second_work_after);
+  release(work_before);
 }
 
 namespace {
-// Pairs of block `second_block` (by second body) whose first body is at or after `from`.
-std::size_t pairs_from(const ThreadRanges& t, std::size_t second_block, std::uint32_t from) {
+// Work of the pairs of block `second_block` (by second body) whose first body is at or
+// after `from`.
+double work_from(const ThreadRanges& t, std::size_t second_block, std::uint32_t from) {
   const auto b = t.by_second_first.begin() + t.by_second_offset[second_block];
   const auto e = t.by_second_first.begin() + t.by_second_offset[second_block + 1];
-  return static_cast<std::size_t>(e - std::lower_bound(b, e, from));
+  const auto at = std::lower_bound(b, e, from);
+  return at == e ? 0.0 : t.by_second_work_after[static_cast<std::size_t>(at - t.by_second_first.begin())];
 }
 
 // A range's work in pair units: its own pairs (both bodies in it) at full cost, and the
@@ -48,7 +53,11 @@ std::size_t pairs_from(const ThreadRanges& t, std::size_t second_block, std::uin
 // bench's 5,000 spheres, 2 threads: the first range, which owns the crossing pairs, took
 // 10-15 % longer than the second when cut by own pairs alone, and as much less when cut
 // by all the pairs it owns.
-constexpr double kCrossingCost = 0.5;
+// Re-measured once the screening skipped pairs found apart (2 threads, the same bench):
+// with every pair at 1, the second range took 40 % longer than the first; kApartWork
+// = 0.2 and kCrossingWork = 0.5 leave them within a few per cent.
+constexpr double kCrossingWork = 0.5;
+constexpr double kApartWork = 0.2;
 
 // Greedy cut: each range takes blocks while its work stays within `limit` (at least one
 // block). Returns the number of ranges; writes their first blocks if `firsts`.
@@ -59,11 +68,13 @@ std::size_t greedy_cut(const ThreadRanges& t, const PairList& pairs, std::size_t
     if (firsts) firsts->push_back(static_cast<std::uint32_t>(b));
     ++count;
     const std::uint32_t from = static_cast<std::uint32_t>(b * kParticleBlock);
-    std::size_t own = 0, e = b;
+    double own = 0.0;
+    std::size_t e = b;
     for (; e < blocks; ++e) {
-      const std::size_t add = pairs_from(t, e, from);
-      const std::size_t owned = pairs.first_offset[std::min(n, (e + 1) * kParticleBlock)] - pairs.first_offset[from];
-      const double work = static_cast<double>(own + add) + kCrossingCost * static_cast<double>(owned - own - add);
+      const double add = work_from(t, e, from);
+      const double owned = static_cast<double>(t.work_before[pairs.first_offset[std::min(n, (e + 1) * kParticleBlock)]]) -
+                           static_cast<double>(t.work_before[pairs.first_offset[from]]);
+      const double work = own + add + kCrossingWork * (owned - own - add);
       if (e > b && work > limit) break;
       own += add;
     }
@@ -85,11 +96,22 @@ void build_thread_ranges(std::size_t n, const PairList& pairs, int threads, Thre
     out.by_second_offset.assign(blocks + 1, 0);
     for (std::uint32_t k = 0; k < pairs.size(); ++k) ++out.by_second_offset[pairs.second[k] / kParticleBlock + 1];
     for (std::size_t b = 0; b < blocks; ++b) out.by_second_offset[b + 1] += out.by_second_offset[b];
+    auto work = [&](std::uint32_t k) { return (pairs.state[k] & kTouching) ? 1.0f : static_cast<float>(kApartWork); };
     out.by_second_first.resize(pairs.size());
+    out.by_second_work_after.resize(pairs.size());
     out.begin.assign(out.by_second_offset.begin(), out.by_second_offset.end() - 1);  // fill cursors
-    for (std::uint32_t k = 0; k < pairs.size(); ++k)
-      out.by_second_first[out.begin[pairs.second[k] / kParticleBlock]++] = pairs.first[k];
-    // Work limits in half pairs: the bisection ends on the smallest that needs no more
+    for (std::uint32_t k = 0; k < pairs.size(); ++k) {
+      const std::uint32_t at = out.begin[pairs.second[k] / kParticleBlock]++;
+      out.by_second_first[at] = pairs.first[k];
+      out.by_second_work_after[at] = work(k);
+    }
+    for (std::size_t b = 0; b < blocks; ++b)
+      for (std::uint32_t a = out.by_second_offset[b + 1]; a-- > out.by_second_offset[b] + 1;)
+        out.by_second_work_after[a - 1] += out.by_second_work_after[a];
+    out.work_before.resize(pairs.size() + 1);
+    out.work_before[0] = 0.0f;
+    for (std::uint32_t k = 0; k < pairs.size(); ++k) out.work_before[k + 1] = out.work_before[k] + work(k);
+    // Work limits in halves of a pair's work: the bisection ends on the smallest that needs no more
     // ranges than threads.
     std::size_t lo = 0, hi = 2 * pairs.size();
     while (lo < hi) {

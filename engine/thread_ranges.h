@@ -44,8 +44,11 @@ struct ThreadRanges {
   std::vector<CrossingLoad> load;              // per crossing pair, this step
   std::vector<DeferredEnergy> deferred;        // kPairChunk per range
   std::vector<std::uint32_t> deferred_count;   // per range, this step
-  // Scratch of the cut: per block of second bodies, the first bodies of its pairs, ascending.
+  // Scratch of the cut: per block of second bodies, the first bodies of its pairs, ascending,
+  // and the work of those pairs from each entry to the block's end; the work of the pairs
+  // before each pair in list order.
   std::vector<std::uint32_t> by_second_offset, by_second_first;
+  std::vector<float> by_second_work_after, work_before;
 
   std::size_t ranges() const { return begin.size() < 2 ? 0 : begin.size() - 1; }
   std::size_t memory_bytes() const;
@@ -53,11 +56,13 @@ struct ThreadRanges {
 };
 
 // Cuts n particles into at most `threads` ranges of whole blocks with about equal work,
-// and lists the crossing pairs of `pairs` (built for those n particles). A range's work
-// is its own pairs (second body in it too) plus half the pairs it owns that cross out of
-// it: those are computed by all threads before, then walked again by their range to add
-// their loads in order (a cut by particle count left the first range, which owns the
-// pairs across the periodic boundary, 10-15 % more to do).
+// and lists the crossing pairs of `pairs` (built for those n particles). A pair's work is
+// 1 if it touches at the build (carries history) and kApartWork if not (the force loop
+// screens a pair found apart only when it may have closed: contacts.h). A range's work is
+// that of its own pairs (second body in it too) plus kCrossingWork times that of the
+// pairs it owns that cross out of it: those are computed by all threads before, then
+// walked again by their range to add their loads in order (a cut by particle count left
+// the first range, which owns the pairs across the periodic boundary, 10-15 % more to do).
 void build_thread_ranges(std::size_t n, const PairList& pairs, int threads, ThreadRanges& out);
 
 }  // namespace shearlab::engine

@@ -22,6 +22,7 @@ PairList chain(std::size_t n, std::size_t span) {
     }
     l.first_offset[i + 1] = static_cast<std::uint32_t>(l.first.size());
   }
+  l.state.assign(l.first.size(), kTouching);
   return l;
 }
 
@@ -75,6 +76,7 @@ TEST(ThreadRanges, the_cut_balances_pairs_not_particles) {
     }
     l.first_offset[i + 1] = static_cast<std::uint32_t>(l.first.size());
   }
+  l.state.assign(l.first.size(), kTouching);
   ThreadRanges tr;
   build_thread_ranges(n, l, 2, tr);
   ASSERT_EQ(tr.ranges(), 2u);
@@ -88,6 +90,21 @@ TEST(ThreadRanges, the_cut_balances_pairs_not_particles) {
     if (l.first[k] >= cut) ++own1;
   }
   EXPECT_LT(std::max(own0, own1) - std::min(own0, own1), 20u * kParticleBlock) << own0 << " / " << own1;
+}
+
+TEST(ThreadRanges, the_cut_weighs_a_touching_pair_above_one_apart) {
+  // The same pairs per particle everywhere, touching in the first half and apart in the
+  // second: a pair found apart is screened only now and then (contacts.h), so the first
+  // half holds most of the work (1 against 0.2 a pair: even at 0.3 n; a cut by pair
+  // count would be at n / 2).
+  const std::size_t n = 32 * kParticleBlock;
+  PairList l = chain(n, 2);
+  for (std::size_t k = 0; k < l.size(); ++k) l.state[k] = l.first[k] < n / 2 ? kTouching : 0;
+  ThreadRanges tr;
+  build_thread_ranges(n, l, 2, tr);
+  ASSERT_EQ(tr.ranges(), 2u);
+  EXPECT_GT(tr.begin[1], n / 4);
+  EXPECT_LT(tr.begin[1], 3 * n / 8);
 }
 
 TEST(ThreadRanges, fewer_blocks_than_threads_give_one_range_per_block) {
