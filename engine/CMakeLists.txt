@@ -4,7 +4,7 @@ add_library(shearlab_engine STATIC
   cell.cpp
   walls.cpp
   neighbors.cpp
-  thread_ranges.cpp
+  gathered_sums.cpp
   forces.cpp
   integrator.cpp
   simulation.cpp

@@ -51,25 +51,18 @@ struct alignas(4096) Batch {
   alignas(64) double tix[kLanes], tiy[kLanes], tiz[kLanes], tjx[kLanes], tjy[kLanes], tjz[kLanes];
   alignas(64) double slip[kLanes], roll[kLanes], dash[kLanes];
   alignas(64) double sliding[kLanes], rolling_slip[kLanes], large_turn[kLanes];  // 1 or 0
-  // A lane's index into the crossing loads (crossing_chunk, threaded runs), and crossing
-  // pairs computed before whose loads go in before lane side_lane[e] (pair_range).
-  alignas(64) std::uint32_t lane_load[kLanes];
-  int ns = 0;
-  alignas(64) std::uint32_t side_pair[kLanes], side_load[kLanes], side_lane[kLanes], side_chunk[kLanes];
   // The energy chunks whose pairs are in the batch: lanes [seg_start[g], next start)
   // belong to chunk seg_chunk[g] (its energies go to that chunk's sum).
   int nseg = 0;
   alignas(64) std::uint32_t seg_chunk[kLanes], seg_start[kLanes];
-  // The chunk in which this thread's range begins, if it begins inside one: an earlier
-  // range sums that chunk's first part, so this range's part is kept in order in
-  // `deferred` and continued after the loop (the one-thread sum, to the bit).
-  std::uint32_t deferred_chunk = 0xffffffffu;
-  DeferredEnergy* deferred = nullptr;
-  std::uint32_t ndeferred = 0;
   // Screening (contacts.h): the pairs' approach bound and reach this step, and the pairs of
   // one chunk that are screened (in ascending order).
   double approach = 0.0, reach = 0.0;
   alignas(64) std::uint32_t screened[kPairChunk];
+  // Threaded runs: each pair's torques on its two bodies go here (and its force into the
+  // pair list) for gathered_pair_forces to sum per particle; null: summed at once.
+  Vec3* torque_first = nullptr;
+  Vec3* torque_second = nullptr;
 };
 
 using contact::LaneVec;
@@ -187,95 +180,48 @@ SHEARLAB_INLINE void store_history(const Batch& b, int c, contact::History* __re
                                        (b.rolling_slip[c] != 0.0 ? kRollingSlip : 0));
 }
 
-// One pair's energies: summed into its chunk's running sums, or kept for later (deferred).
-SHEARLAB_INLINE void add_energy(Batch& b, bool defer, double slip, double roll, double dash, bool has_boundary,
-                                double boundary_term, double& friction, double& rolling, double& dashpot,
-                                double& boundary) {
-  if (defer) {
-    b.deferred[b.ndeferred++] = DeferredEnergy{slip, roll, dash, boundary_term, has_boundary};
-    return;
-  }
-  friction += slip;
-  rolling += roll;
-  dashpot += dash;
-  if (has_boundary) boundary -= boundary_term;
-}
-
-// A crossing pair's loads on its first body, as the one-thread loop adds them.
-SHEARLAB_INLINE void add_crossing(Batch& b, int e, bool defer, const PeriodicCell& cell, double dt,
-                                  const std::uint32_t* __restrict first, const Image* __restrict image,
-                                  const Vec3* __restrict pair_force, const CrossingLoad* __restrict load,
-                                  Vec3* __restrict fsum, Vec3* __restrict tsum, double& friction, double& rolling,
-                                  double& dashpot, double& boundary) {
-  const std::uint32_t k = b.side_pair[e];
-  const CrossingLoad& q = load[b.side_load[e]];
-  const Vec3 f = pair_force[k];
-  const std::uint32_t i = first[k];
-  fsum[i] -= f;
-  tsum[i] += q.torque_first;
-  const Image im = image[k];
-  const bool hb = im[2] != 0;
-  add_energy(b, defer, q.slip, q.rolling, q.dashpot, hb, hb ? f.dot(cell.image_velocity(im)) * dt : 0.0, friction,
-             rolling, dashpot, boundary);
-}
-
-// The same for a crossing pair at the end of an earlier chunk of the batch (whose sums
-// are already stored).
-SHEARLAB_INLINE void add_crossing_to(Batch& b, int e, const PeriodicCell& cell, double dt,
-                                     const std::uint32_t* __restrict first, const Image* __restrict image,
-                                     const Vec3* __restrict pair_force, const CrossingLoad* __restrict load,
-                                     Vec3* __restrict fsum, Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
-  EnergyIncrement& en = energy[b.side_chunk[e]];
-  add_crossing(b, e, b.side_chunk[e] == b.deferred_chunk, cell, dt, first, image, pair_force, load, fsum, tsum,
-               en.friction, en.rolling, en.dashpot, en.boundary);
-}
-
-// Pass 3 for the lanes of one batch: history, state, the sums into the particles in
-// ascending pair order, and the energies in the same order. With Crossing, the batch also
-// holds crossing pairs computed before (side entries): their loads on the first body go
-// in at their place in that order.
+// Pass 3 for the lanes of one batch: history, state, the loads (summed into the particles
+// in ascending pair order, or kept per pair for gathered_pair_forces), and the energies,
+// per chunk in the same order.
 template <bool Rolling>
 SHEARLAB_INLINE void write_back(Batch& b, const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell,
-                                double dt, bool record, SHEARLAB_PAIR_ARRAYS, const CrossingLoad* __restrict load,
-                                Vec3* __restrict fsum, Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
+                                double dt, bool record, SHEARLAB_PAIR_ARRAYS, Vec3* __restrict fsum,
+                                Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
   (void)screen_at;  // touching pairs keep their mark
   evaluate_batch<Rolling>(b, mix, ratio_damping, dt);
-  int s = 0;
   // The energies, chunk by chunk: a chunk's running sum is continued from where the last
   // batch left it, so each chunk sums its pairs in ascending order whatever the batches.
   for (int g = 0; g < b.nseg; ++g) {
     const std::uint32_t chunk = b.seg_chunk[g];
-    const bool defer = chunk == b.deferred_chunk;
     const int c_end = g + 1 < b.nseg ? static_cast<int>(b.seg_start[g + 1]) : b.n;
     double friction = energy[chunk].friction, rolling = energy[chunk].rolling, dashpot = energy[chunk].dashpot,
            boundary = energy[chunk].boundary;
     for (int c = static_cast<int>(b.seg_start[g]); c < c_end; ++c) {
-      for (; s < b.ns && b.side_lane[s] == static_cast<std::uint32_t>(c); ++s) {
-        if (b.side_chunk[s] == chunk)
-          add_crossing(b, s, defer, cell, dt, first, image, pair_force, load, fsum, tsum, friction, rolling, dashpot,
-                       boundary);
-        else
-          add_crossing_to(b, s, cell, dt, first, image, pair_force, load, fsum, tsum, energy);
-      }
       const std::uint32_t k = b.pair[c];
       if (b.large_turn[c] != 0.0) redo_exact<Rolling>(b, c, mix, ratio_damping, dt, history[k]);
       store_history(b, c, history, state);
       const Vec3 f(b.fx[c], b.fy[c], b.fz[c]);
-      if (record) pair_force[k] = f;
-      const std::uint32_t i = first[k], j = second[k];
-      fsum[i] -= f;
-      tsum[i] += Vec3(b.tix[c], b.tiy[c], b.tiz[c]);
-      fsum[j] += f;
-      tsum[j] += Vec3(b.tjx[c], b.tjy[c], b.tjz[c]);
+      if (b.torque_first) {
+        pair_force[k] = f;
+        b.torque_first[k] = Vec3(b.tix[c], b.tiy[c], b.tiz[c]);
+        b.torque_second[k] = Vec3(b.tjx[c], b.tjy[c], b.tjz[c]);
+      } else {
+        if (record) pair_force[k] = f;
+        const std::uint32_t i = first[k], j = second[k];
+        fsum[i] -= f;
+        tsum[i] += Vec3(b.tix[c], b.tiy[c], b.tiz[c]);
+        fsum[j] += f;
+        tsum[j] += Vec3(b.tjx[c], b.tjy[c], b.tjz[c]);
+      }
+      friction += b.slip[c];
+      rolling += b.roll[c];
+      dashpot += b.dash[c];
       // Work of the sheared boundary: the image moves with the shear velocity.
       const Image im = image[k];
-      const bool hb = im[2] != 0;
-      add_energy(b, defer, b.slip[c], b.roll[c], b.dash[c], hb, hb ? f.dot(cell.image_velocity(im)) * dt : 0.0,
-                 friction, rolling, dashpot, boundary);
+      if (im[2] != 0) boundary -= f.dot(cell.image_velocity(im)) * dt;
     }
-    if (!defer) energy[chunk] = EnergyIncrement{friction, rolling, dashpot, boundary};
+    energy[chunk] = EnergyIncrement{friction, rolling, dashpot, boundary};
   }
-  for (; s < b.ns; ++s) add_crossing_to(b, s, cell, dt, first, image, pair_force, load, fsum, tsum, energy);
   // The next batch starts in the chunk where this one ended.
   if (b.nseg > 0) {
     b.seg_chunk[0] = b.seg_chunk[b.nseg - 1];
@@ -283,7 +229,6 @@ SHEARLAB_INLINE void write_back(Batch& b, const PairMixing& mix, bool ratio_damp
     b.nseg = 1;
   }
   b.n = 0;
-  b.ns = 0;
 }
 
 // Pass 1 for one pair: a touching pair's data into the next lane.
@@ -308,34 +253,31 @@ SHEARLAB_INLINE void fill_lane(Batch& b, std::uint32_t k, std::uint32_t i, std::
   b.mx[l] = h.rolling_moment.x(), b.my[l] = h.rolling_moment.y(), b.mz[l] = h.rolling_moment.z();
 }
 
-// Pass 1 for a pair found apart: the contact (and its memory) ends, as in PFC and LAMMPS.
-// A pair that was apart already holds zeros and is not written again. (The screening
-// itself is written out in each loop: through a helper returning the separation by
-// reference, the loop ran 3.6 more instructions per pair, counted with callgrind.)
-SHEARLAB_INLINE void end_contact(std::size_t k, contact::History* __restrict history, std::uint8_t* __restrict state,
-                                 Vec3* __restrict pair_force) {
-  if (state[k] == 0) return;
-  state[k] = 0;
-  history[k] = contact::History{};
-  pair_force[k] = Vec3::Zero();  // also when not recording: apart means zero
-}
-
-// The same, and the pair is not screened again until the approach bound has grown by its
-// gap (capped where the bound stops holding: contacts.h), less a margin far above the
-// round-off of the gap and of the bound's sums (1e-16 relative).
+// Pass 1 for a pair found apart: the contact (and its memory) ends, as in PFC and LAMMPS;
+// and the pair is not screened again until the approach bound has grown by its gap
+// (capped where the bound stops holding: contacts.h), less a margin far above the
+// round-off of the gap and of the bound's sums (1e-16 relative). A pair that was apart
+// already holds zeros (force and, threaded, torques) and is not written again. (The
+// screening itself is written out in the loop: through a helper returning the separation
+// by reference, the loop ran 3.6 more instructions per pair, counted with callgrind.)
 SHEARLAB_INLINE void found_apart(const Batch& b, std::size_t k, double dist2, double rsum,
                                  contact::History* __restrict history, std::uint8_t* __restrict state,
                                  Vec3* __restrict pair_force, double* __restrict screen_at) {
-  end_contact(k, history, state, pair_force);
+  if (state[k] != 0) {
+    state[k] = 0;
+    history[k] = contact::History{};
+    pair_force[k] = Vec3::Zero();  // also when not recording: apart means zero
+    if (b.torque_first) {
+      b.torque_first[k].setZero();
+      b.torque_second[k].setZero();
+    }
+  }
   const double gap = std::min(std::sqrt(dist2), b.reach) - rsum;
   screen_at[k] = b.approach + std::max(0.0, gap * (1.0 - 1e-6) - 1e-10 * b.reach);
 }
 
-// The pairs of [k0, k1) to screen this step, into b.screened; with Crossing, also every
-// pair whose second body is at or beyond range_end (pair_range counts those).
-template <bool Crossing>
-SHEARLAB_INLINE std::size_t pairs_to_screen(Batch& b, std::size_t k0, std::size_t k1, std::uint32_t range_end,
-                                            const std::uint32_t* __restrict second,
+// The pairs of [k0, k1) to screen this step, into b.screened.
+SHEARLAB_INLINE std::size_t pairs_to_screen(Batch& b, std::size_t k0, std::size_t k1,
                                             const double* __restrict screen_at) {
   // Branch-free: the outcome is close to a coin toss per pair (about half are apart), and
   // the loop that follows then sees nearly only touching pairs, a branch it predicts.
@@ -343,41 +285,30 @@ SHEARLAB_INLINE std::size_t pairs_to_screen(Batch& b, std::size_t k0, std::size_
   const double a = b.approach;
   for (std::size_t k = k0; k < k1; ++k) {
     b.screened[n] = static_cast<std::uint32_t>(k);
-    bool due = screen_at[k] <= a;
-    if constexpr (Crossing) due = due | (second[k] >= range_end);
-    n += due ? 1 : 0;
+    n += screen_at[k] <= a ? 1 : 0;
   }
   return n;
 }
 
-// Passes 1 to 3 over one thread's range of pairs [k_begin, k_end) (those of its
-// particles), the energies into the sums of the fixed chunks of kPairChunk pairs (those of
-// the one-thread loop). Batches run on across chunks. A pair whose second body is at or
-// beyond range_end was computed before (crossing_chunk): it only adds its stored loads on
-// the first body; `cursor` counts those pairs (their index into `load`).
+// Passes 1 to 3 over the pairs [k_begin, k_end), k_begin at the start of an energy chunk
+// of kPairChunk pairs (the chunks' energy sums are those of the one-thread loop, whoever
+// runs them). Batches run on across chunks.
 template <bool Rolling, bool Prefetch>
-void pair_range(std::size_t k_begin, std::size_t k_end, std::uint32_t range_end, std::uint32_t cursor, Batch& b,
-                const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell, double dt, bool record,
-                SHEARLAB_PAIR_ARRAYS, const CrossingLoad* __restrict load, SHEARLAB_PARTICLE_ARRAYS,
+void pair_range(std::size_t k_begin, std::size_t k_end, Batch& b, const PairMixing& mix, bool ratio_damping,
+                const PeriodicCell& cell, double dt, bool record, SHEARLAB_PAIR_ARRAYS, SHEARLAB_PARTICLE_ARRAYS,
                 Vec3* __restrict fsum, Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
   b.n = 0;
-  b.ns = 0;
   b.nseg = 0;
-  b.ndeferred = 0;
-  b.deferred_chunk = k_begin % kPairChunk != 0 ? static_cast<std::uint32_t>(k_begin / kPairChunk) : 0xffffffffu;
-  // Pairs may cross into later ranges only in threaded runs (load is null only where none do).
-  const bool crossing = load != nullptr;
   for (std::size_t c = k_begin / kPairChunk; c * kPairChunk < k_end; ++c) {
     const std::uint32_t chunk = static_cast<std::uint32_t>(c);
-    if (chunk != b.deferred_chunk) energy[c] = EnergyIncrement{};
+    energy[c] = EnergyIncrement{};
     if (b.nseg == kLanes)  // many chunks without touching pairs in a row
-      write_back<Rolling>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, load, fsum, tsum, energy);
+      write_back<Rolling>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, fsum, tsum, energy);
     b.seg_chunk[b.nseg] = chunk;
     b.seg_start[b.nseg] = static_cast<std::uint32_t>(b.n);
     ++b.nseg;
     const std::size_t k0 = std::max(k_begin, c * kPairChunk), k1 = std::min(k_end, (c + 1) * kPairChunk);
-    const std::size_t ns = crossing ? pairs_to_screen<true>(b, k0, k1, range_end, second, screen_at)
-                                    : pairs_to_screen<false>(b, k0, k1, range_end, second, screen_at);
+    const std::size_t ns = pairs_to_screen(b, k0, k1, screen_at);
     for (std::size_t a = 0; a < ns; ++a) {
       const std::size_t k = b.screened[a];
       const std::uint32_t i = first[k];
@@ -391,22 +322,11 @@ void pair_range(std::size_t k_begin, std::size_t k_end, std::uint32_t range_end,
         __builtin_prefetch(&r[jp]);
         __builtin_prefetch(&mass[jp]);
         __builtin_prefetch(&mu_r[jp]);
-        __builtin_prefetch(&fsum[jp], 1);
-        __builtin_prefetch(&tsum[jp], 1);
-        __builtin_prefetch(&history[b.screened[std::min(a + 2 * kPrefetch, ns - 1)]], 1);
-      }
-      if (j >= range_end) {
-        const std::uint32_t q = cursor++;
-        if (state[k] & kTouching) {
-          const int e = b.ns++;
-          b.side_pair[e] = static_cast<std::uint32_t>(k);
-          b.side_load[e] = q;
-          b.side_lane[e] = static_cast<std::uint32_t>(b.n);
-          b.side_chunk[e] = chunk;
-          if (b.ns == kLanes)
-            write_back<Rolling>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, load, fsum, tsum, energy);
+        if (fsum) {
+          __builtin_prefetch(&fsum[jp], 1);
+          __builtin_prefetch(&tsum[jp], 1);
         }
-        continue;
+        __builtin_prefetch(&history[b.screened[std::min(a + 2 * kPrefetch, ns - 1)]], 1);
       }
       const Image im = image[k];
       const bool imaged = (im[0] | im[1] | im[2]) != 0;
@@ -421,10 +341,10 @@ void pair_range(std::size_t k_begin, std::size_t k_end, std::uint32_t range_end,
       fill_lane(b, static_cast<std::uint32_t>(k), i, j, d, dist2, imaged, im, cell, history[k],
                 SHEARLAB_PARTICLE_ARGS);
       if (b.n == kLanes)
-        write_back<Rolling>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, load, fsum, tsum, energy);
+        write_back<Rolling>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, fsum, tsum, energy);
     }
   }
-  write_back<Rolling>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, load, fsum, tsum, energy);
+  write_back<Rolling>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, fsum, tsum, energy);
 }
 
 // The pair loop for a run of n particles: with prefetching past the caches (kPrefetchFrom).
@@ -433,58 +353,10 @@ auto pair_range_for(std::size_t n) {
   return n >= kPrefetchFrom ? pair_range<Rolling, true> : pair_range<Rolling, false>;
 }
 
-template <bool Rolling>
-SHEARLAB_INLINE void store_crossing(Batch& b, const PairMixing& mix, bool ratio_damping, double dt,
-                                    contact::History* __restrict history, std::uint8_t* __restrict state,
-                                    Vec3* __restrict pair_force, CrossingLoad* __restrict load) {
-  evaluate_batch<Rolling>(b, mix, ratio_damping, dt);
-  for (int c = 0; c < b.n; ++c) {
-    if (b.large_turn[c] != 0.0) redo_exact<Rolling>(b, c, mix, ratio_damping, dt, history[b.pair[c]]);
-    store_history(b, c, history, state);
-    pair_force[b.pair[c]] = Vec3(b.fx[c], b.fy[c], b.fz[c]);
-    CrossingLoad& out = load[b.lane_load[c]];
-    out.torque_first = Vec3(b.tix[c], b.tiy[c], b.tiz[c]);
-    out.torque_second = Vec3(b.tjx[c], b.tjy[c], b.tjz[c]);
-    out.slip = b.slip[c];
-    out.rolling = b.roll[c];
-    out.dashpot = b.dash[c];
-  }
-  b.n = 0;
-}
-
-// The crossing pairs [q0, q1) of a threaded run: passes 1 and 2, and their results kept
-// (history, state, force, and the rest of their loads in `load`) for pair_range to add.
-template <bool Rolling>
-void crossing_chunk(std::size_t q0, std::size_t q1, const std::uint32_t* __restrict crossing, Batch& b,
-                    const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell, double dt,
-                    SHEARLAB_PAIR_ARRAYS, CrossingLoad* __restrict load, SHEARLAB_PARTICLE_ARRAYS) {
-  b.n = 0;
-  for (std::size_t q = q0; q < q1; ++q) {
-    const std::uint32_t k = crossing[q];
-    if (screen_at[k] > b.approach) continue;  // apart, and cannot have closed yet
-    const std::uint32_t i = first[k];
-    const std::uint32_t j = second[k];
-    const Image im = image[k];
-    const bool imaged = (im[0] | im[1] | im[2]) != 0;
-    const Vec3 shift = imaged ? cell.image_shift(im) : Vec3(Vec3::Zero());
-    const Vec3 d = x[j] + shift - x[i];
-    const double rsum = r[i] + r[j];
-    const double dist2 = d.squaredNorm();
-    if (dist2 >= rsum * rsum) {
-      found_apart(b, k, dist2, rsum, history, state, pair_force, screen_at);
-      continue;
-    }
-    b.lane_load[b.n] = static_cast<std::uint32_t>(q);
-    fill_lane(b, k, i, j, d, dist2, imaged, im, cell, history[k], SHEARLAB_PARTICLE_ARGS);
-    if (b.n == kLanes) store_crossing<Rolling>(b, mix, ratio_damping, dt, history, state, pair_force, load);
-  }
-  store_crossing<Rolling>(b, mix, ratio_damping, dt, history, state, pair_force, load);
-}
-
-// One thread: the whole list as a single range (nothing crosses, nothing is deferred).
+// One thread: the whole list as a single range, the loads summed at once.
 template <bool Rolling>
 EnergyIncrement serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing& mix, double dt,
-                                   PairList& pairs, EnergyIncrement* chunk_sums, bool record) {
+                                   PairList& pairs, EnergyIncrement* chunk_sums, bool record, RangeDone done) {
   const std::size_t n = p.size();
   for (std::size_t i = 0; i < n; ++i) {
     p.force[i].setZero();
@@ -494,28 +366,35 @@ EnergyIncrement serial_pair_forces(Particles& p, const PeriodicCell& cell, const
   b.approach = pairs.approach;
   b.reach = pairs.reach;
   auto range = pair_range_for<Rolling>(n);
-  range(0, pairs.size(), static_cast<std::uint32_t>(n), 0, b, mix, mix.ratio_damping(), cell, dt, record,
-        pairs.first.data(), pairs.second.data(), pairs.image.data(), pairs.history.data(), pairs.state.data(),
-        pairs.force.data(), pairs.screen_at.data(), nullptr, p.position.data(), p.velocity.data(), p.angular_velocity.data(),
-        p.radius.data(), p.mass.data(), p.rolling_friction.data(), p.force.data(), p.torque.data(), chunk_sums);
+  range(0, pairs.size(), b, mix, mix.ratio_damping(), cell, dt, record, pairs.first.data(), pairs.second.data(),
+        pairs.image.data(), pairs.history.data(), pairs.state.data(), pairs.force.data(), pairs.screen_at.data(),
+        p.position.data(), p.velocity.data(), p.angular_velocity.data(), p.radius.data(), p.mass.data(),
+        p.rolling_friction.data(), p.force.data(), p.torque.data(), chunk_sums);
+  if (done.call) done.call(done.context, 0, n);
   EnergyIncrement total;
   for (std::size_t c = 0; c < (pairs.size() + kPairChunk - 1) / kPairChunk; ++c) total += chunk_sums[c];
   return total;
 }
 
-// More threads (thread_ranges.h): the crossing pairs first, shared out dynamically; then
-// each range sums into its own particles what crosses into it and its own pairs, block by
-// block. Every particle's sum, and every block's energy sum, is in the one-thread order.
+// More threads (gathered_sums.h): first the pairs, each thread a contiguous run of whole
+// energy chunks (pair_cut), each pair's force and torques kept; then, after the barrier,
+// the particles, each thread a contiguous run of blocks (particle_cut), each particle
+// summing its pairs in ascending pair order: those where it is the second body (all of
+// them before those where it is the first, since first < second and the list is sorted
+// by first), then its own. That is the one-thread order, so every sum has its bits, and
+// `done` then advances the block. Contiguous runs keep most of a thread's pairs and
+// particles in its own core's cache (shared out dynamically, the gather read half its
+// data from the other core's and ran 30 % slower).
+constexpr std::uint32_t kRebalanceSteps = 100;
+
 template <bool Rolling>
-EnergyIncrement threaded_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing& mix, double dt,
-                                     PairList& pairs, ThreadRanges& ranges, EnergyIncrement* chunk_sums,
-                                     int threads, bool record) {
-  constexpr std::size_t kSlice = 256;  // crossing pairs per task
+EnergyIncrement gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing& mix, double dt,
+                                     PairList& pairs, GatheredSums& sums, EnergyIncrement* chunk_sums, int threads,
+                                     RangeDone done) {
   const bool ratio_damping = mix.ratio_damping();
-  const std::size_t nranges = ranges.ranges();
-  const std::size_t nchunks = (pairs.size() + kPairChunk - 1) / kPairChunk;
-  const std::size_t ncross = ranges.crossing.size();
-  const std::size_t nslices = (ncross + kSlice - 1) / kSlice;
+  const std::size_t n = p.size();
+  const std::size_t m = pairs.size();
+  const std::size_t nchunks = (m + kPairChunk - 1) / kPairChunk;
   const std::uint32_t* first = pairs.first.data();
   const std::uint32_t* second = pairs.second.data();
   const Image* image = pairs.image.data();
@@ -524,12 +403,12 @@ EnergyIncrement threaded_pair_forces(Particles& p, const PeriodicCell& cell, con
   Vec3* pair_force = pairs.force.data();
   double* screen_at = pairs.screen_at.data();
   const std::uint32_t* off = pairs.first_offset.data();
-  const std::uint32_t* crossing = ranges.crossing.data();
-  const std::uint32_t* begin = ranges.begin.data();
-  const std::uint32_t* crossing_offset = ranges.crossing_offset.data();
-  const std::uint32_t* incoming_offset = ranges.incoming_offset.data();
-  const std::uint32_t* incoming = ranges.incoming.data();
-  CrossingLoad* load = ranges.load.data();
+  const std::uint32_t* by_second_offset = sums.by_second_offset.data();
+  const std::uint32_t* by_second = sums.by_second.data();
+  const std::uint32_t* pair_cut = sums.pair_cut.data();
+  const std::uint32_t* particle_cut = sums.particle_cut.data();
+  Vec3* torque_first = sums.torque_first.data();
+  Vec3* torque_second = sums.torque_second.data();
   const Vec3* x = p.position.data();
   const Vec3* v = p.velocity.data();
   const Vec3* w = p.angular_velocity.data();
@@ -538,52 +417,52 @@ EnergyIncrement threaded_pair_forces(Particles& p, const PeriodicCell& cell, con
   const double* mu_r = p.rolling_friction.data();
   Vec3* fsum = p.force.data();
   Vec3* tsum = p.torque.data();
+  const auto range = pair_range_for<Rolling>(n);
+  const std::size_t parts = sums.parts();
+  double* pair_seconds = sums.pair_seconds.data();
+  double* particle_seconds = sums.particle_seconds.data();
 
 #pragma omp parallel num_threads(threads)
   {
     Batch b;  // per thread, on its stack: the step allocates nothing
     b.approach = pairs.approach;
     b.reach = pairs.reach;
-#pragma omp for schedule(dynamic, 1)
-    for (std::size_t s = 0; s < nslices; ++s)
-      crossing_chunk<Rolling>(s * kSlice, std::min(ncross, (s + 1) * kSlice), crossing, b, mix, ratio_damping, cell,
-                              dt, first, second, image, history, state, pair_force, screen_at, load, x, v, w, r, mass, mu_r);
-    // (the implied barrier: every crossing pair is done)
+    b.torque_first = torque_first;
+    b.torque_second = torque_second;
     const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
-    for (std::size_t g = static_cast<std::size_t>(omp_get_thread_num()); g < nranges; g += team) {
-      const std::uint32_t i0 = begin[g], i1 = begin[g + 1];
-      for (std::uint32_t i = i0; i < i1; ++i) {
-        fsum[i].setZero();
-        tsum[i].setZero();
+    const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
+    for (std::size_t g = me; g < parts; g += team) {
+      const double t0 = omp_get_wtime();
+      if (pair_cut[g] < pair_cut[g + 1])
+        range(pair_cut[g], pair_cut[g + 1], b, mix, ratio_damping, cell, dt, true, first, second, image, history,
+              state, pair_force, screen_at, x, v, w, r, mass, mu_r, nullptr, nullptr, chunk_sums);
+      pair_seconds[g] += omp_get_wtime() - t0;
+    }
+#pragma omp barrier
+    for (std::size_t g = me; g < parts; g += team) {
+      const double t0 = omp_get_wtime();
+      const std::size_t i0 = particle_cut[g], i1 = particle_cut[g + 1];
+      for (std::size_t i = i0; i < i1; ++i) {
+        // A pair apart holds zeros, and adding a zero changes no sum (one started at +0
+        // by additions never holds -0), so every pair is added, without a branch.
+        Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+        for (std::uint32_t e = by_second_offset[i]; e < by_second_offset[i + 1]; ++e) {
+          const std::uint32_t k = by_second[e];
+          f += pair_force[k];
+          t += torque_second[k];
+        }
+        for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+          f -= pair_force[k];
+          t += torque_first[k];
+        }
+        fsum[i] = f;
+        tsum[i] = t;
       }
-      for (std::uint32_t e = incoming_offset[g]; e < incoming_offset[g + 1]; ++e) {
-        const std::uint32_t q = incoming[e];
-        const std::uint32_t k = crossing[q];
-        if (!(state[k] & kTouching)) continue;
-        const std::uint32_t j = second[k];
-        fsum[j] += pair_force[k];
-        tsum[j] += load[q].torque_second;
-      }
-      b.deferred = ranges.deferred.data() + g * kPairChunk;
-      auto range = pair_range_for<Rolling>(p.size());
-      range(off[i0], off[i1], i1, crossing_offset[g], b, mix, ratio_damping, cell, dt, record, first, second, image,
-            history, state, pair_force, screen_at, load, x, v, w, r, mass, mu_r, fsum, tsum, chunk_sums);
-      ranges.deferred_count[g] = b.ndeferred;
+      if (done.call && i0 < i1) done.call(done.context, i0, i1);
+      particle_seconds[g] += omp_get_wtime() - t0;
     }
   }
-  // Each range that began inside a chunk continues that chunk's sum, in range order.
-  for (std::size_t g = 1; g < nranges; ++g) {
-    const std::size_t k = off[begin[g]];
-    if (k % kPairChunk == 0 || ranges.deferred_count[g] == 0) continue;
-    EnergyIncrement& e = chunk_sums[k / kPairChunk];
-    const DeferredEnergy* d = ranges.deferred.data() + g * kPairChunk;
-    for (std::uint32_t t = 0; t < ranges.deferred_count[g]; ++t) {
-      e.friction += d[t].slip;
-      e.rolling += d[t].rolling;
-      e.dashpot += d[t].dashpot;
-      if (d[t].has_boundary) e.boundary -= d[t].boundary_term;
-    }
-  }
+  if (++sums.steps_timed == kRebalanceSteps) sums.rebalance();
   EnergyIncrement total;
   for (std::size_t c = 0; c < nchunks; ++c) total += chunk_sums[c];
   return total;
@@ -592,20 +471,18 @@ EnergyIncrement threaded_pair_forces(Particles& p, const PeriodicCell& cell, con
 }  // namespace
 
 EnergyIncrement compute_pair_forces(Particles& p, const PeriodicCell& cell_in, const ContactModel& model, double dt,
-                                    PairList& pairs, ThreadRanges& ranges, std::vector<EnergyIncrement>& chunks,
-                                    int threads, bool record_pair_forces) {
+                                    PairList& pairs, GatheredSums& sums, std::vector<EnergyIncrement>& chunks,
+                                    int threads, bool record_pair_forces, RangeDone done) {
   const PairMixing mix(model);
   const PeriodicCell cell = cell_in;
   const std::size_t nchunks = (pairs.size() + kPairChunk - 1) / kPairChunk;
   if (chunks.size() < nchunks) chunks.resize(nchunks);
   const bool rolling = model.rolling_resistance;
-  if (threads <= 1 || ranges.ranges() < 2)
-    return rolling ? serial_pair_forces<true>(p, cell, mix, dt, pairs, chunks.data(), record_pair_forces)
-                   : serial_pair_forces<false>(p, cell, mix, dt, pairs, chunks.data(), record_pair_forces);
-  return rolling
-             ? threaded_pair_forces<true>(p, cell, mix, dt, pairs, ranges, chunks.data(), threads, record_pair_forces)
-             : threaded_pair_forces<false>(p, cell, mix, dt, pairs, ranges, chunks.data(), threads,
-                                           record_pair_forces);
+  if (threads <= 1 || sums.parts() < 2)
+    return rolling ? serial_pair_forces<true>(p, cell, mix, dt, pairs, chunks.data(), record_pair_forces, done)
+                   : serial_pair_forces<false>(p, cell, mix, dt, pairs, chunks.data(), record_pair_forces, done);
+  return rolling ? gathered_pair_forces<true>(p, cell, mix, dt, pairs, sums, chunks.data(), threads, done)
+                 : gathered_pair_forces<false>(p, cell, mix, dt, pairs, sums, chunks.data(), threads, done);
 }
 
 EnergyIncrement compute_wall_forces(const Particles& p, const std::vector<Wall>& walls, const ContactModel& model,

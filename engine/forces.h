@@ -9,7 +9,7 @@
 #include "engine/contacts.h"
 #include "engine/energy.h"
 #include "engine/particles.h"
-#include "engine/thread_ranges.h"
+#include "engine/gathered_sums.h"
 #include "engine/walls.h"
 
 namespace shearlab::engine {
@@ -31,15 +31,26 @@ struct EnergyIncrement {
 
 // Fills pairs.state/history for every pair and sums each particle's pair forces and
 // torques into p.force / p.torque, in ascending pair order whatever the thread count (with
-// more than one thread through `ranges`, built by the neighbour list; see forces.cpp).
+// more than one thread through `sums`, built by the neighbour list: gathered_sums.h).
 // `chunks` is scratch (kept by the caller so that the step allocates nothing).
 // record_pair_forces = false leaves pairs.force as it was for pairs that touch (apart
 // ones are zeroed; crossing pairs of threaded runs are always written): the forces are
 // read between calls to Simulation::step, so only its last step need store them (24 bytes
-// per contact per step less to write, which counts once the list leaves the caches).
+// per contact per step less to write, which counts once the list leaves the caches;
+// threaded runs store them always, as the particles' sums are gathered from them).
+//
+// `done`, if set, is called for each run of particles [begin, end) whose sums are
+// complete, on the thread that summed them, while other threads may still be summing
+// theirs (one call for all particles on one thread). What it does to those particles
+// (advance them: Simulation::step) cannot disturb the others: the pairs are all computed
+// by then, and a sum reads only the pairs' stored loads.
+struct RangeDone {
+  void (*call)(void* context, std::size_t begin, std::size_t end) = nullptr;
+  void* context = nullptr;
+};
 EnergyIncrement compute_pair_forces(Particles& p, const PeriodicCell& cell, const ContactModel& model, double dt,
-                                    PairList& pairs, ThreadRanges& ranges, std::vector<EnergyIncrement>& chunks,
-                                    int threads, bool record_pair_forces = true);
+                                    PairList& pairs, GatheredSums& sums, std::vector<EnergyIncrement>& chunks,
+                                    int threads, bool record_pair_forces = true, RangeDone done = {});
 
 // Fills the wall contact list and each wall's load (serial: walls touch few particles).
 EnergyIncrement compute_wall_forces(const Particles& p, const std::vector<Wall>& walls, const ContactModel& model,

@@ -9,7 +9,6 @@
 namespace shearlab::engine {
 
 namespace {
-constexpr std::size_t kChunk = 256;
 
 inline double sign(double x) { return (x > 0.0) - (x < 0.0); }
 
@@ -19,26 +18,24 @@ inline Vec3 local_damping(const Vec3& f, const Vec3& rate, double alpha) {
           -alpha * std::abs(f.z()) * sign(rate.z())};
 }
 
+// Chunks [c0, c1) of kMotionChunk particles (the last may be short).
 // Attached: some particles move with their walls (engine/attached_particles.h): their sums
 // are stored, they are not integrated. A template, so that runs without them compile to
 // the loop as it was (a test per particle in it measured 5-8 % slower on one thread).
 template <bool Attached>
-MotionIncrement advance(Particles& p, const WallContactList& walls, const MotionSettings& s,
-                        const std::vector<Vec3>& reference, MotionScratch& scratch, int threads) {
+void advance_chunks(Particles& p, const WallContactList& walls, const MotionSettings& s,
+                    const std::vector<Vec3>& reference, MotionScratch::Chunk* chunks, std::size_t c0,
+                    std::size_t c1) {
   const std::size_t n = p.size();
-  const std::size_t nchunks = (n + kChunk - 1) / kChunk;
-  if (scratch.chunks.size() < nchunks) scratch.chunks.resize(nchunks);
   const double dt = s.dt;
   const double alpha = s.local_damping;
   const bool has_gravity = s.gravity.squaredNorm() > 0.0;
   const std::int32_t* driver_wall = p.driver_wall.data();
   const double affine_shear = s.affine_shear, affine_z0 = s.affine_z0, step_shear = s.step_shear;
-
-#pragma omp parallel for schedule(static) num_threads(threads) if (nchunks > 1)
-  for (std::size_t c = 0; c < nchunks; ++c) {
+  for (std::size_t c = c0; c < c1; ++c) {
     MotionScratch::Chunk sum;
-    const std::size_t end = std::min(n, (c + 1) * kChunk);
-    for (std::size_t i = c * kChunk; i < end; ++i) {
+    const std::size_t end = std::min(n, (c + 1) * kMotionChunk);
+    for (std::size_t i = c * kMotionChunk; i < end; ++i) {
       Vec3 f = p.force[i];  // the pair sums (compute_pair_forces), then the walls
       Vec3 t = p.torque[i];
       for (std::uint32_t k = walls.particle_offset[i]; k < walls.particle_offset[i + 1]; ++k) {
@@ -84,11 +81,36 @@ MotionIncrement advance(Particles& p, const WallContactList& walls, const Motion
       const double ex = e.x() - step_shear * (x0.z() - affine_z0);
       sum.max_e2 = std::max(sum.max_e2, ex * ex + (e.y() * e.y() + e.z() * e.z()));
     }
-    scratch.chunks[c] = sum;
+    chunks[c] = sum;
   }
+}
+
+void advance_chunks(Particles& p, const WallContactList& walls, const MotionSettings& s,
+                    const std::vector<Vec3>& reference, MotionScratch& scratch, std::size_t c0, std::size_t c1) {
+  if (p.driver_wall.empty())
+    advance_chunks<false>(p, walls, s, reference, scratch.chunks.data(), c0, c1);
+  else
+    advance_chunks<true>(p, walls, s, reference, scratch.chunks.data(), c0, c1);
+}
+
+std::size_t motion_chunks(std::size_t n) { return (n + kMotionChunk - 1) / kMotionChunk; }
+
+}  // namespace
+
+void prepare_motion(MotionScratch& scratch, std::size_t n) {
+  if (scratch.chunks.size() < motion_chunks(n)) scratch.chunks.resize(motion_chunks(n));
+}
+
+void advance_particle_range(Particles& p, const WallContactList& walls, const MotionSettings& s,
+                            const std::vector<Vec3>& reference, MotionScratch& scratch, std::size_t begin,
+                            std::size_t end) {
+  advance_chunks(p, walls, s, reference, scratch, begin / kMotionChunk, motion_chunks(end));
+}
+
+MotionIncrement motion_increment(const MotionScratch& scratch, std::size_t n) {
   MotionIncrement out;
   double max_d2 = 0.0, max_w2 = 0.0, max_e2 = 0.0;
-  for (std::size_t c = 0; c < nchunks; ++c) {
+  for (std::size_t c = 0; c < motion_chunks(n); ++c) {
     out.damping_dissipated += scratch.chunks[c].damping;
     out.body_work += scratch.chunks[c].body;
     max_d2 = std::max(max_d2, scratch.chunks[c].max_d2);
@@ -101,12 +123,14 @@ MotionIncrement advance(Particles& p, const WallContactList& walls, const Motion
   return out;
 }
 
-}  // namespace
-
 MotionIncrement advance_particles(Particles& p, const WallContactList& walls, const MotionSettings& s,
                                   const std::vector<Vec3>& reference, MotionScratch& scratch, int threads) {
-  return p.driver_wall.empty() ? advance<false>(p, walls, s, reference, scratch, threads)
-                               : advance<true>(p, walls, s, reference, scratch, threads);
+  const std::size_t n = p.size();
+  const std::size_t nchunks = motion_chunks(n);
+  prepare_motion(scratch, n);
+#pragma omp parallel for schedule(static, 4) num_threads(threads) if (nchunks > 4)
+  for (std::size_t c = 0; c < nchunks; ++c) advance_chunks(p, walls, s, reference, scratch, c, c + 1);
+  return motion_increment(scratch, n);
 }
 
 double stable_timestep(const Particles& p, const ContactModel& model, bool walls, double safety) {

@@ -42,6 +42,18 @@ struct MotionScratch {
 MotionIncrement advance_particles(Particles& p, const WallContactList& walls, const MotionSettings& s,
                                   const std::vector<Vec3>& reference, MotionScratch& scratch, int threads);
 
+// The same in pieces, for a caller that advances each run of particles as soon as its
+// sums are complete (the step's pair loop: compute_pair_forces' RangeDone). The sums are
+// kept per chunk of kMotionChunk particles and added in chunk order, so the result does
+// not depend on how the particles were cut, as long as every cut is at a multiple of
+// kMotionChunk.
+constexpr std::size_t kMotionChunk = 64;
+void prepare_motion(MotionScratch& scratch, std::size_t n);
+void advance_particle_range(Particles& p, const WallContactList& walls, const MotionSettings& s,
+                            const std::vector<Vec3>& reference, MotionScratch& scratch, std::size_t begin,
+                            std::size_t end);
+MotionIncrement motion_increment(const MotionScratch& scratch, std::size_t n);
+
 // dt = safety * min over particles sqrt(m / (kn + ks)), with the stiffest contact a
 // particle of that size could have (a wall if there are walls). Density scaling enters
 // through the masses.

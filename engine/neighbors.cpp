@@ -284,20 +284,20 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
     out.state[k] = (h.shear_force.squaredNorm() > 0.0 || h.rolling_moment.squaredNorm() > 0.0) ? kTouching : 0;
   }
   out.force.assign(m, Vec3::Zero());
-  build_ranges();
+  build_sums();
 }
 
 void NeighborList::set_threads(int threads) {
   if (threads == threads_) return;
   threads_ = threads;
-  if (built_) build_ranges();
+  if (built_) build_sums();
 }
 
-void NeighborList::build_ranges() {
+void NeighborList::build_sums() {
   if (threads_ > 1)
-    build_thread_ranges(pairs_.first_offset.empty() ? 0 : pairs_.first_offset.size() - 1, pairs_, threads_, ranges_);
+    build_gathered_sums(pairs_.first_offset.empty() ? 0 : pairs_.first_offset.size() - 1, pairs_, threads_, sums_);
   else
-    ranges_.clear();
+    sums_.clear();
 }
 
 void NeighborList::build_wall_candidates(const Particles& p, const std::vector<Wall>& walls, double skin) {
@@ -357,7 +357,7 @@ void NeighborList::restore(const State& s, PairList pairs, WallContactList walls
   pairs_.reset_screening();  // exact either way: screening everything once changes nothing
   walls_ = std::move(walls);
   built_ = true;
-  build_ranges();
+  build_sums();
 }
 
 }  // namespace shearlab::engine
@@ -382,7 +382,7 @@ std::size_t list_bytes(const WallContactList& l) {
 
 std::size_t NeighborList::memory_bytes() const {
   return list_bytes(pairs_) + list_bytes(walls_) + bytes(old_second_) + bytes(old_first_offset_) + bytes(old_wall_) +
-         bytes(old_particle_offset_) + bytes(old_history_) + bytes(old_wall_history_) + bytes(reference_) + bytes(cell_head_) + bytes(cell_next_) + ranges_.memory_bytes();
+         bytes(old_particle_offset_) + bytes(old_history_) + bytes(old_wall_history_) + bytes(reference_) + bytes(cell_head_) + bytes(cell_next_) + sums_.memory_bytes();
 }
 
 }  // namespace shearlab::engine

@@ -8,7 +8,7 @@
 #include "engine/cell.h"
 #include "engine/contacts.h"
 #include "engine/particles.h"
-#include "engine/thread_ranges.h"
+#include "engine/gathered_sums.h"
 #include "engine/walls.h"
 
 namespace shearlab::engine {
@@ -31,14 +31,15 @@ class NeighborList {
   double shear_since_build(const PeriodicCell& cell, double shear_offset) const;
 
   // How many threads the force loop runs on: with more than one, each build also cuts
-  // the particles into ranges and lists the pairs that cross them (thread_ranges.h).
+  // the pairs and the particles among the threads and indexes the pairs by second body
+  // (gathered_sums.h).
   void set_threads(int threads);
 
   PairList& pairs() { return pairs_; }
   const PairList& pairs() const { return pairs_; }
   WallContactList& wall_contacts() { return walls_; }
   const WallContactList& wall_contacts() const { return walls_; }
-  ThreadRanges& ranges() { return ranges_; }
+  GatheredSums& gathered_sums() { return sums_; }
 
   // Positions at the last build: the integrator measures displacements against these.
   const std::vector<Vec3>& reference_position() const { return reference_; }
@@ -75,7 +76,7 @@ class NeighborList {
   void keep_history(std::size_t n);
   void build_pairs(const Particles& p, const PeriodicCell& cell, double skin);
   void build_wall_candidates(const Particles& p, const std::vector<Wall>& walls, double skin);
-  void build_ranges();
+  void build_sums();
 
   PairList pairs_;
   WallContactList walls_;
@@ -87,7 +88,7 @@ class NeighborList {
   std::vector<Vec3> wall_reference_point_, wall_reference_normal_;
   std::vector<double> wall_reach_;  // lever arm that turns a wall rotation into travel
   std::vector<std::int32_t> cell_head_, cell_next_;
-  ThreadRanges ranges_;
+  GatheredSums sums_;
   double affine_slack_ = 0.0;
   double max_cutoff_ = 0.0;  // 2 max R + skin at the last build
   std::uint64_t builds_ = 0;

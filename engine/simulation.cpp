@@ -214,6 +214,17 @@ void Simulation::prepare() {
   }
 }
 
+// The threaded pair loop hands over particles in runs that start at multiples of
+// kParticleBlock; the motion sums are kept per kMotionChunk particles, never split.
+static_assert(kParticleBlock % kMotionChunk == 0);
+
+void Simulation::AdvanceRange::call(void* context, std::size_t begin, std::size_t end) {
+  const AdvanceRange& a = *static_cast<const AdvanceRange*>(context);
+  Simulation& s = *a.sim;
+  advance_particle_range(s.particles_, s.neighbors_.wall_contacts(), *a.motion, s.neighbors_.reference_position(),
+                         s.motion_scratch_, begin, end);
+}
+
 void Simulation::step(std::uint64_t n) {
   if (n == 0) return;
   prepare();
@@ -232,13 +243,21 @@ void Simulation::step(std::uint64_t n) {
     }
     // Attached particles take their walls' motion (runs without them skip all three calls).
     if (!attached_.empty()) prescribe_attached_velocities(particles_, attached_, walls_);
-    EnergyIncrement e = compute_pair_forces(particles_, cell_, settings_.contact, dt_, neighbors_.pairs(),
-                                            neighbors_.ranges(), force_chunks_, threads_,
-                                            /*record_pair_forces=*/s + 1 == n);
+    // The walls first (they read positions and velocities, not the pair sums): the pair
+    // loop then advances each run of particles as soon as its sums are complete, on the
+    // thread that summed them (one parallel region per step; the particles stay in that
+    // core's cache).
+    EnergyIncrement wall_energy;
     if (!walls_.empty())
-      e += compute_wall_forces(particles_, walls_, settings_.contact, dt_, neighbors_.wall_contacts(), wall_loads_);
-    const MotionIncrement mi = advance_particles(particles_, neighbors_.wall_contacts(), motion,
-                                                 neighbors_.reference_position(), motion_scratch_, threads_);
+      wall_energy =
+          compute_wall_forces(particles_, walls_, settings_.contact, dt_, neighbors_.wall_contacts(), wall_loads_);
+    prepare_motion(motion_scratch_, particles_.size());
+    AdvanceRange advance{this, &motion};
+    EnergyIncrement e = compute_pair_forces(particles_, cell_, settings_.contact, dt_, neighbors_.pairs(),
+                                            neighbors_.gathered_sums(), force_chunks_, threads_,
+                                            /*record_pair_forces=*/s + 1 == n, {&AdvanceRange::call, &advance});
+    if (!walls_.empty()) e += wall_energy;
+    const MotionIncrement mi = motion_increment(motion_scratch_, particles_.size());
     max_displacement_ = mi.max_displacement;
     max_nonaffine_ = mi.max_nonaffine;
     double max_step = mi.max_step_nonaffine;

@@ -153,6 +153,12 @@ class Simulation {
   std::vector<Wall> walls_;
   std::vector<WallLoad> wall_loads_;
   std::vector<std::uint32_t> attached_;  // indices of attached particles, ascending
+  // Advances one run of particles from inside the pair loop (compute_pair_forces' RangeDone).
+  struct AdvanceRange {
+    Simulation* sim;
+    const MotionSettings* motion;
+    static void call(void* context, std::size_t begin, std::size_t end);
+  };
   NeighborList neighbors_;
   EnergyLedger ledger_;
   mutable double dt_ = 0.0;

@@ -1,0 +1,118 @@
+#include "engine/gathered_sums.h"
+
+#include <algorithm>
+
+namespace shearlab::engine {
+
+namespace {
+
+template <class T>
+std::size_t bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+
+template <class T>
+void release(std::vector<T>& v) {
+  v.clear();
+  v.shrink_to_fit();
+}
+
+// Measured on the shared workload (2 threads): with every pair at 1 the run holding more
+// touching pairs took up to 40 % longer; at 0.2 the two are within a few per cent.
+constexpr double kApartWork = 0.2;
+
+// Cut points that split the measured time evenly: the time is taken as spread evenly over
+// each part's items, and the cuts are rounded to multiples of `grain` (the end stays).
+void even_out(std::vector<std::uint32_t>& cut, const std::vector<double>& seconds, std::size_t grain) {
+  const std::size_t parts = seconds.size();
+  double total = 0.0;
+  for (double s : seconds) total += s;
+  if (!(total > 0.0)) return;
+  std::vector<std::uint32_t> out(cut.size());
+  out.front() = cut.front();
+  out.back() = cut.back();
+  double before = 0.0;  // time of the parts wholly before part h
+  std::size_t h = 0;
+  for (std::size_t g = 1; g < parts; ++g) {
+    const double target = total * static_cast<double>(g) / static_cast<double>(parts);
+    while (h + 1 < parts && before + seconds[h] < target) before += seconds[h++];
+    const double within = seconds[h] > 0.0 ? std::clamp((target - before) / seconds[h], 0.0, 1.0) : 0.0;
+    const double x = cut[h] + within * (static_cast<double>(cut[h + 1]) - cut[h]);
+    const std::size_t rounded = static_cast<std::size_t>(x / static_cast<double>(grain) + 0.5) * grain;
+    out[g] = static_cast<std::uint32_t>(std::clamp<std::size_t>(rounded, out[g - 1], cut.back()));
+  }
+  cut = out;
+}
+
+}  // namespace
+
+void GatheredSums::rebalance() {
+  even_out(pair_cut, pair_seconds, kPairChunk);
+  even_out(particle_cut, particle_seconds, kParticleBlock);
+  std::fill(pair_seconds.begin(), pair_seconds.end(), 0.0);
+  std::fill(particle_seconds.begin(), particle_seconds.end(), 0.0);
+  steps_timed = 0;
+}
+
+std::size_t GatheredSums::memory_bytes() const {
+  return bytes(pair_cut) + bytes(particle_cut) + bytes(by_second_offset) + bytes(by_second) + bytes(torque_first) +
+         bytes(torque_second);
+}
+
+void GatheredSums::clear() {
+  release(pair_cut);
+  release(particle_cut);
+  release(by_second_offset);
+  release(by_second);
+  release(torque_first);
+  release(torque_second);
+  release(pair_seconds);
+  release(particle_seconds);
+  steps_timed = 0;
+}
+
+void build_gathered_sums(std::size_t n, const PairList& pairs, int threads, GatheredSums& out) {
+  const std::size_t m = pairs.size();
+  const std::size_t nchunks = (m + kPairChunk - 1) / kPairChunk;
+  const std::size_t blocks = (n + kParticleBlock - 1) / kParticleBlock;
+  const std::size_t parts = std::min<std::size_t>(threads > 1 ? static_cast<std::size_t>(threads) : 1,
+                                                  std::min(nchunks, blocks));
+  if (parts < 2) {
+    out.clear();
+    return;
+  }
+  // Pairs: each part takes chunks until its share of the work (rounded to whole chunks).
+  double total = 0.0;
+  for (std::size_t k = 0; k < m; ++k) total += (pairs.state[k] & kTouching) ? 1.0 : kApartWork;
+  out.pair_cut.assign(1, 0);
+  double work = 0.0;
+  std::size_t k = 0;
+  for (std::size_t c = 0; c < nchunks && out.pair_cut.size() < parts; ++c) {
+    const std::size_t k1 = std::min(m, (c + 1) * kPairChunk);
+    for (; k < k1; ++k) work += (pairs.state[k] & kTouching) ? 1.0 : kApartWork;
+    const double share = total * static_cast<double>(out.pair_cut.size()) / static_cast<double>(parts);
+    if (work >= share) out.pair_cut.push_back(static_cast<std::uint32_t>(k1));
+  }
+  while (out.pair_cut.size() < parts) out.pair_cut.push_back(static_cast<std::uint32_t>(m));
+  out.pair_cut.push_back(static_cast<std::uint32_t>(m));
+  // Particles: whole blocks, as evenly as they go.
+  out.particle_cut.resize(parts + 1);
+  for (std::size_t g = 0; g <= parts; ++g)
+    out.particle_cut[g] = static_cast<std::uint32_t>(std::min(n, (blocks * g / parts) * kParticleBlock));
+  // Pairs by second body, ascending within each (a counting sort in pair order).
+  out.by_second_offset.assign(n + 1, 0);
+  for (std::size_t q = 0; q < m; ++q) ++out.by_second_offset[pairs.second[q] + 1];
+  for (std::size_t i = 0; i < n; ++i) out.by_second_offset[i + 1] += out.by_second_offset[i];
+  out.by_second.resize(m);
+  // The offsets double as fill cursors, then are shifted back by one particle.
+  for (std::size_t q = 0; q < m; ++q) out.by_second[out.by_second_offset[pairs.second[q]]++] = static_cast<std::uint32_t>(q);
+  for (std::size_t i = n; i > 0; --i) out.by_second_offset[i] = out.by_second_offset[i - 1];
+  out.by_second_offset[0] = 0;
+  out.torque_first.assign(m, Vec3::Zero());
+  out.torque_second.assign(m, Vec3::Zero());
+  out.pair_seconds.assign(parts, 0.0);
+  out.particle_seconds.assign(parts, 0.0);
+  out.steps_timed = 0;
+}
+
+}  // namespace shearlab::engine

@@ -1,0 +1,127 @@
+// How threaded runs share the pair loop (engine/gathered_sums.h) and that the sharing
+// changes no bit: forces, torques and every energy sum are those of one thread.
+#include <gtest/gtest.h>
+
+#include "engine/gathered_sums.h"
+#include "engine/neighbors.h"
+#include "tests/engine/dense_packing.h"
+#include "tests/engine/identical_states.h"
+
+namespace shearlab::engine {
+namespace {
+
+// A list of pairs over n particles: i with i+1 .. i+span (wrapping off the end dropped),
+// all touching.
+PairList chain(std::size_t n, std::size_t span) {
+  PairList l;
+  l.first_offset.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j <= i + span && j < n; ++j) {
+      l.first.push_back(static_cast<std::uint32_t>(i));
+      l.second.push_back(static_cast<std::uint32_t>(j));
+    }
+    l.first_offset[i + 1] = static_cast<std::uint32_t>(l.first.size());
+  }
+  l.state.assign(l.first.size(), kTouching);
+  return l;
+}
+
+void expect_cuts_whole_and_complete(const GatheredSums& g, std::size_t n, std::size_t m) {
+  ASSERT_GE(g.parts(), 2u);
+  ASSERT_EQ(g.particle_cut.size(), g.pair_cut.size());
+  EXPECT_EQ(g.pair_cut.front(), 0u);
+  EXPECT_EQ(g.pair_cut.back(), m);
+  EXPECT_EQ(g.particle_cut.front(), 0u);
+  EXPECT_EQ(g.particle_cut.back(), n);
+  for (std::size_t p = 0; p + 1 < g.pair_cut.size(); ++p) {
+    EXPECT_LE(g.pair_cut[p], g.pair_cut[p + 1]);
+    EXPECT_LE(g.particle_cut[p], g.particle_cut[p + 1]);
+    EXPECT_EQ(g.pair_cut[p] % kPairChunk, 0u) << p;  // energy chunks are never split
+    EXPECT_EQ(g.particle_cut[p] % kParticleBlock, 0u) << p;
+  }
+}
+
+}  // namespace
+
+TEST(GatheredSums, cuts_are_whole_chunks_and_blocks_and_cover_everything) {
+  const std::size_t n = 40 * kParticleBlock + 17;
+  const PairList l = chain(n, 12);
+  GatheredSums g;
+  build_gathered_sums(n, l, 4, g);
+  ASSERT_EQ(g.parts(), 4u);
+  expect_cuts_whole_and_complete(g, n, l.size());
+  EXPECT_EQ(g.torque_first.size(), l.size());
+  EXPECT_EQ(g.torque_second.size(), l.size());
+}
+
+TEST(GatheredSums, each_particle_lists_its_pairs_as_second_body_in_ascending_order) {
+  const std::size_t n = 5 * kParticleBlock;
+  const PairList l = chain(n, 7);
+  GatheredSums g;
+  build_gathered_sums(n, l, 2, g);
+  ASSERT_EQ(g.by_second_offset.size(), n + 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<std::uint32_t> expected;
+    for (std::uint32_t k = 0; k < l.size(); ++k)
+      if (l.second[k] == i) expected.push_back(k);
+    const std::vector<std::uint32_t> got(g.by_second.begin() + g.by_second_offset[i],
+                                         g.by_second.begin() + g.by_second_offset[i + 1]);
+    ASSERT_EQ(got, expected) << "particle " << i;
+  }
+}
+
+TEST(GatheredSums, the_pair_cut_weighs_a_touching_pair_above_one_apart) {
+  // The same pairs per particle everywhere, touching in the first half and apart in the
+  // second: a pair found apart is screened only now and then (contacts.h), so the first
+  // half holds most of the work (1 against 0.2 a pair: even at 0.3 m; a cut by pair count
+  // would be at m / 2).
+  const std::size_t n = 64 * kParticleBlock;
+  PairList l = chain(n, 8);
+  for (std::size_t k = 0; k < l.size(); ++k) l.state[k] = l.first[k] < n / 2 ? kTouching : 0;
+  GatheredSums g;
+  build_gathered_sums(n, l, 2, g);
+  ASSERT_EQ(g.parts(), 2u);
+  EXPECT_GT(g.pair_cut[1], l.size() / 4);
+  EXPECT_LT(g.pair_cut[1], 3 * l.size() / 8);
+}
+
+TEST(GatheredSums, rebalancing_moves_work_away_from_the_slower_part) {
+  const std::size_t n = 64 * kParticleBlock;
+  const PairList l = chain(n, 8);
+  GatheredSums g;
+  build_gathered_sums(n, l, 2, g);
+  const std::uint32_t pairs_before = g.pair_cut[1], particles_before = g.particle_cut[1];
+  // Part 0 took three times as long on its pairs, part 1 twice as long on its particles.
+  // With the time spread evenly within a part, half of the pairs' time (2 of 4) is 2/3 of
+  // the way into part 0's pairs, and half of the particles' time (1.5 of 3) a quarter of
+  // the way into part 1's particles.
+  g.pair_seconds = {3.0, 1.0};
+  g.particle_seconds = {1.0, 2.0};
+  g.steps_timed = 100;
+  g.rebalance();
+  expect_cuts_whole_and_complete(g, n, l.size());
+  EXPECT_NEAR(g.pair_cut[1], 2.0 / 3.0 * pairs_before, kPairChunk);
+  EXPECT_NEAR(g.particle_cut[1], particles_before + 0.25 * (n - particles_before), kParticleBlock);
+  EXPECT_EQ(g.pair_seconds, (std::vector<double>{0.0, 0.0}));
+  EXPECT_EQ(g.steps_timed, 0u);
+}
+
+TEST(GatheredSums, one_thread_or_a_single_chunk_gives_no_parts) {
+  GatheredSums g;
+  build_gathered_sums(4 * kParticleBlock, chain(4 * kParticleBlock, 3), 1, g);
+  EXPECT_EQ(g.parts(), 0u);
+  build_gathered_sums(kParticleBlock, chain(kParticleBlock, 3), 8, g);  // fewer pairs than a chunk
+  EXPECT_EQ(g.parts(), 0u);
+}
+
+TEST(Determinism, three_threads_give_the_one_thread_bits) {
+  // 1,000 spheres in random order, sheared for 1,500 steps: the pairs reach across the
+  // whole list, the cuts move every 100 steps with the measured times, and every force,
+  // torque and energy sum is still the one-thread one.
+  const Simulation a = test::sheared_dense_packing(1000, 1, 1500);
+  const Simulation b = test::sheared_dense_packing(1000, 3, 1500);
+  ASSERT_GT(a.neighbor_builds(), 1u);
+  test::expect_identical_states(a, b);
+}
+
+}  // namespace shearlab::engine
