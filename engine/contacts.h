@@ -33,12 +33,12 @@ struct PairList {
   // screening until `approach` has grown by min(g, reach - R_i - R_j) beyond its value
   // then, and `screen_at` holds that mark (0: screen every step). Exact: a pair skipped
   // cannot touch, so the results are those of screening every pair.
-  std::vector<double> screen_at;
+  std::vector<float> screen_at;  // rounded down from the double (earlier is safe; 4 bytes a pair)
   double approach = 0.0;  // m
   double reach = 0.0;     // m
 
   void reset_screening() {
-    screen_at.assign(first.size(), 0.0);
+    screen_at.assign(first.size(), 0.0f);
     approach = 0.0;
   }
 

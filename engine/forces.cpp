@@ -151,7 +151,7 @@ void evaluate_batch(Batch& b, const PairMixing& mix, bool ratio_damping, double 
 #define SHEARLAB_PAIR_ARRAYS                                                                             \
   const std::uint32_t *__restrict first, const std::uint32_t *__restrict second,                         \
       const Image *__restrict image, contact::History *__restrict history, std::uint8_t *__restrict state, \
-      Vec3 *__restrict pair_force, double *__restrict screen_at
+      Vec3 *__restrict pair_force, float *__restrict screen_at
 #define SHEARLAB_PAIR_ARGS first, second, image, history, state, pair_force, screen_at
 #define SHEARLAB_PARTICLE_ARRAYS                                                                   \
   const Vec3 *__restrict x, const Vec3 *__restrict v, const Vec3 *__restrict w,                    \
@@ -262,7 +262,7 @@ SHEARLAB_INLINE void fill_lane(Batch& b, std::uint32_t k, std::uint32_t i, std::
 // by reference, the loop ran 3.6 more instructions per pair, counted with callgrind.)
 SHEARLAB_INLINE void found_apart(const Batch& b, std::size_t k, double dist2, double rsum,
                                  contact::History* __restrict history, std::uint8_t* __restrict state,
-                                 Vec3* __restrict pair_force, double* __restrict screen_at) {
+                                 Vec3* __restrict pair_force, float* __restrict screen_at) {
   if (state[k] != 0) {
     state[k] = 0;
     history[k] = contact::History{};
@@ -273,12 +273,14 @@ SHEARLAB_INLINE void found_apart(const Batch& b, std::size_t k, double dist2, do
     }
   }
   const double gap = std::min(std::sqrt(dist2), b.reach) - rsum;
-  screen_at[k] = b.approach + std::max(0.0, gap * (1.0 - 1e-6) - 1e-10 * b.reach);
+  const double mark = b.approach + std::max(0.0, gap * (1.0 - 1e-6) - 1e-10 * b.reach);
+  const float stored = static_cast<float>(mark);
+  screen_at[k] = static_cast<double>(stored) > mark ? std::nextafter(stored, -HUGE_VALF) : stored;
 }
 
 // The pairs of [k0, k1) to screen this step, into b.screened.
 SHEARLAB_INLINE std::size_t pairs_to_screen(Batch& b, std::size_t k0, std::size_t k1,
-                                            const double* __restrict screen_at) {
+                                            const float* __restrict screen_at) {
   // Branch-free: the outcome is close to a coin toss per pair (about half are apart), and
   // the loop that follows then sees nearly only touching pairs, a branch it predicts.
   std::size_t n = 0;
@@ -401,7 +403,7 @@ EnergyIncrement gathered_pair_forces(Particles& p, const PeriodicCell& cell, con
   contact::History* history = pairs.history.data();
   std::uint8_t* state = pairs.state.data();
   Vec3* pair_force = pairs.force.data();
-  double* screen_at = pairs.screen_at.data();
+  float* screen_at = pairs.screen_at.data();
   const std::uint32_t* off = pairs.first_offset.data();
   const std::uint32_t* by_second_offset = sums.by_second_offset.data();
   const std::uint32_t* by_second = sums.by_second.data();
