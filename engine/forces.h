@@ -34,7 +34,7 @@ struct EnergyIncrement {
 // more than one thread through `sums`, built by the neighbour list: gathered_sums.h).
 // `chunks` is scratch (kept by the caller so that the step allocates nothing).
 // record_pair_forces = false leaves pairs.force as it was for pairs that touch (apart
-// ones are zeroed; crossing pairs of threaded runs are always written): the forces are
+// ones are zeroed): the forces are
 // read between calls to Simulation::step, so only its last step need store them (24 bytes
 // per contact per step less to write, which counts once the list leaves the caches;
 // threaded runs store them always, as the particles' sums are gathered from them).
