@@ -61,8 +61,7 @@ struct alignas(4096) Batch {
   alignas(64) std::uint32_t screened[kPairChunk];
   // Threaded runs: each pair's torques on its two bodies go here (and its force into the
   // pair list) for gathered_pair_forces to sum per particle; null: summed at once.
-  Vec3* torque_first = nullptr;
-  Vec3* torque_second = nullptr;
+  Vec3* torques = nullptr;  // GatheredSums::torques
 };
 
 using contact::LaneVec;
@@ -201,10 +200,10 @@ SHEARLAB_INLINE void write_back(Batch& b, const PairMixing& mix, bool ratio_damp
       if (b.large_turn[c] != 0.0) redo_exact<Rolling>(b, c, mix, ratio_damping, dt, history[k]);
       store_history(b, c, history, state);
       const Vec3 f(b.fx[c], b.fy[c], b.fz[c]);
-      if (b.torque_first) {
+      if (b.torques) {
         pair_force[k] = f;
-        b.torque_first[k] = Vec3(b.tix[c], b.tiy[c], b.tiz[c]);
-        b.torque_second[k] = Vec3(b.tjx[c], b.tjy[c], b.tjz[c]);
+        b.torques[2 * k] = Vec3(b.tix[c], b.tiy[c], b.tiz[c]);
+        b.torques[2 * k + 1] = Vec3(b.tjx[c], b.tjy[c], b.tjz[c]);
       } else {
         if (record) pair_force[k] = f;
         const std::uint32_t i = first[k], j = second[k];
@@ -267,9 +266,9 @@ SHEARLAB_INLINE void found_apart(const Batch& b, std::size_t k, double dist2, do
     state[k] = 0;
     history[k] = contact::History{};
     pair_force[k] = Vec3::Zero();  // also when not recording: apart means zero
-    if (b.torque_first) {
-      b.torque_first[k].setZero();
-      b.torque_second[k].setZero();
+    if (b.torques) {
+      b.torques[2 * k].setZero();
+      b.torques[2 * k + 1].setZero();
     }
   }
   const double gap = std::min(std::sqrt(dist2), b.reach) - rsum;
@@ -409,8 +408,7 @@ EnergyIncrement gathered_pair_forces(Particles& p, const PeriodicCell& cell, con
   const std::uint32_t* by_second = sums.by_second.data();
   const std::uint32_t* pair_cut = sums.pair_cut.data();
   const std::uint32_t* particle_cut = sums.particle_cut.data();
-  Vec3* torque_first = sums.torque_first.data();
-  Vec3* torque_second = sums.torque_second.data();
+  Vec3* torques = sums.torques.data();
   const Vec3* x = p.position.data();
   const Vec3* v = p.velocity.data();
   const Vec3* w = p.angular_velocity.data();
@@ -429,8 +427,7 @@ EnergyIncrement gathered_pair_forces(Particles& p, const PeriodicCell& cell, con
     Batch b;  // per thread, on its stack: the step allocates nothing
     b.approach = pairs.approach;
     b.reach = pairs.reach;
-    b.torque_first = torque_first;
-    b.torque_second = torque_second;
+    b.torques = torques;
     const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
     for (std::size_t g = me; g < parts; g += team) {
@@ -451,11 +448,11 @@ EnergyIncrement gathered_pair_forces(Particles& p, const PeriodicCell& cell, con
         for (std::uint32_t e = by_second_offset[i]; e < by_second_offset[i + 1]; ++e) {
           const std::uint32_t k = by_second[e];
           f += pair_force[k];
-          t += torque_second[k];
+          t += torques[2 * k + 1];
         }
         for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
           f -= pair_force[k];
-          t += torque_first[k];
+          t += torques[2 * k];
         }
         fsum[i] = f;
         tsum[i] = t;

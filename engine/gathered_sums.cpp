@@ -55,8 +55,7 @@ void GatheredSums::rebalance() {
 }
 
 std::size_t GatheredSums::memory_bytes() const {
-  return bytes(pair_cut) + bytes(particle_cut) + bytes(by_second_offset) + bytes(by_second) + bytes(torque_first) +
-         bytes(torque_second);
+  return bytes(pair_cut) + bytes(particle_cut) + bytes(by_second_offset) + bytes(by_second) + bytes(torques);
 }
 
 void GatheredSums::clear() {
@@ -64,8 +63,7 @@ void GatheredSums::clear() {
   release(particle_cut);
   release(by_second_offset);
   release(by_second);
-  release(torque_first);
-  release(torque_second);
+  release(torques);
   release(pair_seconds);
   release(particle_seconds);
   steps_timed = 0;
@@ -103,13 +101,14 @@ void build_gathered_sums(std::size_t n, const PairList& pairs, int threads, Gath
   out.by_second_offset.assign(n + 1, 0);
   for (std::size_t q = 0; q < m; ++q) ++out.by_second_offset[pairs.second[q] + 1];
   for (std::size_t i = 0; i < n; ++i) out.by_second_offset[i + 1] += out.by_second_offset[i];
+  if (m > out.by_second.capacity()) out.by_second.reserve(m + m / 16 + 16);  // as the pair list
   out.by_second.resize(m);
   // The offsets double as fill cursors, then are shifted back by one particle.
   for (std::size_t q = 0; q < m; ++q) out.by_second[out.by_second_offset[pairs.second[q]]++] = static_cast<std::uint32_t>(q);
   for (std::size_t i = n; i > 0; --i) out.by_second_offset[i] = out.by_second_offset[i - 1];
   out.by_second_offset[0] = 0;
-  out.torque_first.assign(m, Vec3::Zero());
-  out.torque_second.assign(m, Vec3::Zero());
+  if (2 * m > out.torques.capacity()) out.torques.reserve(2 * (m + m / 16 + 16));
+  out.torques.assign(2 * m, Vec3::Zero());
   out.pair_seconds.assign(parts, 0.0);
   out.particle_seconds.assign(parts, 0.0);
   out.steps_timed = 0;

@@ -24,8 +24,12 @@ void NeighborList::build(Particles& p, PeriodicCell& cell, const std::vector<Wal
   if (cell.any_periodic())
     for (std::size_t i = 0; i < n; ++i) cell.wrap(p.position[i], p.velocity[i]);
 
+  // Threaded runs carry the history in the buffer of the pairs' torques, free between steps.
+  if (threads_ > 1) old_history_.swap(sums_.torques);
   keep_history(n);
   build_pairs(p, cell, skin);
+  if (threads_ > 1) old_history_.swap(sums_.torques);
+  build_sums();
   build_wall_candidates(p, walls, skin);
 
   reference_.assign(p.position.begin(), p.position.end());
@@ -89,17 +93,16 @@ void NeighborList::keep_history(std::size_t n) {
   const PairList& pl = pairs_;
   std::size_t carry = 0;
   for (std::size_t k = 0; k < pl.size(); ++k) carry += carried(pl.history[k]) ? 1 : 0;
-  if (carry > old_history_.capacity()) {
-    old_second_.reserve(carry + carry / 16 + 16);
-    old_history_.reserve(carry + carry / 16 + 16);
-  }
+  if (carry > old_second_.capacity()) old_second_.reserve(carry + carry / 16 + 16);
+  if (2 * carry > old_history_.capacity()) old_history_.reserve(2 * (carry + carry / 16 + 16));
   old_second_.clear();
   old_history_.clear();
   old_first_offset_.assign(n + 1, 0);
   for (std::size_t k = 0; k < pl.size(); ++k) {
     if (pl.first[k] >= n || !carried(pl.history[k])) continue;
     old_second_.push_back(pl.second[k]);
-    old_history_.push_back(pl.history[k]);
+    old_history_.push_back(pl.history[k].shear_force);
+    old_history_.push_back(pl.history[k].rolling_moment);
     ++old_first_offset_[pl.first[k] + 1];
   }
   for (std::size_t i = 0; i < n; ++i) old_first_offset_[i + 1] += old_first_offset_[i];
@@ -262,7 +265,8 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
             if (i + 1 < old_first_offset_.size()) {
               for (std::uint32_t k = old_first_offset_[i]; k < old_first_offset_[i + 1]; ++k) {
                 if (old_second_[k] == static_cast<std::uint32_t>(j)) {
-                  h = old_history_[k];
+                  h.shear_force = old_history_[2 * k];
+                  h.rolling_moment = old_history_[2 * k + 1];
                   break;
                 }
               }
@@ -284,7 +288,6 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
     out.state[k] = (h.shear_force.squaredNorm() > 0.0 || h.rolling_moment.squaredNorm() > 0.0) ? kTouching : 0;
   }
   out.force.assign(m, Vec3::Zero());
-  build_sums();
 }
 
 void NeighborList::set_threads(int threads) {
@@ -294,6 +297,7 @@ void NeighborList::set_threads(int threads) {
 }
 
 void NeighborList::build_sums() {
+  if (threads_ > 1) std::vector<Vec3>().swap(old_history_);  // its buffer is the torques' now
   if (threads_ > 1)
     build_gathered_sums(pairs_.first_offset.empty() ? 0 : pairs_.first_offset.size() - 1, pairs_, threads_, sums_);
   else

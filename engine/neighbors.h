@@ -82,7 +82,8 @@ class NeighborList {
   WallContactList walls_;
   // What a rebuild needs of the previous lists to carry history over (swapped, not copied).
   std::vector<std::uint32_t> old_second_, old_first_offset_, old_wall_, old_particle_offset_;
-  std::vector<contact::History> old_history_, old_wall_history_;
+  std::vector<Vec3> old_history_;  // per carried pair: shear force, rolling moment
+  std::vector<contact::History> old_wall_history_;
   std::vector<Vec3> reference_;
   double reference_offset_ = 0.0;
   std::vector<Vec3> wall_reference_point_, wall_reference_normal_;

@@ -50,8 +50,7 @@ TEST(GatheredSums, cuts_are_whole_chunks_and_blocks_and_cover_everything) {
   build_gathered_sums(n, l, 4, g);
   ASSERT_EQ(g.parts(), 4u);
   expect_cuts_whole_and_complete(g, n, l.size());
-  EXPECT_EQ(g.torque_first.size(), l.size());
-  EXPECT_EQ(g.torque_second.size(), l.size());
+  EXPECT_EQ(g.torques.size(), 2 * l.size());
 }
 
 TEST(GatheredSums, each_particle_lists_its_pairs_as_second_body_in_ascending_order) {
