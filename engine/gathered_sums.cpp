@@ -23,12 +23,13 @@ constexpr double kApartWork = 0.2;
 
 // Cut points that split the measured time evenly: the time is taken as spread evenly over
 // each part's items, and the cuts are rounded to multiples of `grain` (the end stays).
-void even_out(std::vector<std::uint32_t>& cut, const std::vector<double>& seconds, std::size_t grain) {
+// `out` is scratch of the cut's size (the step allocates nothing).
+void even_out(std::vector<std::uint32_t>& cut, const std::vector<double>& seconds, std::size_t grain,
+              std::vector<std::uint32_t>& out) {
   const std::size_t parts = seconds.size();
   double total = 0.0;
   for (double s : seconds) total += s;
   if (!(total > 0.0)) return;
-  std::vector<std::uint32_t> out(cut.size());
   out.front() = cut.front();
   out.back() = cut.back();
   double before = 0.0;  // time of the parts wholly before part h
@@ -41,21 +42,22 @@ void even_out(std::vector<std::uint32_t>& cut, const std::vector<double>& second
     const std::size_t rounded = static_cast<std::size_t>(x / static_cast<double>(grain) + 0.5) * grain;
     out[g] = static_cast<std::uint32_t>(std::clamp<std::size_t>(rounded, out[g - 1], cut.back()));
   }
-  cut = out;
+  cut.swap(out);
 }
 
 }  // namespace
 
 void GatheredSums::rebalance() {
-  even_out(pair_cut, pair_seconds, kPairChunk);
-  even_out(particle_cut, particle_seconds, kParticleBlock);
+  even_out(pair_cut, pair_seconds, kPairChunk, scratch_cut);
+  even_out(particle_cut, particle_seconds, kParticleBlock, scratch_cut);
   std::fill(pair_seconds.begin(), pair_seconds.end(), 0.0);
   std::fill(particle_seconds.begin(), particle_seconds.end(), 0.0);
   steps_timed = 0;
 }
 
 std::size_t GatheredSums::memory_bytes() const {
-  return bytes(pair_cut) + bytes(particle_cut) + bytes(by_second_offset) + bytes(by_second) + bytes(torques);
+  return bytes(pair_cut) + bytes(particle_cut) + bytes(by_second_offset) + bytes(by_second) + bytes(torques) +
+         bytes(pair_seconds) + bytes(particle_seconds) + bytes(scratch_cut);
 }
 
 void GatheredSums::clear() {
@@ -65,6 +67,7 @@ void GatheredSums::clear() {
   release(by_second);
   release(torques);
   release(pair_seconds);
+  release(scratch_cut);
   release(particle_seconds);
   steps_timed = 0;
 }
@@ -109,6 +112,7 @@ void build_gathered_sums(std::size_t n, const PairList& pairs, int threads, Gath
   out.by_second_offset[0] = 0;
   if (2 * m > out.torques.capacity()) out.torques.reserve(2 * (m + m / 16 + 16));
   out.torques.assign(2 * m, Vec3::Zero());
+  out.scratch_cut.assign(parts + 1, 0);
   out.pair_seconds.assign(parts, 0.0);
   out.particle_seconds.assign(parts, 0.0);
   out.steps_timed = 0;

@@ -36,6 +36,7 @@ struct GatheredSums {
   // Seconds each part spent on its pairs and on its particles since the last rebalance.
   std::vector<double> pair_seconds, particle_seconds;
   std::uint32_t steps_timed = 0;
+  std::vector<std::uint32_t> scratch_cut;  // for rebalance
 
   std::size_t parts() const { return pair_cut.size() < 2 ? 0 : pair_cut.size() - 1; }
   // Moves the cuts so that the parts' measured times even out (the model above cannot
