@@ -123,16 +123,6 @@ MotionIncrement motion_increment(const MotionScratch& scratch, std::size_t n) {
   return out;
 }
 
-MotionIncrement advance_particles(Particles& p, const WallContactList& walls, const MotionSettings& s,
-                                  const std::vector<Vec3>& reference, MotionScratch& scratch, int threads) {
-  const std::size_t n = p.size();
-  const std::size_t nchunks = motion_chunks(n);
-  prepare_motion(scratch, n);
-#pragma omp parallel for schedule(static, 4) num_threads(threads) if (nchunks > 4)
-  for (std::size_t c = 0; c < nchunks; ++c) advance_chunks(p, walls, s, reference, scratch, c, c + 1);
-  return motion_increment(scratch, n);
-}
-
 double stable_timestep(const Particles& p, const ContactModel& model, bool walls, double safety) {
   double dt2 = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < p.size(); ++i) {

@@ -30,8 +30,6 @@ struct MotionIncrement {
   double max_step_nonaffine = 0.0;  // m, largest |dx - step_shear (z - affine_z0) e_x| of this step
 };
 
-// Adds each particle's wall contacts to its pair sums (already in particles.force/torque,
-// from compute_pair_forces), stores the totals there, and advances velocities and positions.
 struct MotionScratch {
   struct Chunk {
     double damping = 0.0, body = 0.0, max_d2 = 0.0, max_w2 = 0.0, max_e2 = 0.0;
@@ -39,14 +37,13 @@ struct MotionScratch {
   std::vector<Chunk> chunks;
 };
 
-MotionIncrement advance_particles(Particles& p, const WallContactList& walls, const MotionSettings& s,
-                                  const std::vector<Vec3>& reference, MotionScratch& scratch, int threads);
-
-// The same in pieces, for a caller that advances each run of particles as soon as its
-// sums are complete (the step's pair loop: compute_pair_forces' RangeDone). The sums are
-// kept per chunk of kMotionChunk particles and added in chunk order, so the result does
-// not depend on how the particles were cut, as long as every cut is at a multiple of
-// kMotionChunk.
+// One step of motion, run by run: prepare_motion once; advance_particle_range for each run
+// of particles [begin, end) as soon as its pair sums are complete (the step's pair loop
+// calls it: compute_pair_forces' RangeDone), which adds each particle's wall contacts to
+// its pair sums (already in particles.force/torque), stores the totals there and advances
+// velocities and positions; then motion_increment. The sums are kept per chunk of
+// kMotionChunk particles and added in chunk order, so the result does not depend on how
+// the particles were cut, as long as every cut is at a multiple of kMotionChunk.
 constexpr std::size_t kMotionChunk = 64;
 void prepare_motion(MotionScratch& scratch, std::size_t n);
 void advance_particle_range(Particles& p, const WallContactList& walls, const MotionSettings& s,
