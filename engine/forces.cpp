@@ -385,7 +385,8 @@ EnergyIncrement serial_pair_forces(Particles& p, const PeriodicCell& cell, const
 // by first), then its own. That is the one-thread order, so every sum has its bits, and
 // `done` then advances the block. Contiguous runs keep most of a thread's pairs and
 // particles in its own core's cache (shared out dynamically, the gather read half its
-// data from the other core's and ran 30 % slower).
+// data from the other core's and ran 8-20 % slower). Every kRebalanceSteps calls the cuts
+// follow the times each run took (GatheredSums::rebalance).
 constexpr std::uint32_t kRebalanceSteps = 100;
 
 template <bool Rolling>
