@@ -25,10 +25,11 @@ void NeighborList::build(Particles& p, PeriodicCell& cell, const std::vector<Wal
     for (std::size_t i = 0; i < n; ++i) cell.wrap(p.position[i], p.velocity[i]);
 
   // Threaded runs carry the history in the buffer of the pairs' torques, free between steps.
-  if (threads_ > 1) old_history_.swap(sums_.torques);
+  const bool borrow = sums_.parts() >= 2;
+  if (borrow) old_history_.swap(sums_.torques);
   keep_history(n);
   build_pairs(p, cell, skin);
-  if (threads_ > 1) old_history_.swap(sums_.torques);
+  if (borrow) old_history_.swap(sums_.torques);
   build_sums();
   build_wall_candidates(p, walls, skin);
 
@@ -297,11 +298,12 @@ void NeighborList::set_threads(int threads) {
 }
 
 void NeighborList::build_sums() {
-  if (threads_ > 1) std::vector<Vec3>().swap(old_history_);  // its buffer is the torques' now
   if (threads_ > 1)
     build_gathered_sums(pairs_.first_offset.empty() ? 0 : pairs_.first_offset.size() - 1, pairs_, threads_, sums_);
   else
     sums_.clear();
+  // Once the threaded sums are in use, the next builds carry the history in their buffer.
+  if (sums_.parts() >= 2) std::vector<Vec3>().swap(old_history_);
 }
 
 void NeighborList::build_wall_candidates(const Particles& p, const std::vector<Wall>& walls, double skin) {
