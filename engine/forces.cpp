@@ -354,9 +354,15 @@ auto pair_range_for(std::size_t n) {
   return n >= kPrefetchFrom ? pair_range<Rolling, true> : pair_range<Rolling, false>;
 }
 
+// The screening bound of this step (contacts.h), read by every batch.
+SHEARLAB_INLINE void start_batch(Batch& b, const PairList& pairs) {
+  b.approach = pairs.approach;
+  b.reach = pairs.reach;
+}
+
 // One thread: the whole list as a single range, the loads summed at once.
 template <bool Rolling>
-EnergyIncrement serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing& mix, double dt,
+void serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing& mix, double dt,
                                    PairList& pairs, EnergyIncrement* chunk_sums, bool record, RangeDone done) {
   const std::size_t n = p.size();
   for (std::size_t i = 0; i < n; ++i) {
@@ -364,17 +370,13 @@ EnergyIncrement serial_pair_forces(Particles& p, const PeriodicCell& cell, const
     p.torque[i].setZero();
   }
   Batch b;  // on the stack: the step allocates nothing
-  b.approach = pairs.approach;
-  b.reach = pairs.reach;
+  start_batch(b, pairs);
   auto range = pair_range_for<Rolling>(n);
   range(0, pairs.size(), b, mix, mix.ratio_damping(), cell, dt, record, pairs.first.data(), pairs.second.data(),
         pairs.image.data(), pairs.history.data(), pairs.state.data(), pairs.force.data(), pairs.screen_at.data(),
         p.position.data(), p.velocity.data(), p.angular_velocity.data(), p.radius.data(), p.mass.data(),
         p.rolling_friction.data(), p.force.data(), p.torque.data(), chunk_sums);
   if (done.call) done.call(done.context, 0, n);
-  EnergyIncrement total;
-  for (std::size_t c = 0; c < (pairs.size() + kPairChunk - 1) / kPairChunk; ++c) total += chunk_sums[c];
-  return total;
 }
 
 // More threads (gathered_sums.h): first the pairs, each thread a contiguous run of whole
@@ -390,13 +392,11 @@ EnergyIncrement serial_pair_forces(Particles& p, const PeriodicCell& cell, const
 constexpr std::uint32_t kRebalanceSteps = 100;
 
 template <bool Rolling>
-EnergyIncrement gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing& mix, double dt,
+void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing& mix, double dt,
                                      PairList& pairs, GatheredSums& sums, EnergyIncrement* chunk_sums, int threads,
                                      RangeDone done) {
   const bool ratio_damping = mix.ratio_damping();
   const std::size_t n = p.size();
-  const std::size_t m = pairs.size();
-  const std::size_t nchunks = (m + kPairChunk - 1) / kPairChunk;
   const std::uint32_t* first = pairs.first.data();
   const std::uint32_t* second = pairs.second.data();
   const Image* image = pairs.image.data();
@@ -426,8 +426,7 @@ EnergyIncrement gathered_pair_forces(Particles& p, const PeriodicCell& cell, con
 #pragma omp parallel num_threads(threads)
   {
     Batch b;  // per thread, on its stack: the step allocates nothing
-    b.approach = pairs.approach;
-    b.reach = pairs.reach;
+    start_batch(b, pairs);
     b.torques = torques;
     const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
@@ -463,9 +462,6 @@ EnergyIncrement gathered_pair_forces(Particles& p, const PeriodicCell& cell, con
     }
   }
   if (++sums.steps_timed == kRebalanceSteps) sums.rebalance();
-  EnergyIncrement total;
-  for (std::size_t c = 0; c < nchunks; ++c) total += chunk_sums[c];
-  return total;
 }
 
 }  // namespace
@@ -478,11 +474,20 @@ EnergyIncrement compute_pair_forces(Particles& p, const PeriodicCell& cell_in, c
   const std::size_t nchunks = (pairs.size() + kPairChunk - 1) / kPairChunk;
   if (chunks.size() < nchunks) chunks.resize(nchunks);
   const bool rolling = model.rolling_resistance;
-  if (threads <= 1 || sums.parts() < 2)
-    return rolling ? serial_pair_forces<true>(p, cell, mix, dt, pairs, chunks.data(), record_pair_forces, done)
-                   : serial_pair_forces<false>(p, cell, mix, dt, pairs, chunks.data(), record_pair_forces, done);
-  return rolling ? gathered_pair_forces<true>(p, cell, mix, dt, pairs, sums, chunks.data(), threads, done)
-                 : gathered_pair_forces<false>(p, cell, mix, dt, pairs, sums, chunks.data(), threads, done);
+  if (threads <= 1 || sums.parts() < 2) {
+    if (rolling)
+      serial_pair_forces<true>(p, cell, mix, dt, pairs, chunks.data(), record_pair_forces, done);
+    else
+      serial_pair_forces<false>(p, cell, mix, dt, pairs, chunks.data(), record_pair_forces, done);
+  } else if (rolling) {
+    gathered_pair_forces<true>(p, cell, mix, dt, pairs, sums, chunks.data(), threads, done);
+  } else {
+    gathered_pair_forces<false>(p, cell, mix, dt, pairs, sums, chunks.data(), threads, done);
+  }
+  // The chunks' sums in chunk order: the same total whoever computed each chunk.
+  EnergyIncrement total;
+  for (std::size_t c = 0; c < nchunks; ++c) total += chunks[c];
+  return total;
 }
 
 EnergyIncrement compute_wall_forces(const Particles& p, const std::vector<Wall>& walls, const ContactModel& model,
