@@ -5,6 +5,7 @@ add_library(shearlab_engine STATIC
   walls.cpp
   neighbors.cpp
   gathered_sums.cpp
+  huge_pages.cpp
   forces.cpp
   integrator.cpp
   simulation.cpp

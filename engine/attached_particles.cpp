@@ -41,7 +41,7 @@ double load_walls_from_attached(const Particles& p, const std::vector<std::uint3
 
 CarriedMotion carry_attached_particles(Particles& p, const std::vector<std::uint32_t>& attached,
                                        const std::vector<Wall>& walls, double dt,
-                                       const std::vector<Vec3>& reference, double step_shear, double z0) {
+                                       const HugePageVector<Vec3>& reference, double step_shear, double z0) {
   double max_d2 = 0.0, max_e2 = 0.0;
   for (const std::uint32_t i : attached) {
     const Vec3 x0 = p.position[i];

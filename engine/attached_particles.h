@@ -47,6 +47,6 @@ struct CarriedMotion {
 };
 CarriedMotion carry_attached_particles(Particles& p, const std::vector<std::uint32_t>& attached,
                                        const std::vector<Wall>& walls, double dt,
-                                       const std::vector<Vec3>& reference, double step_shear, double z0);
+                                       const HugePageVector<Vec3>& reference, double step_shear, double z0);
 
 }  // namespace shearlab::engine

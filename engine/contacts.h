@@ -7,6 +7,7 @@
 
 #include "engine/cell.h"
 #include "engine/contact/linear.h"
+#include "engine/huge_pages.h"
 #include "engine/vec.h"
 
 namespace shearlab::engine {
@@ -19,13 +20,14 @@ enum ContactFlag : std::uint8_t {
 };
 
 // Half list: first < second; sorted by first, then by discovery order (deterministic).
+// Its arrays go on huge pages once they are that large (engine/huge_pages.h).
 struct PairList {
-  std::vector<std::uint32_t> first, second;
-  std::vector<Image> image;  // which image of `second` interacts with `first`
-  std::vector<contact::History> history;
-  std::vector<std::uint8_t> state;
-  std::vector<Vec3> force;  // on `second` this step (first gets the opposite), N
-  std::vector<std::uint32_t> first_offset;  // pairs of particle i as first: [off[i], off[i+1])
+  HugePageVector<std::uint32_t> first, second;
+  HugePageVector<Image> image;  // which image of `second` interacts with `first`
+  HugePageVector<contact::History> history;
+  HugePageVector<std::uint8_t> state;
+  HugePageVector<Vec3> force;  // on `second` this step (first gets the opposite), N
+  HugePageVector<std::uint32_t> first_offset;  // pairs of particle i as first: [off[i], off[i+1])
   // Screening only where a contact may have formed. `approach` bounds how far any listed
   // pair whose separation stays within `reach` (the list's largest cutoff) can have closed
   // since the build (the sum over steps of 2 max|e| + |d gamma| reach, e a particle's step
@@ -33,7 +35,7 @@ struct PairList {
   // screening until `approach` has grown by min(g, reach - R_i - R_j) beyond its value
   // then, and `screen_at` holds that mark (0: screen every step). Exact: a pair skipped
   // cannot touch, so the results are those of screening every pair.
-  std::vector<float> screen_at;  // rounded down from the double (earlier is safe; 4 bytes a pair)
+  HugePageVector<float> screen_at;  // rounded down from the double (earlier is safe; 4 bytes a pair)
   double approach = 0.0;  // m
   double reach = 0.0;     // m
 

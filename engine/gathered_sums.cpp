@@ -6,13 +6,13 @@ namespace shearlab::engine {
 
 namespace {
 
-template <class T>
-std::size_t bytes(const std::vector<T>& v) {
+template <class T, class A>
+std::size_t bytes(const std::vector<T, A>& v) {
   return v.capacity() * sizeof(T);
 }
 
-template <class T>
-void release(std::vector<T>& v) {
+template <class T, class A>
+void release(std::vector<T, A>& v) {
   v.clear();
   v.shrink_to_fit();
 }

@@ -27,12 +27,12 @@ constexpr std::size_t kPairChunk = 512;
 struct GatheredSums {
   std::vector<std::uint32_t> pair_cut;      // part g computes pairs [pair_cut[g], pair_cut[g+1])
   std::vector<std::uint32_t> particle_cut;  // and sums particles [particle_cut[g], particle_cut[g+1])
-  std::vector<std::uint32_t> by_second_offset;  // particle i is the second body of pairs
-  std::vector<std::uint32_t> by_second;         // by_second[e], e in [off[i], off[i+1]), ascending
+  HugePageVector<std::uint32_t> by_second_offset;  // particle i is the second body of pairs
+  HugePageVector<std::uint32_t> by_second;         // by_second[e], e in [off[i], off[i+1]), ascending
   // Pair k's torques this step, [2k] on its first body and [2k+1] on its second (zero
   // while apart). Between steps the buffer is free: a rebuild carries the contacts'
   // history in it (NeighborList::build), so threaded runs hold no second buffer for that.
-  std::vector<Vec3> torques;
+  HugePageVector<Vec3> torques;
   // Seconds each part spent on its pairs and on its particles since the last rebalance.
   std::vector<double> pair_seconds, particle_seconds;
   std::uint32_t steps_timed = 0;

@@ -24,7 +24,7 @@ inline Vec3 local_damping(const Vec3& f, const Vec3& rate, double alpha) {
 // the loop as it was (a test per particle in it measured 5-8 % slower on one thread).
 template <bool Attached>
 void advance_chunks(Particles& p, const WallContactList& walls, const MotionSettings& s,
-                    const std::vector<Vec3>& reference, MotionScratch::Chunk* chunks, std::size_t c0,
+                    const HugePageVector<Vec3>& reference, MotionScratch::Chunk* chunks, std::size_t c0,
                     std::size_t c1) {
   const std::size_t n = p.size();
   const double dt = s.dt;
@@ -86,7 +86,7 @@ void advance_chunks(Particles& p, const WallContactList& walls, const MotionSett
 }
 
 void advance_chunks(Particles& p, const WallContactList& walls, const MotionSettings& s,
-                    const std::vector<Vec3>& reference, MotionScratch& scratch, std::size_t c0, std::size_t c1) {
+                    const HugePageVector<Vec3>& reference, MotionScratch& scratch, std::size_t c0, std::size_t c1) {
   if (p.driver_wall.empty())
     advance_chunks<false>(p, walls, s, reference, scratch.chunks.data(), c0, c1);
   else
@@ -102,7 +102,7 @@ void prepare_motion(MotionScratch& scratch, std::size_t n) {
 }
 
 void advance_particle_range(Particles& p, const WallContactList& walls, const MotionSettings& s,
-                            const std::vector<Vec3>& reference, MotionScratch& scratch, std::size_t begin,
+                            const HugePageVector<Vec3>& reference, MotionScratch& scratch, std::size_t begin,
                             std::size_t end) {
   advance_chunks(p, walls, s, reference, scratch, begin / kMotionChunk, motion_chunks(end));
 }

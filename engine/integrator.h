@@ -47,7 +47,7 @@ struct MotionScratch {
 constexpr std::size_t kMotionChunk = 64;
 void prepare_motion(MotionScratch& scratch, std::size_t n);
 void advance_particle_range(Particles& p, const WallContactList& walls, const MotionSettings& s,
-                            const std::vector<Vec3>& reference, MotionScratch& scratch, std::size_t begin,
+                            const HugePageVector<Vec3>& reference, MotionScratch& scratch, std::size_t begin,
                             std::size_t end);
 MotionIncrement motion_increment(const MotionScratch& scratch, std::size_t n);
 

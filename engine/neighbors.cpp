@@ -303,7 +303,7 @@ void NeighborList::build_sums() {
   else
     sums_.clear();
   // Once the threaded sums are in use, the next builds carry the history in their buffer.
-  if (sums_.parts() >= 2) std::vector<Vec3>().swap(old_history_);
+  if (sums_.parts() >= 2) HugePageVector<Vec3>().swap(old_history_);
 }
 
 void NeighborList::build_wall_candidates(const Particles& p, const std::vector<Wall>& walls, double skin) {
@@ -371,8 +371,8 @@ void NeighborList::restore(const State& s, PairList pairs, WallContactList walls
 namespace shearlab::engine {
 
 namespace {
-template <class T>
-std::size_t bytes(const std::vector<T>& v) {
+template <class T, class A>
+std::size_t bytes(const std::vector<T, A>& v) {
   return v.capacity() * sizeof(T);
 }
 std::size_t list_bytes(const PairList& l) {

@@ -42,7 +42,7 @@ class NeighborList {
   GatheredSums& gathered_sums() { return sums_; }
 
   // Positions at the last build: the integrator measures displacements against these.
-  const std::vector<Vec3>& reference_position() const { return reference_; }
+  const HugePageVector<Vec3>& reference_position() const { return reference_; }
   std::uint64_t builds() const { return builds_; }
   std::size_t memory_bytes() const;  // heap bytes of both list buffers and the grid
 
@@ -60,7 +60,7 @@ class NeighborList {
 
   // For checkpoints: the complete state that decides the next steps.
   struct State {
-    std::vector<Vec3> reference;
+    HugePageVector<Vec3> reference;
     double reference_offset = 0.0;
     std::vector<Vec3> wall_reference_point;
     std::vector<Vec3> wall_reference_normal;
@@ -81,14 +81,15 @@ class NeighborList {
   PairList pairs_;
   WallContactList walls_;
   // What a rebuild needs of the previous lists to carry history over (swapped, not copied).
-  std::vector<std::uint32_t> old_second_, old_first_offset_, old_wall_, old_particle_offset_;
-  std::vector<Vec3> old_history_;  // per carried pair: shear force, rolling moment
+  HugePageVector<std::uint32_t> old_second_, old_first_offset_;
+  std::vector<std::uint32_t> old_wall_, old_particle_offset_;
+  HugePageVector<Vec3> old_history_;  // per carried pair: shear force, rolling moment
   std::vector<contact::History> old_wall_history_;
-  std::vector<Vec3> reference_;
+  HugePageVector<Vec3> reference_;
   double reference_offset_ = 0.0;
   std::vector<Vec3> wall_reference_point_, wall_reference_normal_;
   std::vector<double> wall_reach_;  // lever arm that turns a wall rotation into travel
-  std::vector<std::int32_t> cell_head_, cell_next_;
+  HugePageVector<std::int32_t> cell_head_, cell_next_;
   GatheredSums sums_;
   double affine_slack_ = 0.0;
   double max_cutoff_ = 0.0;  // 2 max R + skin at the last build

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/huge_pages.h"
 #include "engine/vec.h"
 
 namespace shearlab::engine {
@@ -20,20 +21,21 @@ struct ParticleSpec {
 };
 
 // Spheres in structure-of-arrays storage. Indices are stable: the engine never
-// reorders particles, so index i is the same sphere for the whole run.
+// reorders particles, so index i is the same sphere for the whole run. The arrays the
+// step reads go on huge pages once they are that large (engine/huge_pages.h).
 struct Particles {
-  std::vector<Vec3> position;          // m; unwrapped between neighbour rebuilds
-  std::vector<Vec3> velocity;          // m/s (at the half step of the leapfrog scheme)
-  std::vector<Vec3> angular_velocity;  // rad/s
-  std::vector<Vec3> rotation;          // accumulated rotation vector sum(omega dt), rad
-  std::vector<Vec3> force;             // N, total of the last step (contacts + body + damping excluded)
-  std::vector<Vec3> torque;            // N m, contacts of the last step
-  std::vector<double> radius;          // m
+  HugePageVector<Vec3> position;          // m; unwrapped between neighbour rebuilds
+  HugePageVector<Vec3> velocity;          // m/s (at the half step of the leapfrog scheme)
+  HugePageVector<Vec3> angular_velocity;  // rad/s
+  HugePageVector<Vec3> rotation;          // accumulated rotation vector sum(omega dt), rad
+  HugePageVector<Vec3> force;             // N, total of the last step (contacts + body + damping excluded)
+  HugePageVector<Vec3> torque;            // N m, contacts of the last step
+  HugePageVector<double> radius;          // m
   std::vector<double> density;         // kg/m^3, true (unscaled) density
-  std::vector<double> mass;            // kg, includes density scaling
-  std::vector<double> inv_mass;        // 1/kg
-  std::vector<double> inv_inertia;     // 1/(kg m^2), I = 2/5 m R^2
-  std::vector<double> rolling_friction;  // mu_r
+  HugePageVector<double> mass;            // kg, includes density scaling
+  HugePageVector<double> inv_mass;        // 1/kg
+  HugePageVector<double> inv_inertia;     // 1/(kg m^2), I = 2/5 m R^2
+  HugePageVector<double> rolling_friction;  // mu_r
   std::vector<double> sphericity;        // S
   std::vector<std::int64_t> id;
   // The wall each particle is attached to (moved rigidly with it, its loads the wall's:

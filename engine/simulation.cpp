@@ -395,8 +395,8 @@ std::size_t Simulation::contact_count() const {
 }
 
 namespace {
-template <class T>
-std::size_t bytes(const std::vector<T>& v) {
+template <class T, class A>
+std::size_t bytes(const std::vector<T, A>& v) {
   return v.capacity() * sizeof(T);
 }
 }  // namespace

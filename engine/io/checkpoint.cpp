@@ -13,16 +13,19 @@ namespace {
 
 constexpr std::int64_t kFormat = 2;  // 2: the non-affine displacement and the list's largest cutoff
 
-void put_vec3(io::Hdf5File& f, const std::string& path, const std::vector<Vec3>& v) {
+template <class A>
+void put_vec3(io::Hdf5File& f, const std::string& path, const std::vector<Vec3, A>& v) {
   f.write(path, v.empty() ? nullptr : v.data()->data(), 3 * v.size(), {v.size(), 3});
 }
-void get_vec3(const io::Hdf5File& f, const std::string& path, std::vector<Vec3>& v) {
+template <class A>
+void get_vec3(const io::Hdf5File& f, const std::string& path, std::vector<Vec3, A>& v) {
   std::vector<double> raw;
   f.read(path, raw);
   v.resize(raw.size() / 3);
   for (std::size_t i = 0; i < v.size(); ++i) v[i] = Vec3(raw[3 * i], raw[3 * i + 1], raw[3 * i + 2]);
 }
-void put_history(io::Hdf5File& f, const std::string& path, const std::vector<contact::History>& h) {
+template <class A>
+void put_history(io::Hdf5File& f, const std::string& path, const std::vector<contact::History, A>& h) {
   std::vector<double> raw(6 * h.size());
   for (std::size_t k = 0; k < h.size(); ++k)
     for (int a = 0; a < 3; ++a) {
@@ -31,7 +34,8 @@ void put_history(io::Hdf5File& f, const std::string& path, const std::vector<con
     }
   f.write(path, raw, {h.size(), 6});
 }
-void get_history(const io::Hdf5File& f, const std::string& path, std::vector<contact::History>& h) {
+template <class A>
+void get_history(const io::Hdf5File& f, const std::string& path, std::vector<contact::History, A>& h) {
   std::vector<double> raw;
   f.read(path, raw);
   h.resize(raw.size() / 6);
@@ -41,20 +45,26 @@ void get_history(const io::Hdf5File& f, const std::string& path, std::vector<con
       h[k].rolling_moment[a] = raw[6 * k + 3 + a];
     }
 }
-void put_images(io::Hdf5File& f, const std::string& path, const std::vector<Image>& im) {
+template <class A>
+void put_images(io::Hdf5File& f, const std::string& path, const std::vector<Image, A>& im) {
   std::vector<std::int8_t> raw(3 * im.size());
   for (std::size_t k = 0; k < im.size(); ++k)
     for (int a = 0; a < 3; ++a) raw[3 * k + a] = im[k][a];
   f.write(path, raw.data(), raw.size(), {im.size(), 3});
 }
-void get_images(const io::Hdf5File& f, const std::string& path, std::vector<Image>& im) {
+template <class A>
+void get_images(const io::Hdf5File& f, const std::string& path, std::vector<Image, A>& im) {
   std::vector<std::int8_t> raw;
   f.read(path, raw);
   im.resize(raw.size() / 3);
   for (std::size_t k = 0; k < im.size(); ++k)
     for (int a = 0; a < 3; ++a) im[k][a] = raw[3 * k + a];
 }
-void put_d(io::Hdf5File& f, const std::string& path, const std::vector<double>& v) { f.write(path, v); }
+template <class A>
+void put_d(io::Hdf5File& f, const std::string& path, const std::vector<double, A>& v) {
+  f.write(path, v.data(), v.size());
+}
+
 std::vector<double> get_d(const io::Hdf5File& f, const std::string& path) {
   std::vector<double> v;
   f.read(path, v);

@@ -3,6 +3,7 @@
 // Datasets are addressed by slash paths; missing groups are created on write.
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace shearlab::engine::io {
@@ -19,7 +20,8 @@ class Hdf5File {
 
   // dims: the dataset shape (its product must equal the element count); {} = 1-D.
   void write(const std::string& path, const double* data, std::size_t count, std::vector<std::size_t> dims = {});
-  void write(const std::string& path, const std::vector<double>& v, std::vector<std::size_t> dims = {}) {
+  template <class A>
+  void write(const std::string& path, const std::vector<double, A>& v, std::vector<std::size_t> dims = {}) {
     write(path, v.data(), v.size(), std::move(dims));
   }
   void write(const std::string& path, const std::int64_t* data, std::size_t count, std::vector<std::size_t> dims = {});
@@ -27,6 +29,14 @@ class Hdf5File {
   void write(const std::string& path, const std::int8_t* data, std::size_t count, std::vector<std::size_t> dims = {});
   void write(const std::string& path, const std::uint8_t* data, std::size_t count, std::vector<std::size_t> dims = {});
 
+  // Into a vector with another allocator (the engine's large arrays: engine/huge_pages.h).
+  template <class T, class A>
+    requires(!std::is_same_v<A, std::allocator<T>>)
+  void read(const std::string& path, std::vector<T, A>& out) const {
+    std::vector<T> raw;
+    read(path, raw);
+    out.assign(raw.begin(), raw.end());
+  }
   void read(const std::string& path, std::vector<double>& out) const;
   void read(const std::string& path, std::vector<std::int64_t>& out) const;
   void read(const std::string& path, std::vector<std::uint32_t>& out) const;

@@ -20,3 +20,5 @@ shearlab_add_test(NAME test_engine_attached LABELS unit
   SOURCES test_attached_particles.cpp LIBS shearlab::engine)
 shearlab_add_test(NAME test_engine_step_allocations LABELS unit
   SOURCES test_step_allocations.cpp LIBS shearlab::engine)
+shearlab_add_test(NAME test_engine_huge_pages LABELS unit
+  SOURCES test_huge_pages.cpp LIBS shearlab::engine)

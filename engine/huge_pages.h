@@ -1,0 +1,43 @@
+#pragma once
+// An allocator that puts large arrays on transparent huge pages (2 MiB) where the kernel
+// offers them on request (THP mode "madvise", Debian's default): past the caches the pair
+// loop reads particles by index all over their arrays, and with 4 KiB pages those reads
+// also missed the TLB (docs/performance.md, seventh round). Arrays under one huge page are
+// allocated as usual; where the kernel has no huge pages the advice does nothing.
+#include <cstddef>
+#include <new>
+#include <vector>
+
+namespace shearlab::engine {
+
+constexpr std::size_t kHugePageBytes = std::size_t{2} << 20;
+
+// Allocates `bytes` aligned to a huge page and advises every whole huge page of it
+// (the tail stays on small pages, so no more memory is faulted in than the array uses).
+void* allocate_on_huge_pages(std::size_t bytes);
+void free_from_huge_pages(void* p) noexcept;
+
+template <class T>
+struct HugePageAllocator {
+  using value_type = T;
+  HugePageAllocator() = default;
+  template <class U>
+  HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) {
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < kHugePageBytes) return static_cast<T*>(::operator new(bytes));
+    return static_cast<T*>(allocate_on_huge_pages(bytes));
+  }
+  void deallocate(T* p, std::size_t n) noexcept {
+    if (n * sizeof(T) < kHugePageBytes)
+      ::operator delete(p);
+    else
+      free_from_huge_pages(p);
+  }
+  friend bool operator==(const HugePageAllocator&, const HugePageAllocator&) { return true; }
+};
+
+template <class T>
+using HugePageVector = std::vector<T, HugePageAllocator<T>>;
+
+}  // namespace shearlab::engine
