@@ -17,6 +17,16 @@ namespace {
 
 std::uintptr_t address(const void* p) { return reinterpret_cast<std::uintptr_t>(p); }
 
+// The kernel's count of faults that wanted a huge page and got a small one.
+std::uint64_t thp_fallbacks() {
+  std::ifstream in("/proc/vmstat");
+  std::string name;
+  std::uint64_t value = 0;
+  while (in >> name >> value)
+    if (name == "thp_fault_fallback") return value;
+  return 0;
+}
+
 TEST(HugePages, a_large_array_starts_on_a_huge_page_and_keeps_its_values) {
   HugePageVector<double> v(3 * kHugePageBytes / sizeof(double) + 17);
   EXPECT_EQ(address(v.data()) % kHugePageBytes, 0u);
@@ -41,6 +51,7 @@ TEST(HugePages, a_large_array_is_backed_by_huge_pages_where_the_kernel_offers_th
   std::string thp, line;
   if (!std::getline(mode, thp) || thp.find("[never]") != std::string::npos)
     GTEST_SKIP() << "transparent huge pages are off on this machine";
+  const std::uint64_t fallbacks_before = thp_fallbacks();
   HugePageVector<double> v(8 * kHugePageBytes / sizeof(double), 1.0);
   const std::uintptr_t lo = address(v.data()), hi = lo + v.size() * sizeof(double);
   std::ifstream smaps("/proc/self/smaps");
@@ -60,13 +71,9 @@ TEST(HugePages, a_large_array_is_backed_by_huge_pages_where_the_kernel_offers_th
       huge_kb += kb;
     }
   }
-  if (huge_kb == 0) {
-    // Without compaction at fault time the kernel may simply have had no free huge page.
-    std::ifstream defrag("/sys/kernel/mm/transparent_hugepage/defrag");
-    std::string d;
-    std::getline(defrag, d);
-    if (d.find("[never]") != std::string::npos) GTEST_SKIP() << "no compaction for huge pages here";
-  }
+  // Asked for but refused (no free huge page just then): the kernel counts a fallback.
+  if (huge_kb == 0 && thp_fallbacks() > fallbacks_before)
+    GTEST_SKIP() << "the kernel had no free huge page to give";
   EXPECT_GE(huge_kb * 1024, kHugePageBytes);
 }
 
