@@ -7,11 +7,6 @@ namespace shearlab::engine {
 namespace {
 
 template <class T, class A>
-std::size_t bytes(const std::vector<T, A>& v) {
-  return v.capacity() * sizeof(T);
-}
-
-template <class T, class A>
 void release(std::vector<T, A>& v) {
   v.clear();
   v.shrink_to_fit();
@@ -56,8 +51,10 @@ void GatheredSums::rebalance() {
 }
 
 std::size_t GatheredSums::memory_bytes() const {
-  return bytes(pair_cut) + bytes(particle_cut) + bytes(by_second_offset) + bytes(by_second) + bytes(torques) +
-         bytes(pair_seconds) + bytes(particle_seconds) + bytes(scratch_cut);
+  return capacity_bytes(pair_cut) + capacity_bytes(particle_cut) +
+         capacity_bytes(by_second_offset) + capacity_bytes(by_second) + capacity_bytes(torques) +
+         capacity_bytes(pair_seconds) + capacity_bytes(particle_seconds) +
+         capacity_bytes(scratch_cut);
 }
 
 void GatheredSums::clear() {

@@ -1,9 +1,11 @@
 #pragma once
 // An allocator that puts large arrays on transparent huge pages (2 MiB) where the kernel
 // offers them on request (THP mode "madvise", Debian's default): past the caches the pair
-// loop reads particles by index all over their arrays, and with 4 KiB pages those reads
-// also missed the TLB (docs/performance.md, seventh round). Arrays under one huge page are
-// allocated as usual; where the kernel has no huge pages the advice does nothing.
+// loop reads particles by index all over arrays of tens of MB, which 4 KiB pages spread
+// over more address translations than the TLB holds. Measured by wall clock only (this
+// machine exposes no TLB counters): a few per cent at 200,000-320,000 particles
+// (docs/performance.md, seventh round). Arrays under one huge page are allocated as
+// usual; where the kernel has no huge pages the advice does nothing.
 #include <cstddef>
 #include <new>
 #include <vector>
@@ -39,5 +41,12 @@ struct HugePageAllocator {
 
 template <class T>
 using HugePageVector = std::vector<T, HugePageAllocator<T>>;
+
+// Heap bytes a vector holds (its capacity), whatever its allocator: the engine's
+// memory_bytes() figures.
+template <class T, class A>
+std::size_t capacity_bytes(const std::vector<T, A>& v) {
+  return v.capacity() * sizeof(T);
+}
 
 }  // namespace shearlab::engine

@@ -371,24 +371,24 @@ void NeighborList::restore(const State& s, PairList pairs, WallContactList walls
 namespace shearlab::engine {
 
 namespace {
-template <class T, class A>
-std::size_t bytes(const std::vector<T, A>& v) {
-  return v.capacity() * sizeof(T);
-}
 std::size_t list_bytes(const PairList& l) {
-  return bytes(l.first) + bytes(l.second) + bytes(l.image) + bytes(l.history) + bytes(l.state) + bytes(l.force) +
-         bytes(l.screen_at) +
-         bytes(l.first_offset);
+  return capacity_bytes(l.first) + capacity_bytes(l.second) + capacity_bytes(l.image) +
+         capacity_bytes(l.history) + capacity_bytes(l.state) + capacity_bytes(l.force) +
+         capacity_bytes(l.screen_at) + capacity_bytes(l.first_offset);
 }
 std::size_t list_bytes(const WallContactList& l) {
-  return bytes(l.particle) + bytes(l.wall) + bytes(l.history) + bytes(l.state) + bytes(l.force) + bytes(l.torque) +
-         bytes(l.point) + bytes(l.particle_offset);
+  return capacity_bytes(l.particle) + capacity_bytes(l.wall) + capacity_bytes(l.history) +
+         capacity_bytes(l.state) + capacity_bytes(l.force) + capacity_bytes(l.torque) +
+         capacity_bytes(l.point) + capacity_bytes(l.particle_offset);
 }
 }  // namespace
 
 std::size_t NeighborList::memory_bytes() const {
-  return list_bytes(pairs_) + list_bytes(walls_) + bytes(old_second_) + bytes(old_first_offset_) + bytes(old_wall_) +
-         bytes(old_particle_offset_) + bytes(old_history_) + bytes(old_wall_history_) + bytes(reference_) + bytes(cell_head_) + bytes(cell_next_) + sums_.memory_bytes();
+  return list_bytes(pairs_) + list_bytes(walls_) + capacity_bytes(old_second_) +
+         capacity_bytes(old_first_offset_) + capacity_bytes(old_wall_) +
+         capacity_bytes(old_particle_offset_) + capacity_bytes(old_history_) +
+         capacity_bytes(old_wall_history_) + capacity_bytes(reference_) +
+         capacity_bytes(cell_head_) + capacity_bytes(cell_next_) + sums_.memory_bytes();
 }
 
 }  // namespace shearlab::engine

@@ -394,21 +394,17 @@ std::size_t Simulation::contact_count() const {
   return n;
 }
 
-namespace {
-template <class T, class A>
-std::size_t bytes(const std::vector<T, A>& v) {
-  return v.capacity() * sizeof(T);
-}
-}  // namespace
-
 std::size_t Simulation::memory_bytes() const {
   const Particles& p = particles_;
-  std::size_t b = bytes(p.position) + bytes(p.velocity) + bytes(p.angular_velocity) + bytes(p.rotation) +
-                  bytes(p.force) + bytes(p.torque) + bytes(p.radius) + bytes(p.density) + bytes(p.mass) +
-                  bytes(p.inv_mass) + bytes(p.inv_inertia) + bytes(p.rolling_friction) + bytes(p.sphericity) +
-                  bytes(p.id) + bytes(p.driver_wall) + bytes(attached_);
+  std::size_t b = capacity_bytes(p.position) + capacity_bytes(p.velocity) +
+                  capacity_bytes(p.angular_velocity) + capacity_bytes(p.rotation) +
+                  capacity_bytes(p.force) + capacity_bytes(p.torque) + capacity_bytes(p.radius) +
+                  capacity_bytes(p.density) + capacity_bytes(p.mass) + capacity_bytes(p.inv_mass) +
+                  capacity_bytes(p.inv_inertia) + capacity_bytes(p.rolling_friction) +
+                  capacity_bytes(p.sphericity) + capacity_bytes(p.id) +
+                  capacity_bytes(p.driver_wall) + capacity_bytes(attached_);
   b += neighbors_.memory_bytes();
-  b += bytes(force_chunks_) + bytes(motion_scratch_.chunks);
+  b += capacity_bytes(force_chunks_) + capacity_bytes(motion_scratch_.chunks);
   return b;
 }
 
