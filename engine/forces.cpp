@@ -59,9 +59,16 @@ struct alignas(4096) Batch {
   // one chunk that are screened (in ascending order).
   double approach = 0.0, reach = 0.0;
   alignas(64) std::uint32_t screened[kPairChunk];
-  // Threaded runs: each pair's torques on its two bodies go here (and its force into the
-  // pair list) for gathered_pair_forces to sum per particle; null: summed at once.
+  // Threaded runs (gathered_sums.h): the loads go at once to the bodies part `part` owns,
+  // and each pair's torques on its two bodies here (its force into the pair list) where a
+  // body is shared, for gathered_pair_forces to sum; null: one thread, all summed at once.
   Vec3* torques = nullptr;  // GatheredSums::torques
+  const std::uint8_t* owner = nullptr;  // GatheredSums::owner
+  std::uint8_t part = 0;
+  // Where the loads of a body the part does not own go (one slot each, so that their
+  // chains of additions stay apart): selecting the address keeps the loop free of a
+  // branch per body, which mispredicted near the cuts (docs/performance.md, seventh round).
+  Vec3 sink[4];
 };
 
 using contact::LaneVec;
@@ -179,6 +186,13 @@ SHEARLAB_INLINE void store_history(const Batch& b, int c, contact::History* __re
                                        (b.rolling_slip[c] != 0.0 ? kRollingSlip : 0));
 }
 
+// `a` if `take`, else `b`, by masks: written as a conditional, the compiler made jumps of it.
+template <class T>
+SHEARLAB_INLINE T* pick(bool take, T* a, T* b) {
+  const std::uintptr_t m = -static_cast<std::uintptr_t>(take);
+  return reinterpret_cast<T*>((reinterpret_cast<std::uintptr_t>(a) & m) | (reinterpret_cast<std::uintptr_t>(b) & ~m));
+}
+
 // Pass 3 for the lanes of one batch: history, state, the loads (summed into the particles
 // in ascending pair order, or kept per pair for gathered_pair_forces), and the energies,
 // per chunk in the same order.
@@ -201,9 +215,18 @@ SHEARLAB_INLINE void write_back(Batch& b, const PairMixing& mix, bool ratio_damp
       store_history(b, c, history, state);
       const Vec3 f(b.fx[c], b.fy[c], b.fz[c]);
       if (b.torques) {
-        pair_force[k] = f;
-        b.torques[2 * k] = Vec3(b.tix[c], b.tiy[c], b.tiz[c]);
-        b.torques[2 * k + 1] = Vec3(b.tjx[c], b.tjy[c], b.tjz[c]);
+        const std::uint32_t i = first[k], j = second[k];
+        const bool own_i = b.owner[i] == b.part, own_j = b.owner[j] == b.part;
+        const Vec3 ti(b.tix[c], b.tiy[c], b.tiz[c]), tj(b.tjx[c], b.tjy[c], b.tjz[c]);
+        if (record || !(own_i && own_j)) {
+          pair_force[k] = f;
+          b.torques[2 * k] = ti;
+          b.torques[2 * k + 1] = tj;
+        }
+        *pick(own_i, fsum + i, &b.sink[0]) -= f;
+        *pick(own_i, tsum + i, &b.sink[1]) += ti;
+        *pick(own_j, fsum + j, &b.sink[2]) += f;
+        *pick(own_j, tsum + j, &b.sink[3]) += tj;
       } else {
         if (record) pair_force[k] = f;
         const std::uint32_t i = first[k], j = second[k];
@@ -379,22 +402,25 @@ void serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing
   if (done.call) done.call(done.context, 0, n);
 }
 
-// More threads (gathered_sums.h): first the pairs, each thread a contiguous run of whole
-// energy chunks (pair_cut), each pair's force and torques kept; then, after the barrier,
-// the particles, each thread a contiguous run of blocks (particle_cut), each particle
-// summing its pairs in ascending pair order: those where it is the second body (all of
-// them before those where it is the first, since first < second and the list is sorted
-// by first), then its own. That is the one-thread order, so every sum has its bits, and
-// `done` then advances the block. Contiguous runs keep most of a thread's pairs and
-// particles in its own core's cache (shared out dynamically, the gather read half its
-// data from the other core's and ran 8-20 % slower). Every kRebalanceSteps calls the cuts
-// follow the times each run took (GatheredSums::rebalance).
+// More threads (gathered_sums.h): first each thread zeroes the sums of its parts' particles
+// and computes its parts' pairs, a contiguous run of whole energy chunks each (pair_cut),
+// adding their loads at once to the particles the part owns and keeping them per pair where
+// a body is shared, and advances the blocks of particles its part owns whole (`done`: their
+// sums are complete, and no other thread reads them); then, after the barrier, each thread
+// sums the shared particles of the other blocks of a contiguous run (particle_cut), each
+// over its pairs in ascending order: those where it is the second body (all of them before
+// those where it is the first, since first < second and the list is sorted by first), then
+// its own. Both are the one-thread order, so every sum has its bits, and `done` then
+// advances the block. Contiguous runs keep most of a thread's pairs and particles in its
+// own core's cache (shared out dynamically, the gather read half its data from the other
+// core's and ran 8-20 % slower). Every kRebalanceSteps calls the cuts follow the times each
+// run took (GatheredSums::rebalance).
 constexpr std::uint32_t kRebalanceSteps = 100;
 
 template <bool Rolling>
 void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing& mix, double dt,
                                      PairList& pairs, GatheredSums& sums, EnergyIncrement* chunk_sums, int threads,
-                                     RangeDone done) {
+                                     bool record, RangeDone done) {
   const bool ratio_damping = mix.ratio_damping();
   const std::size_t n = p.size();
   const std::uint32_t* first = pairs.first.data();
@@ -409,6 +435,10 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
   const std::uint32_t* by_second = sums.by_second.data();
   const std::uint32_t* pair_cut = sums.pair_cut.data();
   const std::uint32_t* particle_cut = sums.particle_cut.data();
+  const std::uint32_t* zero_cut = sums.zero_cut.data();
+  const std::uint8_t* owner = sums.owner.data();
+  const std::uint8_t* block_owner = sums.block_owner.data();
+  const std::size_t blocks = sums.block_owner.size();
   Vec3* torques = sums.torques.data();
   const Vec3* x = p.position.data();
   const Vec3* v = p.velocity.data();
@@ -423,45 +453,81 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
   double* pair_seconds = sums.pair_seconds.data();
   double* particle_seconds = sums.particle_seconds.data();
 
+  // The shared particles of [i0, i1), each over its pairs in ascending order. A pair apart
+  // holds zeros, and adding a zero changes no sum (one started at +0 by additions never
+  // holds -0), so every pair is added, without a branch; a pair with a shared body holds
+  // this step's loads (write_back).
+  const auto gather_shared = [=](std::size_t i0, std::size_t i1) {
+    for (std::size_t i = i0; i < i1; ++i) {
+      if (owner[i] != kShared) continue;  // summed in the pair loop
+      Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+      for (std::uint32_t e = by_second_offset[i]; e < by_second_offset[i + 1]; ++e) {
+        const std::uint32_t k = by_second[e];
+        f += pair_force[k];
+        t += torques[2 * k + 1];
+      }
+      for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+        f -= pair_force[k];
+        t += torques[2 * k];
+      }
+      fsum[i] = f;
+      tsum[i] = t;
+    }
+  };
 #pragma omp parallel num_threads(threads)
   {
     Batch b;  // per thread, on its stack: the step allocates nothing
     start_batch(b, pairs);
     b.torques = torques;
+    b.owner = owner;
     const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
     for (std::size_t g = me; g < parts; g += team) {
+      for (std::size_t i = zero_cut[g]; i < zero_cut[g + 1]; ++i) {
+        fsum[i].setZero();
+        tsum[i].setZero();
+      }
+    }
+    for (std::size_t g = me; g < parts; g += team) {
       const double t0 = omp_get_wtime();
+      b.part = static_cast<std::uint8_t>(g);
       if (pair_cut[g] < pair_cut[g + 1])
-        range(pair_cut[g], pair_cut[g + 1], b, mix, ratio_damping, cell, dt, true, first, second, image, history,
-              state, pair_force, screen_at, x, v, w, r, mass, mu_r, nullptr, nullptr, chunk_sums);
+        range(pair_cut[g], pair_cut[g + 1], b, mix, ratio_damping, cell, dt, record, first, second, image, history,
+              state, pair_force, screen_at, x, v, w, r, mass, mu_r, fsum, tsum, chunk_sums);
+      // The blocks this part owns whole are complete: advanced now, in runs.
+      if (done.call) {
+        const std::size_t c1 = std::min<std::size_t>(blocks, (zero_cut[g + 1] + kParticleBlock - 1) / kParticleBlock);
+        for (std::size_t c = zero_cut[g] / kParticleBlock; c < c1;) {
+          if (block_owner[c] != g) {
+            ++c;
+            continue;
+          }
+          const std::size_t c0 = c;
+          while (c < c1 && block_owner[c] == g) ++c;
+          done.call(done.context, c0 * kParticleBlock, std::min(n, c * kParticleBlock));
+        }
+      }
       pair_seconds[g] += omp_get_wtime() - t0;
     }
 #pragma omp barrier
     for (std::size_t g = me; g < parts; g += team) {
       const double t0 = omp_get_wtime();
-      const std::size_t i0 = particle_cut[g], i1 = particle_cut[g + 1];
-      for (std::size_t i = i0; i < i1; ++i) {
-        // A pair apart holds zeros, and adding a zero changes no sum (one started at +0
-        // by additions never holds -0), so every pair is added, without a branch.
-        Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-        for (std::uint32_t e = by_second_offset[i]; e < by_second_offset[i + 1]; ++e) {
-          const std::uint32_t k = by_second[e];
-          f += pair_force[k];
-          t += torques[2 * k + 1];
+      const std::size_t b1 = (particle_cut[g + 1] + kParticleBlock - 1) / kParticleBlock;
+      for (std::size_t c = particle_cut[g] / kParticleBlock; c < b1;) {
+        if (block_owner[c] != kShared && done.call) {  // advanced before the barrier
+          ++c;
+          continue;
         }
-        for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-          f -= pair_force[k];
-          t += torques[2 * k];
-        }
-        fsum[i] = f;
-        tsum[i] = t;
+        const std::size_t c0 = c;
+        while (c < b1 && !(block_owner[c] != kShared && done.call)) ++c;
+        const std::size_t i0 = c0 * kParticleBlock, i1 = std::min(n, c * kParticleBlock);
+        gather_shared(i0, i1);
+        if (done.call) done.call(done.context, i0, i1);
       }
-      if (done.call && i0 < i1) done.call(done.context, i0, i1);
       particle_seconds[g] += omp_get_wtime() - t0;
     }
   }
-  if (++sums.steps_timed == kRebalanceSteps) sums.rebalance();
+  if (++sums.steps_timed == kRebalanceSteps) sums.rebalance(pairs);
 }
 
 }  // namespace
@@ -480,9 +546,9 @@ EnergyIncrement compute_pair_forces(Particles& p, const PeriodicCell& cell_in, c
     else
       serial_pair_forces<false>(p, cell, mix, dt, pairs, chunks.data(), record_pair_forces, done);
   } else if (rolling) {
-    gathered_pair_forces<true>(p, cell, mix, dt, pairs, sums, chunks.data(), threads, done);
+    gathered_pair_forces<true>(p, cell, mix, dt, pairs, sums, chunks.data(), threads, record_pair_forces, done);
   } else {
-    gathered_pair_forces<false>(p, cell, mix, dt, pairs, sums, chunks.data(), threads, done);
+    gathered_pair_forces<false>(p, cell, mix, dt, pairs, sums, chunks.data(), threads, record_pair_forces, done);
   }
   // The chunks' sums in chunk order: the same total whoever computed each chunk.
   EnergyIncrement total;

@@ -40,18 +40,50 @@ void even_out(std::vector<std::uint32_t>& cut, const std::vector<double>& second
   cut.swap(out);
 }
 
+// Each part's run of particles to zero and the owners, from the cuts. O(pairs), at a
+// build and at a rebalance.
+void assign_owners(std::size_t n, const PairList& pairs, GatheredSums& s) {
+  const std::size_t parts = s.parts();
+  const std::size_t m = pairs.size();
+  s.zero_cut.resize(parts + 1);
+  s.zero_cut.front() = 0;
+  s.zero_cut.back() = static_cast<std::uint32_t>(n);
+  for (std::size_t g = 1; g < parts; ++g)
+    s.zero_cut[g] = s.pair_cut[g] < m ? pairs.first[s.pair_cut[g]] : static_cast<std::uint32_t>(n);
+  s.owner.resize(n);
+  for (std::size_t g = 0; g < parts; ++g)
+    std::fill(s.owner.begin() + s.zero_cut[g], s.owner.begin() + s.zero_cut[g + 1], static_cast<std::uint8_t>(g));
+  for (std::size_t g = 0; g < parts; ++g) {
+    const auto part = static_cast<std::uint8_t>(g);
+    for (std::size_t k = s.pair_cut[g]; k < s.pair_cut[g + 1]; ++k) {
+      if (s.owner[pairs.first[k]] != part) s.owner[pairs.first[k]] = kShared;
+      if (s.owner[pairs.second[k]] != part) s.owner[pairs.second[k]] = kShared;
+    }
+  }
+  s.block_owner.resize((n + kParticleBlock - 1) / kParticleBlock);
+  for (std::size_t c = 0; c < s.block_owner.size(); ++c) {
+    const std::size_t i0 = c * kParticleBlock, i1 = std::min(n, i0 + kParticleBlock);
+    const std::uint8_t o = s.owner[i0];
+    s.block_owner[c] = std::all_of(s.owner.begin() + i0, s.owner.begin() + i1, [o](std::uint8_t x) { return x == o; })
+                           ? o
+                           : kShared;
+  }
+}
+
 }  // namespace
 
-void GatheredSums::rebalance() {
+void GatheredSums::rebalance(const PairList& pairs) {
   even_out(pair_cut, pair_seconds, kPairChunk, scratch_cut);
   even_out(particle_cut, particle_seconds, kParticleBlock, scratch_cut);
+  assign_owners(owner.size(), pairs, *this);
   std::fill(pair_seconds.begin(), pair_seconds.end(), 0.0);
   std::fill(particle_seconds.begin(), particle_seconds.end(), 0.0);
   steps_timed = 0;
 }
 
 std::size_t GatheredSums::memory_bytes() const {
-  return capacity_bytes(pair_cut) + capacity_bytes(particle_cut) +
+  return capacity_bytes(pair_cut) + capacity_bytes(particle_cut) + capacity_bytes(zero_cut) +
+         capacity_bytes(owner) + capacity_bytes(block_owner) +
          capacity_bytes(by_second_offset) + capacity_bytes(by_second) + capacity_bytes(torques) +
          capacity_bytes(pair_seconds) + capacity_bytes(particle_seconds) +
          capacity_bytes(scratch_cut);
@@ -60,6 +92,9 @@ std::size_t GatheredSums::memory_bytes() const {
 void GatheredSums::clear() {
   release(pair_cut);
   release(particle_cut);
+  release(zero_cut);
+  release(owner);
+  release(block_owner);
   release(by_second_offset);
   release(by_second);
   release(torques);
@@ -73,8 +108,9 @@ void build_gathered_sums(std::size_t n, const PairList& pairs, int threads, Gath
   const std::size_t m = pairs.size();
   const std::size_t nchunks = (m + kPairChunk - 1) / kPairChunk;
   const std::size_t blocks = (n + kParticleBlock - 1) / kParticleBlock;
-  const std::size_t parts = std::min<std::size_t>(threads > 1 ? static_cast<std::size_t>(threads) : 1,
-                                                  std::min(nchunks, blocks));
+  // At most 255 parts: owner holds a part in a byte, kShared aside.
+  const std::size_t parts = std::min<std::size_t>({threads > 1 ? static_cast<std::size_t>(threads) : 1, nchunks,
+                                                   blocks, kShared});
   if (parts < 2) {
     out.clear();
     return;
@@ -109,6 +145,7 @@ void build_gathered_sums(std::size_t n, const PairList& pairs, int threads, Gath
   out.by_second_offset[0] = 0;
   if (2 * m > out.torques.capacity()) out.torques.reserve(2 * (m + m / 16 + 16));
   out.torques.assign(2 * m, Vec3::Zero());
+  assign_owners(n, pairs, out);
   out.scratch_cut.assign(parts + 1, 0);
   out.pair_seconds.assign(parts, 0.0);
   out.particle_seconds.assign(parts, 0.0);

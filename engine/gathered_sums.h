@@ -1,14 +1,18 @@
 #pragma once
 // How a threaded run sums pair loads without changing a bit. Each thread computes a
-// contiguous run of whole energy chunks of the pair list (pair_cut) and keeps each pair's
-// force and torques; after a barrier each thread sums, for a contiguous run of particles
-// (particle_cut), every particle's pairs in ascending pair order: those where it is the
-// second body first (they all precede its own, since first < second and the list is sorted
-// by first), then those where it is the first. That is the order of the one-thread loop,
-// which adds each pair's loads to its two bodies at once, so forces do not depend on the
-// thread count. (An earlier scheme computed the pairs that cross between particle ranges
-// first, then each range in order: its crossing pairs cost twice a pair and its two
-// phases waited on each other; see docs/performance.md, sixth round.)
+// contiguous run of whole energy chunks of the pair list (pair_cut, a "part"). A particle
+// all of whose pairs lie in one part, and which lies in that part's run of particles
+// (zero_cut), is owned by the part: its thread adds each pair's loads to it at once, in
+// ascending pair order, as the one-thread loop does. The others, shared between parts (in a
+// spatially sorted list, a layer along each cut: 13 % of the particles of the shared
+// 5,000-particle workload on two threads), keep their pairs' loads per pair; after a
+// barrier each thread sums, for the shared particles of a contiguous run of particles
+// (particle_cut), every pair in ascending order: those where it is the second body first
+// (they all precede its own, since first < second and the list is sorted by first), then
+// those where it is the first. That is again the one-thread order, so forces do not depend
+// on the thread count. (Earlier schemes: the pairs crossing between particle ranges
+// computed first, then each range, sixth round; every particle gathered, seventh round;
+// owned particles picked with a branch per pair: docs/performance.md.)
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -24,9 +28,20 @@ constexpr std::uint32_t kParticleBlock = 64;
 // Energies are summed per chunk of this many pairs, whatever the thread count.
 constexpr std::size_t kPairChunk = 512;
 
+// owner[p] of a particle no part owns.
+constexpr std::uint8_t kShared = 0xff;
+
 struct GatheredSums {
   std::vector<std::uint32_t> pair_cut;      // part g computes pairs [pair_cut[g], pair_cut[g+1])
-  std::vector<std::uint32_t> particle_cut;  // and sums particles [particle_cut[g], particle_cut[g+1])
+  std::vector<std::uint32_t> particle_cut;  // and advances particles [particle_cut[g], particle_cut[g+1])
+  // Part g zeroes the sums of particles [zero_cut[g], zero_cut[g+1]) before its pairs (its
+  // first particle starts its pairs) and owns those of them not shared.
+  std::vector<std::uint32_t> zero_cut;
+  HugePageVector<std::uint8_t> owner;      // per particle: its part, or kShared
+  // Per block of kParticleBlock particles: the part that owns all of them, or kShared. Such
+  // a block's sums are complete when its part's pairs are, so that part's thread advances
+  // it before the barrier (the other threads never read its particles).
+  HugePageVector<std::uint8_t> block_owner;
   HugePageVector<std::uint32_t> by_second_offset;  // particle i is the second body of pairs
   HugePageVector<std::uint32_t> by_second;         // by_second[e], e in [off[i], off[i+1]), ascending
   // Pair k's torques this step, [2k] on its first body and [2k+1] on its second (zero
@@ -42,14 +57,15 @@ struct GatheredSums {
   // Moves the cuts so that the parts' measured times even out (the model above cannot
   // know which pairs reach into another core's cache, nor a slower core), then restarts
   // the clocks. The cuts change no bit, only who computes what.
-  void rebalance();
+  void rebalance(const PairList& pairs);
   std::size_t memory_bytes() const;
   void clear();
 };
 
 // Cuts the pairs of `pairs` (over n particles) into `threads` runs of whole energy chunks
 // with about equal work, and the particles into as many runs of whole blocks with about
-// equal counts; indexes the pairs by second body and zeroes the torques. A pair's work is
+// equal counts; finds each particle's owner; indexes the pairs by second body and zeroes
+// the torques. A pair's work is
 // 1 if it touches at the build (carries history) and kApartWork if not: the force loop
 // screens a pair found apart only when it may have closed (contacts.h). One thread: clears.
 void build_gathered_sums(std::size_t n, const PairList& pairs, int threads, GatheredSums& out);

@@ -1,5 +1,8 @@
 #pragma once
 // A small dense periodic packing for the tests that need many contacts.
+#include <algorithm>
+#include <cmath>
+
 #include "engine/packing.h"
 #include "engine/simulation.h"
 
@@ -34,10 +37,21 @@ inline SimulationSettings bench_like_settings(int threads) {
   return s;
 }
 
-// n spheres, d in [1, 2] mm, mu_r 0.1, compressed to solid fraction phi, at rest.
-inline Simulation dense_periodic_packing(std::size_t n, double phi, int threads, std::uint64_t seed = 7) {
+// n spheres, d in [1, 2] mm, mu_r 0.1, compressed to solid fraction phi, at rest. In
+// random order, or (layered) sorted by slabs of z, then y, then x, 2 mm thick: neighbours
+// in space then sit near each other in the list, as in a spatially sorted input.
+inline Simulation dense_periodic_packing(std::size_t n, double phi, int threads, std::uint64_t seed = 7,
+                                         bool layered = false) {
   double side = 0.0;
   auto specs = random_periodic_gas(n, 1e-3, 2e-3, 0.3, 2650, seed, side);
+  if (layered) {
+    const auto slab = [&](const ParticleSpec& p, int a) { return std::floor(p.position[a] / 2e-3); };
+    std::stable_sort(specs.begin(), specs.end(), [&](const ParticleSpec& a, const ParticleSpec& b) {
+      for (int ax = 2; ax >= 0; --ax)
+        if (slab(a, ax) != slab(b, ax)) return slab(a, ax) < slab(b, ax);
+      return false;
+    });
+  }
   SimulationSettings s = bench_like_settings(threads);
   s.local_damping = 0.7;  // compression only
   s.contact.friction = 0.2;

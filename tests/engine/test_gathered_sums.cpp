@@ -2,6 +2,8 @@
 // changes no bit: forces, torques and every energy sum are those of one thread.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "engine/gathered_sums.h"
 #include "engine/neighbors.h"
 #include "tests/engine/dense_packing.h"
@@ -97,12 +99,57 @@ TEST(GatheredSums, rebalancing_moves_work_away_from_the_slower_part) {
   g.pair_seconds = {3.0, 1.0};
   g.particle_seconds = {1.0, 2.0};
   g.steps_timed = 100;
-  g.rebalance();
+  g.rebalance(l);
   expect_cuts_whole_and_complete(g, n, l.size());
   EXPECT_NEAR(g.pair_cut[1], 2.0 / 3.0 * pairs_before, kPairChunk);
   EXPECT_NEAR(g.particle_cut[1], particles_before + 0.25 * (n - particles_before), kParticleBlock);
   EXPECT_EQ(g.pair_seconds, (std::vector<double>{0.0, 0.0}));
   EXPECT_EQ(g.steps_timed, 0u);
+}
+
+namespace {
+
+// A particle is owned by a part exactly when it lies in the part's run of particles to
+// zero and every pair it is in lies in the part's pairs; the runs to zero tile the
+// particles, each starting at the first body of its part's first pair.
+void expect_owners(const GatheredSums& g, const PairList& l, std::size_t n) {
+  ASSERT_EQ(g.owner.size(), n);
+  ASSERT_EQ(g.zero_cut.size(), g.pair_cut.size());
+  EXPECT_EQ(g.zero_cut.front(), 0u);
+  EXPECT_EQ(g.zero_cut.back(), n);
+  for (std::size_t p = 1; p + 1 < g.zero_cut.size(); ++p) EXPECT_EQ(g.zero_cut[p], l.first[g.pair_cut[p]]);
+  std::size_t owned = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t run = 0;
+    while (!(i < g.zero_cut[run + 1])) ++run;
+    bool all_in_run = true;
+    for (std::size_t k = 0; k < l.size(); ++k)
+      if ((l.first[k] == i || l.second[k] == i) && !(g.pair_cut[run] <= k && k < g.pair_cut[run + 1]))
+        all_in_run = false;
+    const std::uint8_t expected = all_in_run ? static_cast<std::uint8_t>(run) : kShared;
+    ASSERT_EQ(g.owner[i], expected) << "particle " << i;
+    owned += all_in_run;
+  }
+  // A chain shares only the particles within its span of a cut.
+  EXPECT_GT(owned, n / 2);
+}
+
+}  // namespace
+
+TEST(GatheredSums, a_part_owns_the_particles_whose_pairs_are_all_its_own) {
+  const std::size_t n = 40 * kParticleBlock + 17;
+  const PairList l = chain(n, 12);
+  GatheredSums g;
+  build_gathered_sums(n, l, 3, g);
+  ASSERT_EQ(g.parts(), 3u);
+  expect_owners(g, l, n);
+  // The owners follow the cuts when they move.
+  g.pair_seconds = {3.0, 1.0, 1.0};
+  g.particle_seconds = {1.0, 1.0, 1.0};
+  const std::uint32_t before = g.pair_cut[1];
+  g.rebalance(l);
+  ASSERT_LT(g.pair_cut[1], before);
+  expect_owners(g, l, n);
 }
 
 TEST(GatheredSums, one_thread_or_a_single_chunk_gives_no_parts) {
@@ -121,6 +168,34 @@ TEST(Determinism, three_threads_give_the_one_thread_bits) {
   const Simulation b = test::sheared_dense_packing(1000, 3, 1500);
   ASSERT_GT(a.neighbor_builds(), 1u);
   test::expect_identical_states(a, b);
+}
+
+TEST(Determinism, a_layered_packing_on_two_and_three_threads_gives_the_one_thread_bits) {
+  // Neighbours near each other in the list: most particles are owned by one part (their
+  // sums made in the pair loop) and whole blocks of them are advanced before the barrier,
+  // the others gathered after it.
+  const auto sheared = [](int threads) {
+    Simulation sim = test::dense_periodic_packing(2000, 0.58, threads, 7, /*layered=*/true);
+    test::start_simple_shear(sim, 10.0);
+    sim.step(1200);
+    return sim;
+  };
+  const Simulation a = sheared(1);
+  // The parts of that list: each owns most of its particles and whole blocks of them.
+  NeighborList list;
+  list.set_threads(2);
+  Particles p = a.particles();
+  PeriodicCell cell = a.cell();
+  list.build(p, cell, {}, 0.3e-3);
+  const GatheredSums& g = list.gathered_sums();
+  ASSERT_EQ(g.parts(), 2u);
+  std::size_t shared = 0;
+  for (std::uint8_t o : g.owner) shared += o == kShared;
+  EXPECT_LT(shared, p.size() / 3);
+  for (std::uint8_t part = 0; part < 2; ++part)
+    EXPECT_GT(std::count(g.block_owner.begin(), g.block_owner.end(), part), 0) << int(part);
+  test::expect_identical_states(a, sheared(2));
+  test::expect_identical_states(a, sheared(3));
 }
 
 }  // namespace shearlab::engine
