@@ -1,6 +1,7 @@
 #include "engine/forces.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include <omp.h>
@@ -474,6 +475,30 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
       tsum[i] = t;
     }
   };
+  // This step's epoch marks the blocks claimed and the parts done (gathered_sums.h).
+  if (++sums.epoch == 0) {
+    std::fill(sums.claimed.begin(), sums.claimed.end(), 0u);
+    for (auto& d : sums.pairs_done) d.epoch.store(0, std::memory_order_relaxed);
+    sums.epoch = 1;
+  }
+  const std::uint32_t epoch = sums.epoch;
+  std::uint32_t* claimed = sums.claimed.data();
+  GatheredSums::PartDone* pairs_done = sums.pairs_done.data();
+  const auto claim = [=](std::size_t c) {
+    std::atomic_ref<std::uint32_t> word(claimed[c]);
+    return word.load(std::memory_order_relaxed) != epoch && word.exchange(epoch, std::memory_order_relaxed) != epoch;
+  };
+  const auto all_pairs_done = [=] {
+    for (std::size_t g = 0; g < parts; ++g)
+      if (pairs_done[g].epoch.load(std::memory_order_acquire) != epoch) return false;
+    return true;
+  };
+  const auto advance_block = [=](std::size_t c) {
+    const std::size_t i0 = c * kParticleBlock, i1 = std::min(n, i0 + kParticleBlock);
+    if (block_owner[c] == kShared) gather_shared(i0, i1);
+    if (done.call) done.call(done.context, i0, i1);
+  };
+
 #pragma omp parallel num_threads(threads)
   {
     Batch b;  // per thread, on its stack: the step allocates nothing
@@ -494,38 +519,35 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
       if (pair_cut[g] < pair_cut[g + 1])
         range(pair_cut[g], pair_cut[g + 1], b, mix, ratio_damping, cell, dt, record, first, second, image, history,
               state, pair_force, screen_at, x, v, w, r, mass, mu_r, fsum, tsum, chunk_sums);
-      // The blocks this part owns whole are complete: advanced now, in runs.
-      if (done.call) {
-        const std::size_t c1 = std::min<std::size_t>(blocks, (zero_cut[g + 1] + kParticleBlock - 1) / kParticleBlock);
-        for (std::size_t c = zero_cut[g] / kParticleBlock; c < c1;) {
-          if (block_owner[c] != g) {
-            ++c;
-            continue;
-          }
-          const std::size_t c0 = c;
-          while (c < c1 && block_owner[c] == g) ++c;
-          done.call(done.context, c0 * kParticleBlock, std::min(n, c * kParticleBlock));
-        }
-      }
       pair_seconds[g] += omp_get_wtime() - t0;
+      pairs_done[g].epoch.store(epoch, std::memory_order_release);
+    }
+    // The blocks a part owns whole are complete once its pairs are: advanced while the
+    // other parts' pairs run.
+    if (done.call) {
+      for (std::size_t g = me; g < parts; g += team) {
+        const std::size_t c1 = std::min<std::size_t>(blocks, (zero_cut[g + 1] + kParticleBlock - 1) / kParticleBlock);
+        for (std::size_t c = zero_cut[g] / kParticleBlock; c < c1 && !all_pairs_done(); ++c)
+          if (block_owner[c] == g && claim(c)) advance_block(c);
+      }
     }
 #pragma omp barrier
-    for (std::size_t g = me; g < parts; g += team) {
-      const double t0 = omp_get_wtime();
-      const std::size_t b1 = (particle_cut[g + 1] + kParticleBlock - 1) / kParticleBlock;
-      for (std::size_t c = particle_cut[g] / kParticleBlock; c < b1;) {
-        if (block_owner[c] != kShared && done.call) {  // advanced before the barrier
-          ++c;
-          continue;
-        }
-        const std::size_t c0 = c;
-        while (c < b1 && !(block_owner[c] != kShared && done.call)) ++c;
-        const std::size_t i0 = c0 * kParticleBlock, i1 = std::min(n, c * kParticleBlock);
-        gather_shared(i0, i1);
-        if (done.call) done.call(done.context, i0, i1);
+    // Every other block: this thread's run first, ascending, then the other runs from
+    // their ends, where their own threads come last.
+    const double t0 = omp_get_wtime();
+    for (std::size_t step = 0; step < parts; ++step) {
+      const std::size_t g = (me + step) % parts;
+      const std::size_t c0 = particle_cut[g] / kParticleBlock;
+      const std::size_t c1 = (particle_cut[g + 1] + kParticleBlock - 1) / kParticleBlock;
+      if (step == 0) {
+        for (std::size_t c = c0; c < c1; ++c)
+          if (claim(c)) advance_block(c);
+      } else {
+        for (std::size_t c = c1; c > c0; --c)
+          if (claim(c - 1)) advance_block(c - 1);
       }
-      particle_seconds[g] += omp_get_wtime() - t0;
     }
+    if (me < parts) particle_seconds[me] += omp_get_wtime() - t0;
   }
   if (++sums.steps_timed == kRebalanceSteps) sums.rebalance(pairs);
 }

@@ -68,6 +68,10 @@ void assign_owners(std::size_t n, const PairList& pairs, GatheredSums& s) {
                            ? o
                            : kShared;
   }
+  s.claimed.assign(s.block_owner.size(), 0);
+  if (s.pairs_done.size() != parts) s.pairs_done = std::vector<GatheredSums::PartDone>(parts);
+  for (auto& d : s.pairs_done) d.epoch.store(0, std::memory_order_relaxed);
+  s.epoch = 0;
 }
 
 }  // namespace
@@ -83,7 +87,8 @@ void GatheredSums::rebalance(const PairList& pairs) {
 
 std::size_t GatheredSums::memory_bytes() const {
   return capacity_bytes(pair_cut) + capacity_bytes(particle_cut) + capacity_bytes(zero_cut) +
-         capacity_bytes(owner) + capacity_bytes(block_owner) +
+         capacity_bytes(owner) + capacity_bytes(block_owner) + capacity_bytes(claimed) +
+         capacity_bytes(pairs_done) +
          capacity_bytes(by_second_offset) + capacity_bytes(by_second) + capacity_bytes(torques) +
          capacity_bytes(pair_seconds) + capacity_bytes(particle_seconds) +
          capacity_bytes(scratch_cut);
@@ -95,6 +100,8 @@ void GatheredSums::clear() {
   release(zero_cut);
   release(owner);
   release(block_owner);
+  release(claimed);
+  std::vector<PartDone>().swap(pairs_done);
   release(by_second_offset);
   release(by_second);
   release(torques);

@@ -13,6 +13,7 @@
 // on the thread count. (Earlier schemes: the pairs crossing between particle ranges
 // computed first, then each range, sixth round; every particle gathered, seventh round;
 // owned particles picked with a branch per pair: docs/performance.md.)
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -42,6 +43,19 @@ struct GatheredSums {
   // a block's sums are complete when its part's pairs are, so that part's thread advances
   // it before the barrier (the other threads never read its particles).
   HugePageVector<std::uint8_t> block_owner;
+  // Who advances which block is decided as the step runs, so that a thread held up (the
+  // host's other work preempts one now and then) leaves the other threads its blocks: a
+  // thread advances a block it claims by setting the block's word to this step's epoch.
+  // Before the barrier a thread advances the blocks its part owns whole until every
+  // part's pairs are done; after it, its own run of blocks ascending, then the others' runs
+  // from their ends. (Each block is advanced once, and its sums are kept per block, so
+  // who advances it changes no bit.)
+  HugePageVector<std::uint32_t> claimed;  // per block
+  struct alignas(64) PartDone {
+    std::atomic<std::uint32_t> epoch{0};  // the step whose pairs this part has finished
+  };
+  std::vector<PartDone> pairs_done;  // per part
+  std::uint32_t epoch = 0;           // this step's (never 0)
   HugePageVector<std::uint32_t> by_second_offset;  // particle i is the second body of pairs
   HugePageVector<std::uint32_t> by_second;         // by_second[e], e in [off[i], off[i+1]), ascending
   // Pair k's torques this step, [2k] on its first body and [2k+1] on its second (zero
