@@ -66,10 +66,6 @@ struct alignas(4096) Batch {
   Vec3* torques = nullptr;  // GatheredSums::torques
   const std::uint8_t* owner = nullptr;  // GatheredSums::owner
   std::uint8_t part = 0;
-  // Where the loads of a body the part does not own go (one slot each, so that their
-  // chains of additions stay apart): selecting the address keeps the loop free of a
-  // branch per body, which mispredicted near the cuts (docs/performance.md, seventh round).
-  Vec3 sink[4];
 };
 
 using contact::LaneVec;
@@ -187,13 +183,6 @@ SHEARLAB_INLINE void store_history(const Batch& b, int c, contact::History* __re
                                        (b.rolling_slip[c] != 0.0 ? kRollingSlip : 0));
 }
 
-// `a` if `take`, else `b`, by masks: written as a conditional, the compiler made jumps of it.
-template <class T>
-SHEARLAB_INLINE T* pick(bool take, T* a, T* b) {
-  const std::uintptr_t m = -static_cast<std::uintptr_t>(take);
-  return reinterpret_cast<T*>((reinterpret_cast<std::uintptr_t>(a) & m) | (reinterpret_cast<std::uintptr_t>(b) & ~m));
-}
-
 // Pass 3 for the lanes of one batch: history, state, the loads (summed into the particles
 // in ascending pair order, or kept per pair for gathered_pair_forces), and the energies,
 // per chunk in the same order.
@@ -203,6 +192,10 @@ SHEARLAB_INLINE void write_back(Batch& b, const PairMixing& mix, bool ratio_damp
                                 Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
   (void)screen_at;  // touching pairs keep their mark
   evaluate_batch<Rolling>(b, mix, ratio_damping, dt);
+  // Threaded: where the loads of a body the part does not own go (one slot each, so that
+  // their chains of additions stay apart). A local, so that stores to it cannot alias the
+  // batch: in the batch, every store made the compiler reload the next lane's results.
+  Vec3 sink[4];
   // The energies, chunk by chunk: a chunk's running sum is continued from where the last
   // batch left it, so each chunk sums its pairs in ascending order whatever the batches.
   for (int g = 0; g < b.nseg; ++g) {
@@ -224,10 +217,10 @@ SHEARLAB_INLINE void write_back(Batch& b, const PairMixing& mix, bool ratio_damp
           b.torques[2 * k] = ti;
           b.torques[2 * k + 1] = tj;
         }
-        *pick(own_i, fsum + i, &b.sink[0]) -= f;
-        *pick(own_i, tsum + i, &b.sink[1]) += ti;
-        *pick(own_j, fsum + j, &b.sink[2]) += f;
-        *pick(own_j, tsum + j, &b.sink[3]) += tj;
+        *(own_i ? fsum + i : &sink[0]) -= f;
+        *(own_i ? tsum + i : &sink[1]) += ti;
+        *(own_j ? fsum + j : &sink[2]) += f;
+        *(own_j ? tsum + j : &sink[3]) += tj;
       } else {
         if (record) pair_force[k] = f;
         const std::uint32_t i = first[k], j = second[k];
