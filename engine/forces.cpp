@@ -399,16 +399,18 @@ void serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing
 // More threads (gathered_sums.h): first each thread zeroes the sums of its parts' particles
 // and computes its parts' pairs, a contiguous run of whole energy chunks each (pair_cut),
 // adding their loads at once to the particles the part owns and keeping them per pair where
-// a body is shared, and advances the blocks of particles its part owns whole (`done`: their
-// sums are complete, and no other thread reads them); then, after the barrier, each thread
-// sums the shared particles of the other blocks of a contiguous run (particle_cut), each
-// over its pairs in ascending order: those where it is the second body (all of them before
-// those where it is the first, since first < second and the list is sorted by first), then
-// its own. Both are the one-thread order, so every sum has its bits, and `done` then
-// advances the block. Contiguous runs keep most of a thread's pairs and particles in its
-// own core's cache (shared out dynamically, the gather read half its data from the other
-// core's and ran 8-20 % slower). Every kRebalanceSteps calls the cuts follow the times each
-// run took (GatheredSums::rebalance).
+// a body is shared; while other parts' pairs still run, it advances (`done`) the blocks of
+// particles its part owns whole (their sums are complete, and no other thread reads them).
+// After the barrier the threads claim the remaining blocks (each first its own contiguous
+// run, particle_cut, then the others' from their far ends), sum each shared particle over
+// its pairs in ascending order (those where it is the second body, all of them before those
+// where it is the first, since first < second and the list is sorted by first, then its
+// own) and advance the block. Both sums are in the one-thread order and each block's motion
+// sums are its own, so every bit is the one-thread one whoever does what. Contiguous runs
+// keep most of a thread's pairs and particles in its own core's cache (shared out
+// dynamically from the start, the gather read half its data from the other core's and ran
+// 8-20 % slower). Every kRebalanceSteps calls the cuts follow the times each run took
+// (GatheredSums::rebalance).
 constexpr std::uint32_t kRebalanceSteps = 100;
 
 template <bool Rolling>

@@ -6,13 +6,12 @@
 // ascending pair order, as the one-thread loop does. The others, shared between parts (in a
 // spatially sorted list, a layer along each cut: 13 % of the particles of the shared
 // 5,000-particle workload on two threads), keep their pairs' loads per pair; after a
-// barrier each thread sums, for the shared particles of a contiguous run of particles
-// (particle_cut), every pair in ascending order: those where it is the second body first
-// (they all precede its own, since first < second and the list is sorted by first), then
-// those where it is the first. That is again the one-thread order, so forces do not depend
-// on the thread count. (Earlier schemes: the pairs crossing between particle ranges
-// computed first, then each range, sixth round; every particle gathered, seventh round;
-// owned particles picked with a branch per pair: docs/performance.md.)
+// barrier, each is summed over its pairs in ascending order: those where it is the second
+// body first (they all precede its own, since first < second and the list is sorted by
+// first), then those where it is the first. That is again the one-thread order, so forces
+// do not depend on the thread count. (Earlier schemes, docs/performance.md: the pairs
+// crossing between particle ranges computed first, then each range, sixth round; every
+// particle gathered, seventh round.)
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
