@@ -28,6 +28,17 @@ PairList chain(std::size_t n, std::size_t span) {
   return l;
 }
 
+// Not a whole number of blocks, so that the last block is short.
+constexpr std::size_t kChainParticles = 40 * kParticleBlock + 17;
+
+// The sums of `l` cut for `threads` threads, which must give as many parts.
+GatheredSums cut(const PairList& l, std::size_t n, int threads) {
+  GatheredSums g;
+  build_gathered_sums(n, l, threads, g);
+  EXPECT_EQ(g.parts(), static_cast<std::size_t>(threads));
+  return g;
+}
+
 void expect_cuts_whole_and_complete(const GatheredSums& g, std::size_t n, std::size_t m) {
   ASSERT_GE(g.parts(), 2u);
   ASSERT_EQ(g.particle_cut.size(), g.pair_cut.size());
@@ -46,11 +57,9 @@ void expect_cuts_whole_and_complete(const GatheredSums& g, std::size_t n, std::s
 }  // namespace
 
 TEST(GatheredSums, cuts_are_whole_chunks_and_blocks_and_cover_everything) {
-  const std::size_t n = 40 * kParticleBlock + 17;
+  const std::size_t n = kChainParticles;
   const PairList l = chain(n, 12);
-  GatheredSums g;
-  build_gathered_sums(n, l, 4, g);
-  ASSERT_EQ(g.parts(), 4u);
+  const GatheredSums g = cut(l, n, 4);
   expect_cuts_whole_and_complete(g, n, l.size());
   EXPECT_EQ(g.torques.size(), 2 * l.size());
 }
@@ -137,11 +146,9 @@ void expect_owners(const GatheredSums& g, const PairList& l, std::size_t n) {
 }  // namespace
 
 TEST(GatheredSums, a_part_owns_the_particles_whose_pairs_are_all_its_own) {
-  const std::size_t n = 40 * kParticleBlock + 17;
+  const std::size_t n = kChainParticles;
   const PairList l = chain(n, 12);
-  GatheredSums g;
-  build_gathered_sums(n, l, 3, g);
-  ASSERT_EQ(g.parts(), 3u);
+  GatheredSums g = cut(l, n, 3);
   expect_owners(g, l, n);
   // The owners follow the cuts when they move.
   g.pair_seconds = {3.0, 1.0, 1.0};
