@@ -37,6 +37,7 @@ struct BenchOptions {
   std::string rolling = "both";  // on | off | both
   double skin = 0.2e-3;          // m; fewer pairs than the peers' 0.3 mm, same results (docs/performance.md)
   bool sort = true;              // spatial sort of the input (locality)
+  bool phases = false;           // print where each thread's step time goes (last repetition)
   std::uint64_t series = 0;      // > 0: untimed, print the stress every this many steps
 };
 
@@ -140,7 +141,18 @@ struct Result {
   double bytes_per_particle = 0.0;
   std::uint64_t builds = 0;
   double pairs_per_particle = 0.0;
+  std::vector<GatheredSums::PhaseClock> phases;  // per thread (threaded runs)
 };
+
+// Microseconds per step of each phase of the threaded step, per thread (--phases).
+void print_phases(const std::vector<GatheredSums::PhaseClock>& phases) {
+  for (std::size_t t = 0; t < phases.size(); ++t) {
+    const GatheredSums::PhaseClock& c = phases[t];
+    const double per_step = c.steps > 0 ? 1e6 / static_cast<double>(c.steps) : 0.0;
+    std::printf("  thread %zu, us per step: pairs %.1f, own blocks %.1f, barrier wait %.1f, claimed blocks %.1f\n",
+                t, c.pairs * per_step, c.own_blocks * per_step, c.wait * per_step, c.claimed_blocks * per_step);
+  }
+}
 
 Result run_once(const std::vector<ParticleSpec>& specs, double side, bool rolling, int threads, const BenchOptions& o) {
   PeriodicCell cell;
@@ -183,6 +195,7 @@ Result run_once(const std::vector<ParticleSpec>& specs, double side, bool rollin
   r.bytes_per_particle = static_cast<double>(sim.memory_bytes()) / static_cast<double>(sim.particle_count());
   r.builds = sim.neighbor_builds();
   r.pairs_per_particle = static_cast<double>(sim.pair_list_size()) / static_cast<double>(sim.particle_count());
+  r.phases = sim.thread_phase_clocks();
   return r;
 }
 
@@ -247,6 +260,7 @@ void run_bench(const BenchOptions& o) {
                   work / median, work / cpu, last.mean_stress,
                   last.shear_stress, last.coordination, last.pairs_per_particle, last.bytes_per_particle,
                   static_cast<unsigned long long>(last.builds));
+      if (o.phases) print_phases(last.phases);
       std::fflush(stdout);
     }
   }
@@ -268,6 +282,8 @@ void register_bench(CLI::App& app, Context&) {
   cmd->add_option("--rolling", o->rolling, "rolling resistance: on | off | both")->capture_default_str();
   cmd->add_option("--skin", o->skin, "Verlet skin, m")->capture_default_str();
   cmd->add_flag("!--no-sort", o->sort, "keep the input order (no spatial sort)");
+  cmd->add_flag("--phases", o->phases,
+                "threaded runs: print each thread's time per step in each phase (last repetition)");
   cmd->add_option("--series", o->series, "untimed: print the stress every N steps (agreement with a peer)");
   cmd->callback([o] { run_bench(*o); });
 }

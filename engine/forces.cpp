@@ -448,6 +448,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
   const std::size_t parts = sums.parts();
   double* pair_seconds = sums.pair_seconds.data();
   double* particle_seconds = sums.particle_seconds.data();
+  GatheredSums::PhaseClock* phase_clock = sums.phase_clock.data();
 
   // The shared particles of [i0, i1), each over its pairs in ascending order. A pair apart
   // holds zeros, and adding a zero changes no sum (one started at +0 by additions never
@@ -502,6 +503,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
     b.owner = owner;
     const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
+    const double t_start = omp_get_wtime();
     for (std::size_t g = me; g < parts; g += team) {
       for (std::size_t i = zero_cut[g]; i < zero_cut[g + 1]; ++i) {
         fsum[i].setZero();
@@ -517,6 +519,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
       pair_seconds[g] += omp_get_wtime() - t0;
       pairs_done[g].epoch.store(epoch, std::memory_order_release);
     }
+    const double t_pairs = omp_get_wtime();
     // The blocks a part owns whole are complete once its pairs are: advanced while the
     // other parts' pairs run.
     if (done.call) {
@@ -526,6 +529,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
           if (block_owner[c] == g && claim(c)) advance_block(c);
       }
     }
+    const double t_own = omp_get_wtime();
 #pragma omp barrier
     // Every other block: this thread's run first, ascending, then the other runs from
     // their ends, where their own threads come last.
@@ -542,7 +546,16 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
           if (claim(c - 1)) advance_block(c - 1);
       }
     }
-    if (me < parts) particle_seconds[me] += omp_get_wtime() - t0;
+    if (me < parts) {
+      const double t_end = omp_get_wtime();
+      particle_seconds[me] += t_end - t0;
+      GatheredSums::PhaseClock& clock = phase_clock[me];
+      clock.pairs += t_pairs - t_start;
+      clock.own_blocks += t_own - t_pairs;
+      clock.wait += t0 - t_own;
+      clock.claimed_blocks += t_end - t0;
+      ++clock.steps;
+    }
   }
   if (++sums.steps_timed == kRebalanceSteps) sums.rebalance(pairs);
 }

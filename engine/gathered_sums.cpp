@@ -88,7 +88,7 @@ void GatheredSums::rebalance(const PairList& pairs) {
 std::size_t GatheredSums::memory_bytes() const {
   return capacity_bytes(pair_cut) + capacity_bytes(particle_cut) + capacity_bytes(zero_cut) +
          capacity_bytes(owner) + capacity_bytes(block_owner) + capacity_bytes(claimed) +
-         capacity_bytes(pairs_done) +
+         capacity_bytes(pairs_done) + capacity_bytes(phase_clock) +
          capacity_bytes(by_second_offset) + capacity_bytes(by_second) + capacity_bytes(torques) +
          capacity_bytes(pair_seconds) + capacity_bytes(particle_seconds) +
          capacity_bytes(scratch_cut);
@@ -102,6 +102,7 @@ void GatheredSums::clear() {
   release(block_owner);
   release(claimed);
   std::vector<PartDone>().swap(pairs_done);
+  release(phase_clock);
   release(by_second_offset);
   release(by_second);
   release(torques);
@@ -153,6 +154,7 @@ void build_gathered_sums(std::size_t n, const PairList& pairs, int threads, Gath
   if (2 * m > out.torques.capacity()) out.torques.reserve(2 * (m + m / 16 + 16));
   out.torques.assign(2 * m, Vec3::Zero());
   assign_owners(n, pairs, out);
+  if (out.phase_clock.size() != parts) out.phase_clock.assign(parts, {});
   out.scratch_cut.assign(parts + 1, 0);
   out.pair_seconds.assign(parts, 0.0);
   out.particle_seconds.assign(parts, 0.0);

@@ -33,7 +33,9 @@ constexpr std::uint8_t kShared = 0xff;
 
 struct GatheredSums {
   std::vector<std::uint32_t> pair_cut;      // part g computes pairs [pair_cut[g], pair_cut[g+1])
-  std::vector<std::uint32_t> particle_cut;  // and advances particles [particle_cut[g], particle_cut[g+1])
+  // After the barrier part g's thread claims the blocks of particles
+  // [particle_cut[g], particle_cut[g+1]) first.
+  std::vector<std::uint32_t> particle_cut;
   // Part g zeroes the sums of particles [zero_cut[g], zero_cut[g+1]) before its pairs (its
   // first particle starts its pairs) and owns those of them not shared.
   std::vector<std::uint32_t> zero_cut;
@@ -55,6 +57,15 @@ struct GatheredSums {
   };
   std::vector<PartDone> pairs_done;  // per part
   std::uint32_t epoch = 0;           // this step's (never 0)
+  // Wall-clock seconds each thread spent in each phase of the threaded step, summed over
+  // the steps since the sums were first cut for this many parts (`shearlab bench --phases`):
+  // its pairs (zeroing its particles' sums first), the blocks it owns whole before the
+  // barrier, the wait at the barrier, and the blocks it claimed after it.
+  struct alignas(64) PhaseClock {
+    double pairs = 0.0, own_blocks = 0.0, wait = 0.0, claimed_blocks = 0.0;
+    std::uint64_t steps = 0;
+  };
+  std::vector<PhaseClock> phase_clock;  // per thread
   HugePageVector<std::uint32_t> by_second_offset;  // particle i is the second body of pairs
   HugePageVector<std::uint32_t> by_second;         // by_second[e], e in [off[i], off[i+1]), ascending
   // Pair k's torques this step, [2k] on its first body and [2k+1] on its second (zero

@@ -40,6 +40,7 @@ class NeighborList {
   WallContactList& wall_contacts() { return walls_; }
   const WallContactList& wall_contacts() const { return walls_; }
   GatheredSums& gathered_sums() { return sums_; }
+  const GatheredSums& gathered_sums() const { return sums_; }
 
   // Positions at the last build: the integrator measures displacements against these.
   const HugePageVector<Vec3>& reference_position() const { return reference_; }

@@ -119,6 +119,11 @@ class Simulation {
   void set_contact_model(const ContactModel& m);
   std::uint64_t neighbor_builds() const { return neighbors_.builds(); }
   std::size_t pair_list_size() const { return neighbors_.pairs().size(); }  // Verlet pairs, touching or not
+  // Threaded runs: the seconds each thread spent in each phase of the step (empty on one
+  // thread; gathered_sums.h).
+  const std::vector<GatheredSums::PhaseClock>& thread_phase_clocks() const {
+    return neighbors_.gathered_sums().phase_clock;
+  }
 
   // --- measurements
   EnergyReport energy() const;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 
 #include "engine/gathered_sums.h"
 #include "engine/neighbors.h"
@@ -165,6 +166,31 @@ TEST(GatheredSums, one_thread_or_a_single_chunk_gives_no_parts) {
   EXPECT_EQ(g.parts(), 0u);
   build_gathered_sums(kParticleBlock, chain(kParticleBlock, 3), 8, g);  // fewer pairs than a chunk
   EXPECT_EQ(g.parts(), 0u);
+}
+
+TEST(GatheredSums, the_phase_clocks_count_every_threaded_step_within_its_time) {
+  Simulation sim = test::dense_periodic_packing(1000, 0.58, 2);
+  test::start_simple_shear(sim, 10.0);
+  sim.step(1);
+  const std::vector<GatheredSums::PhaseClock> before = sim.thread_phase_clocks();
+  ASSERT_EQ(before.size(), 2u);
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.step(300);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::vector<GatheredSums::PhaseClock>& after = sim.thread_phase_clocks();
+  ASSERT_EQ(after.size(), 2u);
+  for (std::size_t t = 0; t < 2; ++t) {
+    EXPECT_EQ(after[t].steps - before[t].steps, 300u) << t;
+    const double pairs = after[t].pairs - before[t].pairs;
+    const double phases = pairs + (after[t].own_blocks - before[t].own_blocks) +
+                          (after[t].wait - before[t].wait) +
+                          (after[t].claimed_blocks - before[t].claimed_blocks);
+    EXPECT_GT(pairs, 0.0) << t;
+    // The phases are parts of the steps (the clocks are read inside the step).
+    EXPECT_LE(phases, wall) << t;
+  }
+  // One thread keeps no clocks.
+  EXPECT_TRUE(test::dense_periodic_packing(300, 0.5, 1).thread_phase_clocks().empty());
 }
 
 TEST(Determinism, three_threads_give_the_one_thread_bits) {
