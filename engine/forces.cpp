@@ -473,8 +473,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
   };
   // This step's epoch marks the blocks claimed and the parts done (gathered_sums.h).
   if (++sums.epoch == 0) {
-    std::fill(sums.claimed.begin(), sums.claimed.end(), 0u);
-    for (auto& d : sums.pairs_done) d.epoch.store(0, std::memory_order_relaxed);
+    sums.restart_epochs();
     sums.epoch = 1;
   }
   const std::uint32_t epoch = sums.epoch;

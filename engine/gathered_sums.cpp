@@ -68,13 +68,18 @@ void assign_owners(std::size_t n, const PairList& pairs, GatheredSums& s) {
                            ? o
                            : kShared;
   }
-  s.claimed.assign(s.block_owner.size(), 0);
+  s.claimed.resize(s.block_owner.size());
   if (s.pairs_done.size() != parts) s.pairs_done = std::vector<GatheredSums::PartDone>(parts);
-  for (auto& d : s.pairs_done) d.epoch.store(0, std::memory_order_relaxed);
-  s.epoch = 0;
+  s.restart_epochs();
 }
 
 }  // namespace
+
+void GatheredSums::restart_epochs() {
+  std::fill(claimed.begin(), claimed.end(), 0u);
+  for (PartDone& d : pairs_done) d.epoch.store(0, std::memory_order_relaxed);
+  epoch = 0;
+}
 
 void GatheredSums::rebalance(const PairList& pairs) {
   even_out(pair_cut, pair_seconds, kPairChunk, scratch_cut);

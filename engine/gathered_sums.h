@@ -56,7 +56,9 @@ struct GatheredSums {
     std::atomic<std::uint32_t> epoch{0};  // the step whose pairs this part has finished
   };
   std::vector<PartDone> pairs_done;  // per part
-  std::uint32_t epoch = 0;           // this step's (never 0)
+  std::uint32_t epoch = 0;           // this step's (never 0 while stepping)
+  // No block claimed, no part done, epoch 0: at each cut, and when the epoch wraps.
+  void restart_epochs();
   // Wall-clock seconds each thread spent in each phase of the threaded step, summed over
   // the steps since the sums were first cut for this many parts (`shearlab bench --phases`):
   // its pairs (zeroing its particles' sums first), the blocks it owns whole before the
