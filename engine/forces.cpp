@@ -308,16 +308,18 @@ SHEARLAB_INLINE std::size_t pairs_to_screen(Batch& b, std::size_t k0, std::size_
   return n;
 }
 
-// Passes 1 to 3 over the pairs [k_begin, k_end), k_begin at the start of an energy chunk
-// of kPairChunk pairs (the chunks' energy sums are those of the one-thread loop, whoever
-// runs them). Batches run on across chunks.
+// Passes 1 to 3 over the pairs [k0, k1) of one energy chunk of kPairChunk pairs (k0 at its
+// start; the chunks' energy sums are those of the one-thread loop, whoever runs them),
+// continuing the batch: the lanes it leaves are written back by the next chunk's call or
+// by flush_batch. Not inlined into pair_range, which advances particles between the calls
+// (the restrict promises hold within each call).
 template <bool Rolling, bool Prefetch>
-void pair_range(std::size_t k_begin, std::size_t k_end, Batch& b, const PairMixing& mix, bool ratio_damping,
-                const PeriodicCell& cell, double dt, bool record, SHEARLAB_PAIR_ARRAYS, SHEARLAB_PARTICLE_ARRAYS,
-                Vec3* __restrict fsum, Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
-  b.n = 0;
-  b.nseg = 0;
-  for (std::size_t c = k_begin / kPairChunk; c * kPairChunk < k_end; ++c) {
+[[gnu::noinline]] void pair_chunk(std::size_t k0, std::size_t k1, Batch& b, const PairMixing& mix,
+                                  bool ratio_damping, const PeriodicCell& cell, double dt, bool record,
+                                  SHEARLAB_PAIR_ARRAYS, SHEARLAB_PARTICLE_ARRAYS, Vec3* __restrict fsum,
+                                  Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
+  {
+    const std::size_t c = k0 / kPairChunk;
     const std::uint32_t chunk = static_cast<std::uint32_t>(c);
     energy[c] = EnergyIncrement{};
     if (b.nseg == kLanes)  // many chunks without touching pairs in a row
@@ -325,7 +327,6 @@ void pair_range(std::size_t k_begin, std::size_t k_end, Batch& b, const PairMixi
     b.seg_chunk[b.nseg] = chunk;
     b.seg_start[b.nseg] = static_cast<std::uint32_t>(b.n);
     ++b.nseg;
-    const std::size_t k0 = std::max(k_begin, c * kPairChunk), k1 = std::min(k_end, (c + 1) * kPairChunk);
     const std::size_t ns = pairs_to_screen(b, k0, k1, screen_at);
     for (std::size_t a = 0; a < ns; ++a) {
       const std::size_t k = b.screened[a];
@@ -362,13 +363,69 @@ void pair_range(std::size_t k_begin, std::size_t k_end, Batch& b, const PairMixi
         write_back<Rolling>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, fsum, tsum, energy);
     }
   }
+}
+
+// The lanes left in the batch.
+template <bool Rolling>
+[[gnu::noinline]] void flush_batch(Batch& b, const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell,
+                                   double dt, bool record, SHEARLAB_PAIR_ARRAYS, Vec3* __restrict fsum,
+                                   Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
   write_back<Rolling>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, fsum, tsum, energy);
 }
 
+// One thread: the particles the pair loop advances (RangeDone) as it passes them, while
+// they are still in the core's cache (in a pass of their own after the loop, they came back
+// from the L3: 3-8 % slower on the shared workload, alternating runs). A particle's sums are
+// complete once no pair with a first body at or below it is still to come or in the batch:
+// the list is sorted by first body, and first < second, so all its pairs (as second body
+// too) lie before. Runs end at multiples of kParticleBlock (the motion sums are kept per
+// block), the last at n. Threaded runs hand over blocks after their pair loops instead
+// (gathered_pair_forces), where a thread held up can leave them to the others.
+struct PassedParticles {
+  RangeDone done;
+  std::size_t n = 0;     // particles; 0: nothing to advance
+  std::size_t next = 0;  // the first not yet advanced
+
+  void pass(std::size_t complete) {
+    const std::size_t to = complete >= n ? n : complete / kParticleBlock * kParticleBlock;
+    if (to > next) {
+      done.call(done.context, next, to);
+      next = to;
+    }
+  }
+};
+
+template <bool Rolling>
+using PairChunk = decltype(&pair_chunk<Rolling, false>);
+
 // The pair loop for a run of n particles: with prefetching past the caches (kPrefetchFrom).
 template <bool Rolling>
-auto pair_range_for(std::size_t n) {
-  return n >= kPrefetchFrom ? pair_range<Rolling, true> : pair_range<Rolling, false>;
+PairChunk<Rolling> pair_chunk_for(std::size_t n) {
+  return n >= kPrefetchFrom ? pair_chunk<Rolling, true> : pair_chunk<Rolling, false>;
+}
+
+// Passes 1 to 3 over the pairs [k_begin, k_end), k_begin at the start of an energy chunk,
+// chunk by chunk (batches run on across chunks), advancing the particles passed after each.
+template <bool Rolling>
+void pair_range(PairChunk<Rolling> chunk, std::size_t k_begin, std::size_t k_end, Batch& b, const PairMixing& mix,
+                bool ratio_damping, const PeriodicCell& cell, double dt, bool record, PairList& pairs,
+                Particles& p, EnergyIncrement* energy, PassedParticles& passed) {
+  const std::uint32_t* first = pairs.first.data();
+  b.n = 0;
+  b.nseg = 0;
+  for (std::size_t k0 = k_begin; k0 < k_end;) {
+    const std::size_t k1 = std::min(k_end, (k0 / kPairChunk + 1) * kPairChunk);
+    chunk(k0, k1, b, mix, ratio_damping, cell, dt, record, first, pairs.second.data(), pairs.image.data(),
+          pairs.history.data(), pairs.state.data(), pairs.force.data(), pairs.screen_at.data(), p.position.data(),
+          p.velocity.data(), p.angular_velocity.data(), p.radius.data(), p.mass.data(),
+          p.rolling_friction.data(), p.force.data(), p.torque.data(), energy);
+    if (k1 < k_end && passed.n > 0) passed.pass(first[b.n > 0 ? b.pair[0] : k1]);
+    k0 = k1;
+  }
+  flush_batch<Rolling>(b, mix, ratio_damping, cell, dt, record, first, pairs.second.data(), pairs.image.data(),
+                       pairs.history.data(), pairs.state.data(), pairs.force.data(), pairs.screen_at.data(),
+                       p.force.data(), p.torque.data(), energy);
+  passed.pass(p.size());
 }
 
 // The screening bound of this step (contacts.h), read by every batch.
@@ -388,12 +445,13 @@ void serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing
   }
   Batch b;  // on the stack: the step allocates nothing
   start_batch(b, pairs);
-  auto range = pair_range_for<Rolling>(n);
-  range(0, pairs.size(), b, mix, mix.ratio_damping(), cell, dt, record, pairs.first.data(), pairs.second.data(),
-        pairs.image.data(), pairs.history.data(), pairs.state.data(), pairs.force.data(), pairs.screen_at.data(),
-        p.position.data(), p.velocity.data(), p.angular_velocity.data(), p.radius.data(), p.mass.data(),
-        p.rolling_friction.data(), p.force.data(), p.torque.data(), chunk_sums);
-  if (done.call) done.call(done.context, 0, n);
+  PassedParticles passed;
+  if (done.call) {
+    passed.done = done;
+    passed.n = n;
+  }
+  pair_range<Rolling>(pair_chunk_for<Rolling>(n), 0, pairs.size(), b, mix, mix.ratio_damping(), cell, dt, record,
+                      pairs, p, chunk_sums, passed);
 }
 
 // More threads (gathered_sums.h): first each thread zeroes the sums of its parts' particles
@@ -419,13 +477,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
                                      bool record, RangeDone done) {
   const bool ratio_damping = mix.ratio_damping();
   const std::size_t n = p.size();
-  const std::uint32_t* first = pairs.first.data();
-  const std::uint32_t* second = pairs.second.data();
-  const Image* image = pairs.image.data();
-  contact::History* history = pairs.history.data();
-  std::uint8_t* state = pairs.state.data();
   Vec3* pair_force = pairs.force.data();
-  float* screen_at = pairs.screen_at.data();
   const std::uint32_t* off = pairs.first_offset.data();
   const std::uint32_t* by_second_offset = sums.by_second_offset.data();
   const std::uint32_t* by_second = sums.by_second.data();
@@ -436,15 +488,9 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
   const std::uint8_t* block_owner = sums.block_owner.data();
   const std::size_t blocks = sums.block_owner.size();
   Vec3* torques = sums.torques.data();
-  const Vec3* x = p.position.data();
-  const Vec3* v = p.velocity.data();
-  const Vec3* w = p.angular_velocity.data();
-  const double* r = p.radius.data();
-  const double* mass = p.mass.data();
-  const double* mu_r = p.rolling_friction.data();
   Vec3* fsum = p.force.data();
   Vec3* tsum = p.torque.data();
-  const auto range = pair_range_for<Rolling>(n);
+  const auto chunk = pair_chunk_for<Rolling>(n);
   const std::size_t parts = sums.parts();
   double* pair_seconds = sums.pair_seconds.data();
   double* particle_seconds = sums.particle_seconds.data();
@@ -512,9 +558,9 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
     for (std::size_t g = me; g < parts; g += team) {
       const double t0 = omp_get_wtime();
       b.part = static_cast<std::uint8_t>(g);
-      if (pair_cut[g] < pair_cut[g + 1])
-        range(pair_cut[g], pair_cut[g + 1], b, mix, ratio_damping, cell, dt, record, first, second, image, history,
-              state, pair_force, screen_at, x, v, w, r, mass, mu_r, fsum, tsum, chunk_sums);
+      PassedParticles none;  // the blocks go below
+      pair_range<Rolling>(chunk, pair_cut[g], pair_cut[g + 1], b, mix, ratio_damping, cell, dt, record, pairs, p,
+                          chunk_sums, none);
       pair_seconds[g] += omp_get_wtime() - t0;
       pairs_done[g].epoch.store(epoch, std::memory_order_release);
     }

@@ -40,10 +40,11 @@ struct EnergyIncrement {
 // threaded runs store them always, as the particles' sums are gathered from them).
 //
 // `done`, if set, is called for each run of particles [begin, end) whose sums are
-// complete, on the thread that summed them, while other threads may still be summing
-// theirs (one call for all particles on one thread). What it does to those particles
-// (advance them: Simulation::step) cannot disturb the others: the pairs are all computed
-// by then, and a sum reads only the pairs' stored loads.
+// complete, on the thread that summed them, while the pair loop goes on (one thread) or
+// other threads may still be summing theirs. What it does to those particles (advance
+// them: Simulation::step) cannot disturb the rest: no pair still to compute has a body
+// among them (one thread: the list is sorted by first body, first < second; threaded: the
+// pairs are all computed by then, and a sum reads only the pairs' stored loads).
 struct RangeDone {
   void (*call)(void* context, std::size_t begin, std::size_t end) = nullptr;
   void* context = nullptr;

@@ -22,3 +22,5 @@ shearlab_add_test(NAME test_engine_step_allocations LABELS unit
   SOURCES test_step_allocations.cpp LIBS shearlab::engine)
 shearlab_add_test(NAME test_engine_huge_pages LABELS unit
   SOURCES test_huge_pages.cpp LIBS shearlab::engine)
+shearlab_add_test(NAME test_engine_pair_loop LABELS unit
+  SOURCES test_pair_loop.cpp LIBS shearlab::engine)
