@@ -308,18 +308,17 @@ SHEARLAB_INLINE std::size_t pairs_to_screen(Batch& b, std::size_t k0, std::size_
   return n;
 }
 
-// Passes 1 to 3 over the pairs [k0, k1) of one energy chunk of kPairChunk pairs (k0 at its
-// start; the chunks' energy sums are those of the one-thread loop, whoever runs them),
-// continuing the batch: the lanes it leaves are written back by the next chunk's call or
-// by flush_batch. Not inlined into pair_range, which advances particles between the calls
-// (the restrict promises hold within each call).
+// Passes 1 to 3 over the pairs [k_begin, k_end), chunk by chunk of kPairChunk pairs
+// (k_begin at a chunk's start; the chunks' energy sums are those of the one-thread loop,
+// whoever runs them), continuing the batch: the lanes it leaves are written back by the
+// next call or by flush_batch. Not inlined into pair_range, which advances particles
+// between the calls (the restrict promises hold within each call).
 template <bool Rolling, bool Prefetch>
-[[gnu::noinline]] void pair_chunk(std::size_t k0, std::size_t k1, Batch& b, const PairMixing& mix,
-                                  bool ratio_damping, const PeriodicCell& cell, double dt, bool record,
-                                  SHEARLAB_PAIR_ARRAYS, SHEARLAB_PARTICLE_ARRAYS, Vec3* __restrict fsum,
-                                  Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
-  {
-    const std::size_t c = k0 / kPairChunk;
+[[gnu::noinline]] void pair_chunks(std::size_t k_begin, std::size_t k_end, Batch& b, const PairMixing& mix,
+                                   bool ratio_damping, const PeriodicCell& cell, double dt, bool record,
+                                   SHEARLAB_PAIR_ARRAYS, SHEARLAB_PARTICLE_ARRAYS, Vec3* __restrict fsum,
+                                   Vec3* __restrict tsum, EnergyIncrement* __restrict energy) {
+  for (std::size_t c = k_begin / kPairChunk; c * kPairChunk < k_end; ++c) {
     const std::uint32_t chunk = static_cast<std::uint32_t>(c);
     energy[c] = EnergyIncrement{};
     if (b.nseg == kLanes)  // many chunks without touching pairs in a row
@@ -327,6 +326,7 @@ template <bool Rolling, bool Prefetch>
     b.seg_chunk[b.nseg] = chunk;
     b.seg_start[b.nseg] = static_cast<std::uint32_t>(b.n);
     ++b.nseg;
+    const std::size_t k0 = std::max(k_begin, c * kPairChunk), k1 = std::min(k_end, (c + 1) * kPairChunk);
     const std::size_t ns = pairs_to_screen(b, k0, k1, screen_at);
     for (std::size_t a = 0; a < ns; ++a) {
       const std::size_t k = b.screened[a];
@@ -396,30 +396,31 @@ struct PassedParticles {
 };
 
 template <bool Rolling>
-using PairChunk = decltype(&pair_chunk<Rolling, false>);
+using PairChunks = decltype(&pair_chunks<Rolling, false>);
 
 // The pair loop for a run of n particles: with prefetching past the caches (kPrefetchFrom).
 template <bool Rolling>
-PairChunk<Rolling> pair_chunk_for(std::size_t n) {
-  return n >= kPrefetchFrom ? pair_chunk<Rolling, true> : pair_chunk<Rolling, false>;
+PairChunks<Rolling> pair_chunks_for(std::size_t n) {
+  return n >= kPrefetchFrom ? pair_chunks<Rolling, true> : pair_chunks<Rolling, false>;
 }
 
-// Passes 1 to 3 over the pairs [k_begin, k_end), k_begin at the start of an energy chunk,
-// chunk by chunk (batches run on across chunks), advancing the particles passed after each.
+// Passes 1 to 3 over the pairs [k_begin, k_end), k_begin at the start of an energy chunk
+// (batches run on across chunks): in one call, or with particles to pass, chunk by chunk,
+// advancing the particles passed after each.
 template <bool Rolling>
-void pair_range(PairChunk<Rolling> chunk, std::size_t k_begin, std::size_t k_end, Batch& b, const PairMixing& mix,
+void pair_range(PairChunks<Rolling> chunks, std::size_t k_begin, std::size_t k_end, Batch& b, const PairMixing& mix,
                 bool ratio_damping, const PeriodicCell& cell, double dt, bool record, PairList& pairs,
                 Particles& p, EnergyIncrement* energy, PassedParticles& passed) {
   const std::uint32_t* first = pairs.first.data();
   b.n = 0;
   b.nseg = 0;
   for (std::size_t k0 = k_begin; k0 < k_end;) {
-    const std::size_t k1 = std::min(k_end, (k0 / kPairChunk + 1) * kPairChunk);
-    chunk(k0, k1, b, mix, ratio_damping, cell, dt, record, first, pairs.second.data(), pairs.image.data(),
-          pairs.history.data(), pairs.state.data(), pairs.force.data(), pairs.screen_at.data(), p.position.data(),
-          p.velocity.data(), p.angular_velocity.data(), p.radius.data(), p.mass.data(),
-          p.rolling_friction.data(), p.force.data(), p.torque.data(), energy);
-    if (k1 < k_end && passed.n > 0) passed.pass(first[b.n > 0 ? b.pair[0] : k1]);
+    const std::size_t k1 = passed.n > 0 ? std::min(k_end, (k0 / kPairChunk + 1) * kPairChunk) : k_end;
+    chunks(k0, k1, b, mix, ratio_damping, cell, dt, record, first, pairs.second.data(), pairs.image.data(),
+           pairs.history.data(), pairs.state.data(), pairs.force.data(), pairs.screen_at.data(), p.position.data(),
+           p.velocity.data(), p.angular_velocity.data(), p.radius.data(), p.mass.data(),
+           p.rolling_friction.data(), p.force.data(), p.torque.data(), energy);
+    if (k1 < k_end) passed.pass(first[b.n > 0 ? b.pair[0] : k1]);
     k0 = k1;
   }
   flush_batch<Rolling>(b, mix, ratio_damping, cell, dt, record, first, pairs.second.data(), pairs.image.data(),
@@ -450,7 +451,7 @@ void serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing
     passed.done = done;
     passed.n = n;
   }
-  pair_range<Rolling>(pair_chunk_for<Rolling>(n), 0, pairs.size(), b, mix, mix.ratio_damping(), cell, dt, record,
+  pair_range<Rolling>(pair_chunks_for<Rolling>(n), 0, pairs.size(), b, mix, mix.ratio_damping(), cell, dt, record,
                       pairs, p, chunk_sums, passed);
 }
 
@@ -490,7 +491,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
   Vec3* torques = sums.torques.data();
   Vec3* fsum = p.force.data();
   Vec3* tsum = p.torque.data();
-  const auto chunk = pair_chunk_for<Rolling>(n);
+  const auto chunks = pair_chunks_for<Rolling>(n);
   const std::size_t parts = sums.parts();
   double* pair_seconds = sums.pair_seconds.data();
   double* particle_seconds = sums.particle_seconds.data();
@@ -559,7 +560,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
       const double t0 = omp_get_wtime();
       b.part = static_cast<std::uint8_t>(g);
       PassedParticles none;  // the blocks go below
-      pair_range<Rolling>(chunk, pair_cut[g], pair_cut[g + 1], b, mix, ratio_damping, cell, dt, record, pairs, p,
+      pair_range<Rolling>(chunks, pair_cut[g], pair_cut[g + 1], b, mix, ratio_damping, cell, dt, record, pairs, p,
                           chunk_sums, none);
       pair_seconds[g] += omp_get_wtime() - t0;
       pairs_done[g].epoch.store(epoch, std::memory_order_release);
