@@ -373,9 +373,9 @@ template <bool Rolling>
   write_back<Rolling>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, fsum, tsum, energy);
 }
 
-// One thread: the particles the pair loop advances (RangeDone) as it passes them, while
-// they are still in the core's cache (in a pass of their own after the loop, they came back
-// from the L3: 3-8 % slower on the shared workload, alternating runs). A particle's sums are
+// One thread, lists in the caches: the particles the pair loop advances (RangeDone) as it
+// passes them, while they are still in the core's L1 and L2 (in a pass of their own after
+// the loop, the shared workload ran 2-7 % slower: paired alternating runs). A particle's sums are
 // complete once no pair with a first body at or below it is still to come or in the batch:
 // the list is sorted by first body, and first < second, so all its pairs (as second body
 // too) lie before. Runs end at multiples of kParticleBlock (the motion sums are kept per
@@ -446,13 +446,18 @@ void serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing
   }
   Batch b;  // on the stack: the step allocates nothing
   start_batch(b, pairs);
+  // Past the caches (kPrefetchFrom) the particles go in a pass of their own after the loop:
+  // advanced as the loop passed them, 135,000 particles ran 5 % slower and 40,000 2 %
+  // (alternating runs), against 4 % faster for 5,000.
+  const bool pass_in_loop = n < kPrefetchFrom;
   PassedParticles passed;
-  if (done.call) {
+  if (done.call && pass_in_loop) {
     passed.done = done;
     passed.n = n;
   }
   pair_range<Rolling>(pair_chunks_for<Rolling>(n), 0, pairs.size(), b, mix, mix.ratio_damping(), cell, dt, record,
                       pairs, p, chunk_sums, passed);
+  if (done.call && !pass_in_loop) done.call(done.context, 0, n);
 }
 
 // More threads (gathered_sums.h): first each thread zeroes the sums of its parts' particles
