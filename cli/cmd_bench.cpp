@@ -69,27 +69,37 @@ double side_from_comment(const std::string& path) {
   return 0.0;
 }
 
-// Morton order of the cell of each particle: neighbours in space become neighbours in
-// memory, which the force loop's gathers reward. Done once, before the run.
+// Slabs across z, one largest diameter thick, in order; within a slab, the Morton order of
+// each particle's cell in x and y. Neighbours in space become neighbours in memory, which
+// the force loop's gathers reward, and threads cutting the list take runs of whole slabs:
+// the particles two threads share (gathered_sums.h) are then the slabs at the cuts,
+// contiguous, and every other block of particles is owned whole and advanced before the
+// barrier. In a Morton order of all three axes the shared particles sat in nearly every
+// block of the second thread's run (28 of 79 blocks owned whole on the shared workload,
+// against 61); two threads ran 14 % faster with the slabs (22 % at 135,000 particles),
+// one thread the same (paired alternating runs, docs/performance.md). The slabs lie across
+// the shear's gradient, so the flow keeps particles in theirs. Done once, before the run.
 void sort_spatially(std::vector<ParticleSpec>& specs, double side) {
-  auto spread = [](std::uint64_t v) {
-    std::uint64_t x = v & 0x1fffff;
-    x = (x | x << 32) & 0x1f00000000ffffULL;
-    x = (x | x << 16) & 0x1f0000ff0000ffULL;
-    x = (x | x << 8) & 0x100f00f00f00f00fULL;
-    x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-    x = (x | x << 2) & 0x1249249249249249ULL;
+  auto spread = [](std::uint64_t v) {  // the bits of v, one in every two
+    std::uint64_t x = v & 0xffffffffULL;
+    x = (x | x << 16) & 0x0000ffff0000ffffULL;
+    x = (x | x << 8) & 0x00ff00ff00ff00ffULL;
+    x = (x | x << 4) & 0x0f0f0f0f0f0f0f0fULL;
+    x = (x | x << 2) & 0x3333333333333333ULL;
+    x = (x | x << 1) & 0x5555555555555555ULL;
     return x;
   };
+  double largest = 0.0;
+  for (const auto& p : specs) largest = std::max(largest, 2.0 * p.radius);
+  const double slabs = std::max(1.0, std::floor(side / std::max(largest, 1e-300)));
   const double cells = 1024.0;
+  auto cell = [&](double coordinate, double count) {
+    double f = coordinate / side;
+    f -= std::floor(f);
+    return std::min(static_cast<std::uint64_t>(f * count), static_cast<std::uint64_t>(count) - 1);
+  };
   auto key = [&](const ParticleSpec& p) {
-    std::uint64_t k = 0;
-    for (int a = 0; a < 3; ++a) {
-      double f = p.position[a] / side;
-      f -= std::floor(f);
-      k |= spread(static_cast<std::uint64_t>(f * cells)) << a;
-    }
-    return k;
+    return cell(p.position[2], slabs) << 20 | spread(cell(p.position[0], cells)) | spread(cell(p.position[1], cells)) << 1;
   };
   std::stable_sort(specs.begin(), specs.end(), [&](const ParticleSpec& a, const ParticleSpec& b) { return key(a) < key(b); });
 }
