@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <random>
 #include <regex>
 #include <sstream>
 
@@ -37,6 +38,7 @@ struct BenchOptions {
   std::string rolling = "both";  // on | off | both
   double skin = 0.2e-3;          // m; fewer pairs than the peers' 0.3 mm, same results (docs/performance.md)
   bool sort = true;              // spatial sort of the input (locality)
+  std::uint64_t shuffle = 0;     // > 0: a random order from this seed instead of the sort
   bool phases = false;           // print where each thread's step time goes (last repetition)
   std::uint64_t series = 0;      // > 0: untimed, print the stress every this many steps
 };
@@ -102,6 +104,16 @@ void sort_spatially(std::vector<ParticleSpec>& specs, double side) {
     return cell(p.position[2], slabs) << 20 | spread(cell(p.position[0], cells)) | spread(cell(p.position[1], cells)) << 1;
   };
   std::stable_sort(specs.begin(), specs.end(), [&](const ParticleSpec& a, const ParticleSpec& b) { return key(a) < key(b); });
+}
+
+// A random order of the particles: the same run with other round-off, since the order of
+// each particle's sums follows the order of the list (forces.h). Sheared dense packings
+// are chaotic, so such realisations drift apart; their spread is the yardstick for the
+// agreement with a peer (bench/engine/agreement.sh). Fisher-Yates on mt19937_64's own
+// output, so that the order does not depend on the standard library.
+void shuffle_order(std::vector<ParticleSpec>& specs, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  for (std::size_t i = specs.size(); i > 1; --i) std::swap(specs[i - 1], specs[rng() % i]);
 }
 
 std::vector<ParticleSpec> load_or_make(const BenchOptions& o, double& side) {
@@ -237,7 +249,10 @@ void run_bench(const BenchOptions& o) {
     specs = periodic_tiling(specs, Vec3::Zero(), Vec3::Constant(side), o.tile);
     side *= o.tile;
   }
-  if (o.sort) sort_spatially(specs, side);
+  if (o.shuffle > 0)
+    shuffle_order(specs, o.shuffle);
+  else if (o.sort)
+    sort_spatially(specs, side);
   std::printf("shearlab bench: %zu spheres, periodic cube %.6g m, simple shear 10 1/s, dt 3.3e-7 s, %llu steps%s\n",
               specs.size(), side, static_cast<unsigned long long>(o.steps),
               o.packing.empty() ? " (generated packing)" : "");
@@ -292,6 +307,9 @@ void register_bench(CLI::App& app, Context&) {
   cmd->add_option("--rolling", o->rolling, "rolling resistance: on | off | both")->capture_default_str();
   cmd->add_option("--skin", o->skin, "Verlet skin, m")->capture_default_str();
   cmd->add_flag("!--no-sort", o->sort, "keep the input order (no spatial sort)");
+  cmd->add_option("--shuffle", o->shuffle,
+                  "a random particle order from this seed (> 0) instead of the sort: the same run with other "
+                  "round-off (agreement checks; slower)");
   cmd->add_flag("--phases", o->phases,
                 "threaded runs: print each thread's time per step in each phase (last repetition)");
   cmd->add_option("--series", o->series, "untimed: print the stress every N steps (agreement with a peer)");

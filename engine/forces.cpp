@@ -373,14 +373,18 @@ template <bool Rolling>
   write_back<Rolling>(b, mix, ratio_damping, cell, dt, record, SHEARLAB_PAIR_ARGS, fsum, tsum, energy);
 }
 
-// One thread, lists in the caches: the particles the pair loop advances (RangeDone) as it
-// passes them, while they are still in the core's L1 and L2 (in a pass of their own after
-// the loop, the shared workload ran 2-7 % slower: paired alternating runs). A particle's sums are
-// complete once no pair with a first body at or below it is still to come or in the batch:
-// the list is sorted by first body, and first < second, so all its pairs (as second body
-// too) lie before. Runs end at multiples of kParticleBlock (the motion sums are kept per
-// block), the last at n. Threaded runs hand over blocks after their pair loops instead
-// (gathered_pair_forces), where a thread held up can leave them to the others.
+// Lists in the caches (below kPassFrom particles): the pair loop advances the particles
+// (RangeDone) as it passes them, while they are still in the core's L1 and L2; the shared
+// workload ran 2.5-4 % faster so on one thread, 2.4 % on two (medians of paired
+// alternating runs). Past the caches they go in a pass of their own after the loop: passed
+// in the loop, 135,000 particles ran 5 % slower on one thread and 10 % on two, 40,000 2 %
+// on one.
+constexpr std::size_t kPassFrom = kPrefetchFrom;
+
+// One thread: the particles passed. A particle's sums are complete once no pair with a
+// first body at or below it is still to come or in the batch: the list is sorted by first
+// body, and first < second, so all its pairs (as second body too) lie before. Runs end at
+// multiples of kParticleBlock (the motion sums are kept per block), the last at n.
 struct PassedParticles {
   RangeDone done;
   std::size_t n = 0;     // particles; 0: nothing to advance
@@ -392,6 +396,34 @@ struct PassedParticles {
       done.call(done.context, next, to);
       next = to;
     }
+  }
+};
+
+// Threaded: the blocks passed that the part owns whole (none of their particles has a pair
+// in another part: gathered_sums.h), marked claimed so that no thread advances them again.
+struct PassedBlocks {
+  RangeDone done;
+  const std::uint8_t* block_owner = nullptr;
+  std::uint32_t* claimed = nullptr;
+  std::uint32_t epoch = 0;
+  std::uint8_t part = 0;
+  std::size_t n = 0;              // particles; 0: nothing to advance
+  std::size_t next = 0, end = 0;  // the blocks [next, end) not yet passed
+
+  void pass(std::size_t complete) {
+    std::size_t run = next;  // consecutive owned blocks go in one call
+    for (; next < end && std::min(n, (next + 1) * kParticleBlock) <= complete; ++next) {
+      if (block_owner[next] != part) {
+        advance(run, next);
+        run = next + 1;
+      } else {
+        std::atomic_ref<std::uint32_t>(claimed[next]).store(epoch, std::memory_order_relaxed);
+      }
+    }
+    advance(run, next);
+  }
+  void advance(std::size_t c0, std::size_t c1) const {
+    if (c0 < c1) done.call(done.context, c0 * kParticleBlock, std::min(n, c1 * kParticleBlock));
   }
 };
 
@@ -407,10 +439,10 @@ PairChunks<Rolling> pair_chunks_for(std::size_t n) {
 // Passes 1 to 3 over the pairs [k_begin, k_end), k_begin at the start of an energy chunk
 // (batches run on across chunks): in one call, or with particles to pass, chunk by chunk,
 // advancing the particles passed after each.
-template <bool Rolling>
+template <bool Rolling, class Passed>
 void pair_range(PairChunks<Rolling> chunks, std::size_t k_begin, std::size_t k_end, Batch& b, const PairMixing& mix,
                 bool ratio_damping, const PeriodicCell& cell, double dt, bool record, PairList& pairs,
-                Particles& p, EnergyIncrement* energy, PassedParticles& passed) {
+                Particles& p, EnergyIncrement* energy, Passed& passed) {
   const std::uint32_t* first = pairs.first.data();
   b.n = 0;
   b.nseg = 0;
@@ -446,10 +478,7 @@ void serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing
   }
   Batch b;  // on the stack: the step allocates nothing
   start_batch(b, pairs);
-  // Past the caches (kPrefetchFrom) the particles go in a pass of their own after the loop:
-  // advanced as the loop passed them, 135,000 particles ran 5 % slower and 40,000 2 %
-  // (alternating runs), against 4 % faster for 5,000.
-  const bool pass_in_loop = n < kPrefetchFrom;
+  const bool pass_in_loop = n < kPassFrom;
   PassedParticles passed;
   if (done.call && pass_in_loop) {
     passed.done = done;
@@ -463,8 +492,9 @@ void serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing
 // More threads (gathered_sums.h): first each thread zeroes the sums of its parts' particles
 // and computes its parts' pairs, a contiguous run of whole energy chunks each (pair_cut),
 // adding their loads at once to the particles the part owns and keeping them per pair where
-// a body is shared; while other parts' pairs still run, it advances (`done`) the blocks of
-// particles its part owns whole (their sums are complete, and no other thread reads them).
+// a body is shared; it advances (`done`) the blocks of particles its part owns whole (their
+// sums are complete, and no other thread reads them) as its loop passes them (PassedBlocks;
+// past the caches, after its loop while other parts' pairs still run).
 // After the barrier the threads claim the remaining blocks (each first its own contiguous
 // run, particle_cut, then the others' from their far ends), sum each shared particle over
 // its pairs in ascending order (those where it is the second body, all of them before those
@@ -497,6 +527,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
   Vec3* fsum = p.force.data();
   Vec3* tsum = p.torque.data();
   const auto chunks = pair_chunks_for<Rolling>(n);
+  const bool pass_in_loop = n < kPassFrom;
   const std::size_t parts = sums.parts();
   double* pair_seconds = sums.pair_seconds.data();
   double* particle_seconds = sums.particle_seconds.data();
@@ -564,15 +595,25 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
     for (std::size_t g = me; g < parts; g += team) {
       const double t0 = omp_get_wtime();
       b.part = static_cast<std::uint8_t>(g);
-      PassedParticles none;  // the blocks go below
+      PassedBlocks passed;
+      if (done.call && pass_in_loop) {
+        passed.done = done;
+        passed.block_owner = block_owner;
+        passed.claimed = claimed;
+        passed.epoch = epoch;
+        passed.part = b.part;
+        passed.n = n;
+        passed.next = zero_cut[g] / kParticleBlock;
+        passed.end = std::min<std::size_t>(blocks, (zero_cut[g + 1] + kParticleBlock - 1) / kParticleBlock);
+      }
       pair_range<Rolling>(chunks, pair_cut[g], pair_cut[g + 1], b, mix, ratio_damping, cell, dt, record, pairs, p,
-                          chunk_sums, none);
+                          chunk_sums, passed);
       pair_seconds[g] += omp_get_wtime() - t0;
       pairs_done[g].epoch.store(epoch, std::memory_order_release);
     }
     const double t_pairs = omp_get_wtime();
-    // The blocks a part owns whole are complete once its pairs are: advanced while the
-    // other parts' pairs run.
+    // The blocks a part owns whole not passed in its loop (past the caches) are complete
+    // once its pairs are: advanced while the other parts' pairs run.
     if (done.call) {
       for (std::size_t g = me; g < parts; g += team) {
         const std::size_t c1 = std::min<std::size_t>(blocks, (zero_cut[g + 1] + kParticleBlock - 1) / kParticleBlock);
