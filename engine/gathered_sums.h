@@ -4,7 +4,7 @@
 // all of whose pairs lie in one part, and which lies in that part's run of particles
 // (zero_cut), is owned by the part: its thread adds each pair's loads to it at once, in
 // ascending pair order, as the one-thread loop does. The others, shared between parts (in a
-// spatially sorted list, a layer along each cut: 13 % of the particles of the shared
+// spatially sorted list, a layer along each cut: 11 % of the particles of the shared
 // 5,000-particle workload on two threads), keep their pairs' loads per pair; after a
 // barrier, each is summed over its pairs in ascending order: those where it is the second
 // body first (they all precede its own, since first < second and the list is sorted by

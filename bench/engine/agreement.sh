@@ -43,16 +43,16 @@ awk -v names="${names[*]}" '
   { p[f, $1] = $2; x[f, $1] = $3 }
   END {
     k = split(names, nm, " ")
-    printf "%6s %12s %12s %12s %12s   (shearlab: min and max of %d orders)\n", "step", "LAMMPS p", "shearlab p", "LAMMPS s_xz", "shearlab s_xz", k
+    printf "%6s %10s %17s %12s %17s   (kPa; shearlab: min..max of %d orders)\n", "step", "LAMMPS p", "shearlab p", "LAMMPS s_xz", "shearlab s_xz", k
     for (i = 1; i <= n; ++i) {
       s = step[i]; pmin = xmin = 1e300; pmax = xmax = -1e300
       for (r = 2; r <= k + 1; ++r) {
         if (p[r, s] < pmin) pmin = p[r, s]; if (p[r, s] > pmax) pmax = p[r, s]
         if (x[r, s] < xmin) xmin = x[r, s]; if (x[r, s] > xmax) xmax = x[r, s]
       }
-      printf "%6d %12.0f %5.0f..%-6.0f %12.0f %6.0f..%-6.0f\n", s, lp[s], pmin / 1000, pmax / 1000, lx[s], xmin / 1000, xmax / 1000
+      printf "%6d %10.1f %8.1f..%-7.1f %12.1f %8.1f..%-7.1f\n", s, lp[s] / 1000, pmin / 1000, pmax / 1000, lx[s] / 1000, xmin / 1000, xmax / 1000
     }
-    printf "(shearlab columns in kPa)\n\n"
+    printf "\n"
     last = step[n]
     printf "%-10s %14s %14s %16s %16s\n", "order", "p at " last, "s_xz at " last, "mean p", "mean s_xz"
     lpm = lxm = 0; for (i = 1; i <= n; ++i) { lpm += lp[step[i]] / n; lxm += lx[step[i]] / n }

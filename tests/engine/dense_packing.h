@@ -39,9 +39,9 @@ inline SimulationSettings bench_like_settings(int threads) {
 
 // n spheres, d in [1, 2] mm, mu_r 0.1, compressed to solid fraction phi, at rest. In
 // random order, or (layered) sorted by slabs of z, then y, then x, 2 mm thick: neighbours
-// in space then sit near each other in the list, as in a spatially sorted input. (Not the
-// bench's Morton order: in so small a box that leaves the second of two threads' runs no
-// block it owns whole, and the threaded tests want both kinds of block in each run.)
+// in space then sit near each other in the list, as in a spatially sorted input (the
+// bench's order is of the same kind: slabs across z, cli/cmd_bench.cpp); the threaded tests
+// want blocks owned whole and blocks shared in each thread's run.
 inline Simulation dense_periodic_packing(std::size_t n, double phi, int threads, std::uint64_t seed = 7,
                                          bool layered = false) {
   double side = 0.0;
