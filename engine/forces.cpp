@@ -489,17 +489,18 @@ void serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing
   if (done.call && !pass_in_loop) done.call(done.context, 0, n);
 }
 
-// More threads (gathered_sums.h): first each thread zeroes the sums of its parts' particles
-// and computes its parts' pairs, a contiguous run of whole energy chunks each (pair_cut),
-// adding their loads at once to the particles the part owns and keeping them per pair where
-// a body is shared; it advances (`done`) the blocks of particles its part owns whole (their
-// sums are complete, and no other thread reads them) as its loop passes them (PassedBlocks;
-// past the caches, after its loop while other parts' pairs still run).
-// After the barrier the threads claim the remaining blocks (each first its own contiguous
-// run, particle_cut, then the others' from their far ends), sum each shared particle over
-// its pairs in ascending order (those where it is the second body, all of them before those
-// where it is the first, since first < second and the list is sorted by first, then its
-// own) and advance the block. Both sums are in the one-thread order and each block's motion
+// More threads (gathered_sums.h): first each thread zeroes the sums of the particles its
+// parts own and computes its parts' pairs, a contiguous run of whole energy chunks each
+// (pair_cut), adding their loads at once to the particles the part owns and keeping them
+// per pair where a body is owned by an earlier part; it advances (`done`) the blocks of
+// particles its part owns whole and alone (their sums are complete, and no other thread
+// reads them) as its loop passes them (PassedBlocks; past the caches, after its loop while
+// other parts' pairs still run). After the barrier the threads claim the remaining blocks
+// (each first its own contiguous run, particle_cut, then the others' from their far ends),
+// continue each shared particle's sum over its pairs in later parts in ascending order
+// (those where it is the second body, all of them before those where it is the first,
+// since first < second and the list is sorted by first, then its own) and advance the
+// block. Both sums are in the one-thread order and each block's motion
 // sums are its own, so every bit is the one-thread one whoever does what. Contiguous runs
 // keep most of a thread's pairs and particles in its own core's cache (shared out
 // dynamically from the start, the gather read half its data from the other core's and ran
@@ -521,6 +522,9 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
   const std::uint32_t* particle_cut = sums.particle_cut.data();
   const std::uint32_t* zero_cut = sums.zero_cut.data();
   const std::uint8_t* owner = sums.owner.data();
+  const std::uint8_t* shared = sums.shared.data();
+  const std::uint32_t* zero_extra = sums.zero_extra.data();
+  const std::uint32_t* zero_extra_offset = sums.zero_extra_offset.data();
   const std::uint8_t* block_owner = sums.block_owner.data();
   const std::size_t blocks = sums.block_owner.size();
   Vec3* torques = sums.torques.data();
@@ -533,20 +537,24 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
   double* particle_seconds = sums.particle_seconds.data();
   GatheredSums::PhaseClock* phase_clock = sums.phase_clock.data();
 
-  // The shared particles of [i0, i1), each over its pairs in ascending order. A pair apart
-  // holds zeros, and adding a zero changes no sum (one started at +0 by additions never
-  // holds -0), so every pair is added, without a branch; a pair with a shared body holds
-  // this step's loads (write_back).
+  // The shared particles of [i0, i1), each continued from its owner's sum over its pairs
+  // in later parts, in ascending order. A pair apart holds zeros, and adding a zero changes
+  // no sum (one started at +0 by additions never holds -0), so every such pair is added,
+  // without a branch; a pair with a body its part does not own holds this step's loads
+  // (write_back).
   const auto gather_shared = [=](std::size_t i0, std::size_t i1) {
     for (std::size_t i = i0; i < i1; ++i) {
-      if (owner[i] != kShared) continue;  // summed in the pair loop
-      Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-      for (std::uint32_t e = by_second_offset[i]; e < by_second_offset[i + 1]; ++e) {
+      if (!shared[i]) continue;  // summed in the pair loop
+      const std::uint32_t later = pair_cut[owner[i] + 1];  // its pairs from here on
+      Vec3 f = fsum[i], t = tsum[i];
+      std::uint32_t e = by_second_offset[i];
+      while (e < by_second_offset[i + 1] && by_second[e] < later) ++e;
+      for (; e < by_second_offset[i + 1]; ++e) {
         const std::uint32_t k = by_second[e];
         f += pair_force[k];
         t += torques[2 * k + 1];
       }
-      for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+      for (std::uint32_t k = std::max(off[i], later); k < off[i + 1]; ++k) {
         f -= pair_force[k];
         t += torques[2 * k];
       }
@@ -586,10 +594,16 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
     const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
     const double t_start = omp_get_wtime();
+    // The sums this thread's parts own: in their ranges, and owned from a later range.
     for (std::size_t g = me; g < parts; g += team) {
       for (std::size_t i = zero_cut[g]; i < zero_cut[g + 1]; ++i) {
+        if (owner[i] != g) continue;
         fsum[i].setZero();
         tsum[i].setZero();
+      }
+      for (std::uint32_t e = zero_extra_offset[g]; e < zero_extra_offset[g + 1]; ++e) {
+        fsum[zero_extra[e]].setZero();
+        tsum[zero_extra[e]].setZero();
       }
     }
     for (std::size_t g = me; g < parts; g += team) {

@@ -40,8 +40,8 @@ void even_out(std::vector<std::uint32_t>& cut, const std::vector<double>& second
   cut.swap(out);
 }
 
-// Each part's run of particles to zero and the owners, from the cuts. O(pairs), at a
-// build and at a rebalance.
+// Each part's range of particles, the owners and the shared particles, and what each part
+// zeroes, from the cuts. O(pairs), at a build and at a rebalance.
 void assign_owners(std::size_t n, const PairList& pairs, GatheredSums& s) {
   const std::size_t parts = s.parts();
   const std::size_t m = pairs.size();
@@ -53,20 +53,42 @@ void assign_owners(std::size_t n, const PairList& pairs, GatheredSums& s) {
   s.owner.resize(n);
   for (std::size_t g = 0; g < parts; ++g)
     std::fill(s.owner.begin() + s.zero_cut[g], s.owner.begin() + s.zero_cut[g + 1], static_cast<std::uint8_t>(g));
+  // The parts in ascending order: a particle's first pair met is its lowest. `shared`
+  // counts parts met, 0, 1 or 2 (two or more), then says whether it met two.
+  s.shared.assign(n, 0);
   for (std::size_t g = 0; g < parts; ++g) {
     const auto part = static_cast<std::uint8_t>(g);
     for (std::size_t k = s.pair_cut[g]; k < s.pair_cut[g + 1]; ++k) {
-      if (s.owner[pairs.first[k]] != part) s.owner[pairs.first[k]] = kShared;
-      if (s.owner[pairs.second[k]] != part) s.owner[pairs.second[k]] = kShared;
+      for (const std::uint32_t b : {pairs.first[k], pairs.second[k]}) {
+        if (s.shared[b] == 0) {
+          s.owner[b] = part;
+          s.shared[b] = 1;
+        } else if (s.owner[b] != part) {
+          s.shared[b] = 2;
+        }
+      }
     }
   }
+  for (auto& x : s.shared) x = x == 2 ? 1 : 0;
+  // What each part zeroes outside its range, by part, ascending (a counting sort; the
+  // scratch holds n, so nothing is allocated here).
+  s.zero_extra_offset.assign(parts + 1, 0);
+  for (std::size_t h = 1; h < parts; ++h)
+    for (std::uint32_t i = s.zero_cut[h]; i < s.zero_cut[h + 1]; ++i)
+      if (s.owner[i] != h) ++s.zero_extra_offset[s.owner[i] + 1];
+  for (std::size_t g = 0; g < parts; ++g) s.zero_extra_offset[g + 1] += s.zero_extra_offset[g];
+  for (std::size_t h = 1; h < parts; ++h)
+    for (std::uint32_t i = s.zero_cut[h]; i < s.zero_cut[h + 1]; ++i)
+      if (s.owner[i] != h) s.zero_extra[s.zero_extra_offset[s.owner[i]]++] = i;
+  for (std::size_t g = parts; g > 0; --g) s.zero_extra_offset[g] = s.zero_extra_offset[g - 1];
+  s.zero_extra_offset[0] = 0;
   s.block_owner.resize((n + kParticleBlock - 1) / kParticleBlock);
   for (std::size_t c = 0; c < s.block_owner.size(); ++c) {
     const std::size_t i0 = c * kParticleBlock, i1 = std::min(n, i0 + kParticleBlock);
     const std::uint8_t o = s.owner[i0];
-    s.block_owner[c] = std::all_of(s.owner.begin() + i0, s.owner.begin() + i1, [o](std::uint8_t x) { return x == o; })
-                           ? o
-                           : kShared;
+    bool whole = true;
+    for (std::size_t i = i0; i < i1; ++i) whole = whole && s.owner[i] == o && s.shared[i] == 0;
+    s.block_owner[c] = whole ? o : kShared;
   }
   s.claimed.resize(s.block_owner.size());
   if (s.pairs_done.size() != parts) s.pairs_done = std::vector<GatheredSums::PartDone>(parts);
@@ -92,7 +114,8 @@ void GatheredSums::rebalance(const PairList& pairs) {
 
 std::size_t GatheredSums::memory_bytes() const {
   return capacity_bytes(pair_cut) + capacity_bytes(particle_cut) + capacity_bytes(zero_cut) +
-         capacity_bytes(owner) + capacity_bytes(block_owner) + capacity_bytes(claimed) +
+         capacity_bytes(zero_extra) + capacity_bytes(zero_extra_offset) + capacity_bytes(owner) +
+         capacity_bytes(shared) + capacity_bytes(block_owner) + capacity_bytes(claimed) +
          capacity_bytes(pairs_done) + capacity_bytes(phase_clock) +
          capacity_bytes(by_second_offset) + capacity_bytes(by_second) + capacity_bytes(torques) +
          capacity_bytes(pair_seconds) + capacity_bytes(particle_seconds) +
@@ -103,7 +126,10 @@ void GatheredSums::clear() {
   release(pair_cut);
   release(particle_cut);
   release(zero_cut);
+  release(zero_extra);
+  release(zero_extra_offset);
   release(owner);
+  release(shared);
   release(block_owner);
   release(claimed);
   std::vector<PartDone>().swap(pairs_done);
@@ -158,6 +184,8 @@ void build_gathered_sums(std::size_t n, const PairList& pairs, int threads, Gath
   out.by_second_offset[0] = 0;
   if (2 * m > out.torques.capacity()) out.torques.reserve(2 * (m + m / 16 + 16));
   out.torques.assign(2 * m, Vec3::Zero());
+  if (n > out.zero_extra.capacity()) out.zero_extra.reserve(n);
+  out.zero_extra.resize(n);  // scratch: its first zero_extra_offset[parts] entries hold the list
   assign_owners(n, pairs, out);
   if (out.phase_clock.size() != parts) out.phase_clock.assign(parts, {});
   out.scratch_cut.assign(parts + 1, 0);

@@ -1,17 +1,19 @@
 #pragma once
 // How a threaded run sums pair loads without changing a bit. Each thread computes a
-// contiguous run of whole energy chunks of the pair list (pair_cut, a "part"). A particle
-// all of whose pairs lie in one part, and which lies in that part's run of particles
-// (zero_cut), is owned by the part: its thread adds each pair's loads to it at once, in
-// ascending pair order, as the one-thread loop does. The others, shared between parts (in a
-// spatially sorted list, a layer along each cut: 11 % of the particles of the shared
-// 5,000-particle workload on two threads), keep their pairs' loads per pair; after a
-// barrier, each is summed over its pairs in ascending order: those where it is the second
-// body first (they all precede its own, since first < second and the list is sorted by
-// first), then those where it is the first. That is again the one-thread order, so forces
-// do not depend on the thread count. (Earlier schemes, docs/performance.md: the pairs
-// crossing between particle ranges computed first, then each range, sixth round; every
-// particle gathered, seventh round.)
+// contiguous run of whole energy chunks of the pair list (pair_cut, a "part"). A
+// particle's loads are summed in ascending pair order, as the one-thread loop does, and
+// its pairs in a lower part all come before those in a higher one. So the part holding a
+// particle's lowest pair (its owner) adds its loads at once, from the zero it set before
+// its pairs; a particle all of whose pairs lie in that part is complete when the part's
+// pairs are. The others, shared between parts (in a spatially sorted list, a layer along
+// each cut: 11 % of the particles of the shared 5,000-particle workload on two threads),
+// have the loads of their pairs in later parts kept per pair; after a barrier each is
+// continued over those in ascending order: first those where it is the second body (they
+// all precede its own, since first < second and the list is sorted by first), then those
+// where it is the first. That is again the one-thread order, so forces do not depend on
+// the thread count. (Earlier schemes, docs/performance.md: the pairs crossing between
+// particle ranges computed first, then each range, sixth round; every particle gathered,
+// seventh round; only the shared particles, each over all its pairs, eighth round.)
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -28,7 +30,7 @@ constexpr std::uint32_t kParticleBlock = 64;
 // Energies are summed per chunk of this many pairs, whatever the thread count.
 constexpr std::size_t kPairChunk = 512;
 
-// owner[p] of a particle no part owns.
+// block_owner of a block with a particle that is shared or owned by another part.
 constexpr std::uint8_t kShared = 0xff;
 
 struct GatheredSums {
@@ -36,10 +38,17 @@ struct GatheredSums {
   // After the barrier part g's thread claims the blocks of particles
   // [particle_cut[g], particle_cut[g+1]) first.
   std::vector<std::uint32_t> particle_cut;
-  // Part g zeroes the sums of particles [zero_cut[g], zero_cut[g+1]) before its pairs (its
-  // first particle starts its pairs) and owns those of them not shared.
+  // Particles [zero_cut[g], zero_cut[g+1]) are part g's range (its first particle starts
+  // its pairs): before its pairs, part g zeroes the sums of those it owns, and of the
+  // particles zero_extra[zero_extra_offset[g], zero_extra_offset[g+1]), owned by it and
+  // lying in a later range (a particle's lowest pair may come before its range's part).
   std::vector<std::uint32_t> zero_cut;
-  HugePageVector<std::uint8_t> owner;      // per particle: its part, or kShared
+  std::vector<std::uint32_t> zero_extra, zero_extra_offset;
+  // Per particle: the part of its lowest pair, which adds its loads at once (its range's
+  // part if it has no pair); and 1 if it has pairs in later parts too (shared: those
+  // pairs keep their loads, and it is continued over them after the barrier).
+  HugePageVector<std::uint8_t> owner;
+  HugePageVector<std::uint8_t> shared;
   // Per block of kParticleBlock particles: the part that owns all of them, or kShared. Such
   // a block's sums are complete when its part's pairs are, so that part's thread advances
   // it before the barrier (the other threads never read its particles).

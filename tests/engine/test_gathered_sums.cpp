@@ -119,29 +119,55 @@ TEST(GatheredSums, rebalancing_moves_work_away_from_the_slower_part) {
 
 namespace {
 
-// A particle is owned by a part exactly when it lies in the part's run of particles to
-// zero and every pair it is in lies in the part's pairs; the runs to zero tile the
-// particles, each starting at the first body of its part's first pair.
+// A particle is owned by the part of its lowest pair (by its range's part if it has none)
+// and shared exactly when it has pairs in another part too; each part zeroes exactly the
+// particles it owns; the ranges tile the particles, each starting at the first body of its
+// part's first pair.
 void expect_owners(const GatheredSums& g, const PairList& l, std::size_t n) {
   ASSERT_EQ(g.owner.size(), n);
+  ASSERT_EQ(g.shared.size(), n);
   ASSERT_EQ(g.zero_cut.size(), g.pair_cut.size());
   EXPECT_EQ(g.zero_cut.front(), 0u);
   EXPECT_EQ(g.zero_cut.back(), n);
   for (std::size_t p = 1; p + 1 < g.zero_cut.size(); ++p) EXPECT_EQ(g.zero_cut[p], l.first[g.pair_cut[p]]);
-  std::size_t owned = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    std::size_t run = 0;
-    while (!(i < g.zero_cut[run + 1])) ++run;
-    bool all_in_run = true;
-    for (std::size_t k = 0; k < l.size(); ++k)
-      if ((l.first[k] == i || l.second[k] == i) && !(g.pair_cut[run] <= k && k < g.pair_cut[run + 1]))
-        all_in_run = false;
-    const std::uint8_t expected = all_in_run ? static_cast<std::uint8_t>(run) : kShared;
-    ASSERT_EQ(g.owner[i], expected) << "particle " << i;
-    owned += all_in_run;
+  const auto part_of = [&](const std::vector<std::uint32_t>& cut, std::size_t x) {
+    std::size_t p = 0;
+    while (!(x < cut[p + 1])) ++p;
+    return p;
+  };
+  std::vector<int> zeroed(n, -1);  // the part that zeroes each particle
+  for (std::size_t p = 0; p + 1 < g.zero_cut.size(); ++p) {
+    for (std::size_t i = g.zero_cut[p]; i < g.zero_cut[p + 1]; ++i)
+      if (g.owner[i] == p) zeroed[i] = static_cast<int>(p);
+    for (std::size_t e = g.zero_extra_offset[p]; e < g.zero_extra_offset[p + 1]; ++e) {
+      const std::uint32_t i = g.zero_extra[e];
+      EXPECT_FALSE(g.zero_cut[p] <= i && i < g.zero_cut[p + 1]) << "particle " << i;
+      EXPECT_EQ(zeroed[i], -1) << "particle " << i;
+      zeroed[i] = static_cast<int>(p);
+    }
   }
-  // A chain shares only the particles within its span of a cut.
-  EXPECT_GT(owned, n / 2);
+  std::size_t whole = 0, shared = 0, from_before = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t lowest = l.size(), highest = 0;
+    for (std::size_t k = 0; k < l.size(); ++k) {
+      if (l.first[k] != i && l.second[k] != i) continue;
+      lowest = std::min(lowest, k);
+      highest = std::max(highest, k);
+    }
+    const std::size_t owner = lowest < l.size() ? part_of(g.pair_cut, lowest) : part_of(g.zero_cut, i);
+    const bool is_shared = lowest < l.size() && part_of(g.pair_cut, highest) != owner;
+    ASSERT_EQ(g.owner[i], owner) << "particle " << i;
+    ASSERT_EQ(g.shared[i] != 0, is_shared) << "particle " << i;
+    ASSERT_EQ(zeroed[i], static_cast<int>(owner)) << "particle " << i;
+    whole += !is_shared;
+    shared += is_shared;
+    from_before += owner != part_of(g.zero_cut, i);
+  }
+  // A chain shares only the particles within its span of a cut, each owned from the part
+  // before its range.
+  EXPECT_GT(whole, n / 2);
+  EXPECT_GT(shared, 0u);
+  EXPECT_GE(from_before, shared);
 }
 
 }  // namespace
@@ -222,8 +248,8 @@ TEST(Determinism, a_layered_packing_on_two_and_three_threads_gives_the_one_threa
   list.build(p, cell, {}, 0.3e-3);
   const GatheredSums& g = list.gathered_sums();
   ASSERT_EQ(g.parts(), 2u);
-  std::size_t shared = 0;
-  for (std::uint8_t o : g.owner) shared += o == kShared;
+  const auto shared = static_cast<std::size_t>(std::count(g.shared.begin(), g.shared.end(), 1));
+  EXPECT_GT(shared, 0u);
   EXPECT_LT(shared, p.size() / 3);
   for (std::uint8_t part = 0; part < 2; ++part)
     EXPECT_GT(std::count(g.block_owner.begin(), g.block_owner.end(), part), 0) << int(part);
