@@ -62,7 +62,8 @@ struct alignas(4096) Batch {
   alignas(64) std::uint32_t screened[kPairChunk];
   // Threaded runs (gathered_sums.h): the loads go at once to the bodies part `part` owns,
   // and each pair's torques on its two bodies here (its force into the pair list) where a
-  // body is shared, for gathered_pair_forces to sum; null: one thread, all summed at once.
+  // body is owned by an earlier part, for gathered_pair_forces to add after the barrier;
+  // null: one thread, all summed at once.
   Vec3* torques = nullptr;  // GatheredSums::torques
   const std::uint8_t* owner = nullptr;  // GatheredSums::owner
   std::uint8_t part = 0;
