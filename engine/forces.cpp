@@ -382,26 +382,12 @@ template <bool Rolling>
 // on one.
 constexpr std::size_t kPassFrom = kPrefetchFrom;
 
-// One thread: the particles passed. A particle's sums are complete once no pair with a
-// first body at or below it is still to come or in the batch: the list is sorted by first
-// body, and first < second, so all its pairs (as second body too) lie before. Runs end at
-// multiples of kParticleBlock (the motion sums are kept per block), the last at n.
-struct PassedParticles {
-  RangeDone done;
-  std::size_t n = 0;     // particles; 0: nothing to advance
-  std::size_t next = 0;  // the first not yet advanced
-
-  void pass(std::size_t complete) {
-    const std::size_t to = complete >= n ? n : complete / kParticleBlock * kParticleBlock;
-    if (to > next) {
-      done.call(done.context, next, to);
-      next = to;
-    }
-  }
-};
-
-// Threaded: the blocks passed that the part owns whole (none of their particles has a pair
-// in another part: gathered_sums.h), marked claimed so that no thread advances them again.
+// The blocks of kParticleBlock particles passed (the motion sums are kept per block). A
+// particle's sums are complete once no pair with a first body at or below it is still to
+// come or in the batch: the list is sorted by first body, and first < second, so all its
+// pairs (as second body too) lie before. One thread (no block_owner): every block.
+// Threaded: the blocks the part owns whole (none of their particles has a pair in another
+// part: gathered_sums.h), marked claimed so that no thread advances them again.
 struct PassedBlocks {
   RangeDone done;
   const std::uint8_t* block_owner = nullptr;
@@ -412,8 +398,9 @@ struct PassedBlocks {
   std::size_t next = 0, end = 0;  // the blocks [next, end) not yet passed
 
   void pass(std::size_t complete) {
-    std::size_t run = next;  // consecutive owned blocks go in one call
+    std::size_t run = next;  // consecutive blocks to advance go in one call
     for (; next < end && std::min(n, (next + 1) * kParticleBlock) <= complete; ++next) {
+      if (!block_owner) continue;
       if (block_owner[next] != part) {
         advance(run, next);
         run = next + 1;
@@ -440,10 +427,10 @@ PairChunks<Rolling> pair_chunks_for(std::size_t n) {
 // Passes 1 to 3 over the pairs [k_begin, k_end), k_begin at the start of an energy chunk
 // (batches run on across chunks): in one call, or with particles to pass, chunk by chunk,
 // advancing the particles passed after each.
-template <bool Rolling, class Passed>
+template <bool Rolling>
 void pair_range(PairChunks<Rolling> chunks, std::size_t k_begin, std::size_t k_end, Batch& b, const PairMixing& mix,
                 bool ratio_damping, const PeriodicCell& cell, double dt, bool record, PairList& pairs,
-                Particles& p, EnergyIncrement* energy, Passed& passed) {
+                Particles& p, EnergyIncrement* energy, PassedBlocks& passed) {
   const std::uint32_t* first = pairs.first.data();
   b.n = 0;
   b.nseg = 0;
@@ -480,10 +467,11 @@ void serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing
   Batch b;  // on the stack: the step allocates nothing
   start_batch(b, pairs);
   const bool pass_in_loop = n < kPassFrom;
-  PassedParticles passed;
+  PassedBlocks passed;
   if (done.call && pass_in_loop) {
     passed.done = done;
     passed.n = n;
+    passed.end = (n + kParticleBlock - 1) / kParticleBlock;
   }
   pair_range<Rolling>(pair_chunks_for<Rolling>(n), 0, pairs.size(), b, mix, mix.ratio_damping(), cell, dt, record,
                       pairs, p, chunk_sums, passed);
