@@ -396,6 +396,7 @@ struct PassedBlocks {
   std::uint8_t part = 0;
   std::size_t n = 0;              // particles; 0: nothing to advance
   std::size_t next = 0, end = 0;  // the blocks [next, end) not yet passed
+  bool in_loop = false;           // after each chunk (kPassFrom), else all at the loop's end
 
   void pass(std::size_t complete) {
     std::size_t run = next;  // consecutive blocks to advance go in one call
@@ -425,8 +426,8 @@ PairChunks<Rolling> pair_chunks_for(std::size_t n) {
 }
 
 // Passes 1 to 3 over the pairs [k_begin, k_end), k_begin at the start of an energy chunk
-// (batches run on across chunks): in one call, or with particles to pass, chunk by chunk,
-// advancing the particles passed after each.
+// (batches run on across chunks): in one call, or to pass particles in the loop, chunk by
+// chunk, advancing the particles passed after each; the rest when the loop ends.
 template <bool Rolling>
 void pair_range(PairChunks<Rolling> chunks, std::size_t k_begin, std::size_t k_end, Batch& b, const PairMixing& mix,
                 bool ratio_damping, const PeriodicCell& cell, double dt, bool record, PairList& pairs,
@@ -435,7 +436,7 @@ void pair_range(PairChunks<Rolling> chunks, std::size_t k_begin, std::size_t k_e
   b.n = 0;
   b.nseg = 0;
   for (std::size_t k0 = k_begin; k0 < k_end;) {
-    const std::size_t k1 = passed.n > 0 ? std::min(k_end, (k0 / kPairChunk + 1) * kPairChunk) : k_end;
+    const std::size_t k1 = passed.in_loop ? std::min(k_end, (k0 / kPairChunk + 1) * kPairChunk) : k_end;
     chunks(k0, k1, b, mix, ratio_damping, cell, dt, record, first, pairs.second.data(), pairs.image.data(),
            pairs.history.data(), pairs.state.data(), pairs.force.data(), pairs.screen_at.data(), p.position.data(),
            p.velocity.data(), p.angular_velocity.data(), p.radius.data(), p.mass.data(),
@@ -466,16 +467,15 @@ void serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing
   }
   Batch b;  // on the stack: the step allocates nothing
   start_batch(b, pairs);
-  const bool pass_in_loop = n < kPassFrom;
   PassedBlocks passed;
-  if (done.call && pass_in_loop) {
+  if (done.call) {
     passed.done = done;
     passed.n = n;
     passed.end = (n + kParticleBlock - 1) / kParticleBlock;
+    passed.in_loop = n < kPassFrom;
   }
   pair_range<Rolling>(pair_chunks_for<Rolling>(n), 0, pairs.size(), b, mix, mix.ratio_damping(), cell, dt, record,
                       pairs, p, chunk_sums, passed);
-  if (done.call && !pass_in_loop) done.call(done.context, 0, n);
 }
 
 // More threads (gathered_sums.h): first each thread zeroes the sums of the particles its
@@ -608,6 +608,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
         passed.n = n;
         passed.next = zero_cut[g] / kParticleBlock;
         passed.end = std::min<std::size_t>(blocks, (zero_cut[g + 1] + kParticleBlock - 1) / kParticleBlock);
+        passed.in_loop = true;
       }
       pair_range<Rolling>(chunks, pair_cut[g], pair_cut[g + 1], b, mix, ratio_damping, cell, dt, record, pairs, p,
                           chunk_sums, passed);
