@@ -66,7 +66,8 @@ struct alignas(4096) Batch {
   // null: one thread, all summed at once.
   Vec3* torques = nullptr;  // GatheredSums::torques
   const std::uint8_t* owner = nullptr;  // GatheredSums::owner
-  std::uint8_t part = 0;
+  const std::uint8_t* chunk_owned = nullptr;  // GatheredSums::chunk_owned
+  std::uint8_t part = 0;  // kShared: a chunk taken from another part (all kept per pair)
 };
 
 using contact::LaneVec;
@@ -204,12 +205,14 @@ SHEARLAB_INLINE void write_back(Batch& b, const PairMixing& mix, bool ratio_damp
     const int c_end = g + 1 < b.nseg ? static_cast<int>(b.seg_start[g + 1]) : b.n;
     double friction = energy[chunk].friction, rolling = energy[chunk].rolling, dashpot = energy[chunk].dashpot,
            boundary = energy[chunk].boundary;
+    // A chunk whose bodies its part owns all is summed as on one thread.
+    const bool kept = b.torques && (b.part == kShared || !b.chunk_owned[chunk]);
     for (int c = static_cast<int>(b.seg_start[g]); c < c_end; ++c) {
       const std::uint32_t k = b.pair[c];
       if (b.large_turn[c] != 0.0) redo_exact<Rolling>(b, c, mix, ratio_damping, dt, history[k]);
       store_history(b, c, history, state);
       const Vec3 f(b.fx[c], b.fy[c], b.fz[c]);
-      if (b.torques) {
+      if (kept) {
         const std::uint32_t i = first[k], j = second[k];
         const bool own_i = b.owner[i] == b.part, own_j = b.owner[j] == b.part;
         const Vec3 ti(b.tix[c], b.tiy[c], b.tiz[c]), tj(b.tjx[c], b.tjy[c], b.tjz[c]);
@@ -426,28 +429,34 @@ PairChunks<Rolling> pair_chunks_for(std::size_t n) {
 }
 
 // Passes 1 to 3 over the pairs [k_begin, k_end), k_begin at the start of an energy chunk
-// (batches run on across chunks): in one call, or to pass particles in the loop, chunk by
-// chunk, advancing the particles passed after each; the rest when the loop ends.
-template <bool Rolling>
-void pair_range(PairChunks<Rolling> chunks, std::size_t k_begin, std::size_t k_end, Batch& b, const PairMixing& mix,
-                bool ratio_damping, const PeriodicCell& cell, double dt, bool record, PairList& pairs,
-                Particles& p, EnergyIncrement* energy, PassedBlocks& passed) {
+// (batches run on across chunks): in one call, or chunk by chunk (to pass particles in the
+// loop, or threaded, each chunk taken first: `take`, false once the others have taken the
+// rest), advancing the particles passed after each; those complete at the end when the loop
+// ends. Returns the first pair not computed (k_end unless the others took the rest).
+template <bool Rolling, class Take>
+std::size_t pair_range(PairChunks<Rolling> chunks, std::size_t k_begin, std::size_t k_end, bool by_chunk, Take take,
+                       Batch& b, const PairMixing& mix, bool ratio_damping, const PeriodicCell& cell, double dt,
+                       bool record, PairList& pairs, Particles& p, EnergyIncrement* energy, PassedBlocks& passed) {
   const std::uint32_t* first = pairs.first.data();
   b.n = 0;
   b.nseg = 0;
-  for (std::size_t k0 = k_begin; k0 < k_end;) {
-    const std::size_t k1 = passed.in_loop ? std::min(k_end, (k0 / kPairChunk + 1) * kPairChunk) : k_end;
+  std::size_t k0 = k_begin;
+  while (k0 < k_end) {
+    const std::size_t k1 = by_chunk || passed.in_loop ? std::min(k_end, (k0 / kPairChunk + 1) * kPairChunk) : k_end;
+    if (!take(k0)) break;
     chunks(k0, k1, b, mix, ratio_damping, cell, dt, record, first, pairs.second.data(), pairs.image.data(),
            pairs.history.data(), pairs.state.data(), pairs.force.data(), pairs.screen_at.data(), p.position.data(),
            p.velocity.data(), p.angular_velocity.data(), p.radius.data(), p.mass.data(),
            p.rolling_friction.data(), p.force.data(), p.torque.data(), energy);
-    if (k1 < k_end) passed.pass(first[b.n > 0 ? b.pair[0] : k1]);
+    if (passed.in_loop && k1 < k_end) passed.pass(first[b.n > 0 ? b.pair[0] : k1]);
     k0 = k1;
   }
   flush_batch<Rolling>(b, mix, ratio_damping, cell, dt, record, first, pairs.second.data(), pairs.image.data(),
                        pairs.history.data(), pairs.state.data(), pairs.force.data(), pairs.screen_at.data(),
                        p.force.data(), p.torque.data(), energy);
-  passed.pass(p.size());
+  // A particle below the first pair left has all its pairs before it (sorted by first).
+  passed.pass(k0 < k_end ? first[k0] : p.size());
+  return k0;
 }
 
 // The screening bound of this step (contacts.h), read by every batch.
@@ -474,8 +483,8 @@ void serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing
     passed.end = (n + kParticleBlock - 1) / kParticleBlock;
     passed.in_loop = n < kPassFrom;
   }
-  pair_range<Rolling>(pair_chunks_for<Rolling>(n), 0, pairs.size(), b, mix, mix.ratio_damping(), cell, dt, record,
-                      pairs, p, chunk_sums, passed);
+  pair_range<Rolling>(pair_chunks_for<Rolling>(n), 0, pairs.size(), false, [](std::size_t) { return true; }, b, mix,
+                      mix.ratio_damping(), cell, dt, record, pairs, p, chunk_sums, passed);
 }
 
 // More threads (gathered_sums.h): first each thread zeroes the sums of the particles its
@@ -515,6 +524,10 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
   const std::uint32_t* zero_extra = sums.zero_extra.data();
   const std::uint32_t* zero_extra_offset = sums.zero_extra_offset.data();
   const std::uint8_t* block_owner = sums.block_owner.data();
+  std::uint32_t* taken_from = sums.taken_from.data();
+  GatheredSums::OpenChunks* open_chunks = sums.open_chunks.data();
+  std::uint64_t* own_chunks = sums.own_chunks.data();
+  const std::uint32_t* first = pairs.first.data();
   const std::size_t blocks = sums.block_owner.size();
   Vec3* torques = sums.torques.data();
   Vec3* fsum = p.force.data();
@@ -533,8 +546,14 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
   // (write_back).
   const auto gather_shared = [=](std::size_t i0, std::size_t i1) {
     for (std::size_t i = i0; i < i1; ++i) {
-      if (!shared[i]) continue;  // summed in the pair loop
-      const std::uint32_t later = pair_cut[owner[i] + 1];  // its pairs from here on
+      // Its pairs from here on keep their loads per pair: those of later parts, and those
+      // of its own part that other threads took (GatheredSums::open_chunks).
+      const std::uint32_t later = taken_from[owner[i]];
+      if (!shared[i]) {  // summed in the pair loop unless it has a pair among those taken
+        const std::uint32_t s1 = by_second_offset[i + 1];
+        if (off[i + 1] <= std::max(off[i], later) && !(s1 > by_second_offset[i] && by_second[s1 - 1] >= later))
+          continue;
+      }
       Vec3 f = fsum[i], t = tsum[i];
       std::uint32_t e = by_second_offset[i];
       while (e < by_second_offset[i + 1] && by_second[e] < later) ++e;
@@ -570,8 +589,40 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
   };
   const auto advance_block = [=](std::size_t c) {
     const std::size_t i0 = c * kParticleBlock, i1 = std::min(n, i0 + kParticleBlock);
-    if (block_owner[c] == kShared) gather_shared(i0, i1);
+    const std::uint8_t o = block_owner[c];
+    if (o == kShared || taken_from[o] < pair_cut[o + 1]) gather_shared(i0, i1);
     if (done.call) done.call(done.context, i0, i1);
+  };
+
+  // Each part's chunks open for this step (before the region: every thread sees them).
+  for (std::size_t g = 0; g < parts; ++g) {
+    // (Cuts fall on chunk starts, the last at the list's end; a part may be empty.)
+    const std::uint64_t c0 = pair_cut[g] / kPairChunk;
+    const std::uint64_t c1 = pair_cut[g + 1] > pair_cut[g] ? (pair_cut[g + 1] + kPairChunk - 1) / kPairChunk : c0;
+    open_chunks[g].span.store(c0 << 32 | c1, std::memory_order_relaxed);
+  }
+  // The chunk at the front of part g's span (its own thread), or at its back (another).
+  // The front takes a quarter of what is open at once (at least one chunk): a locked
+  // exchange per chunk cost 2-3 us per step (perf).
+  const auto take_front = [=](std::size_t g) -> std::uint64_t {  // the chunk after those taken
+    std::atomic<std::uint64_t>& span = open_chunks[g].span;
+    std::uint64_t s = span.load(std::memory_order_relaxed);
+    for (;;) {
+      const std::uint64_t front = s >> 32, back = s & 0xffffffffu;
+      if (front >= back) return front;
+      const std::uint64_t to = front + std::max<std::uint64_t>(1, (back - front) / 4);
+      if (span.compare_exchange_weak(s, to << 32 | back, std::memory_order_relaxed)) return to;
+    }
+  };
+  const auto take_back = [=](std::size_t g, std::size_t& chunk) {
+    std::atomic<std::uint64_t>& span = open_chunks[g].span;
+    std::uint64_t s = span.load(std::memory_order_relaxed);
+    while ((s >> 32) < (s & 0xffffffffu))
+      if (span.compare_exchange_weak(s, s - 1, std::memory_order_relaxed)) {
+        chunk = (s & 0xffffffffu) - 1;
+        return true;
+      }
+    return false;
   };
 
 #pragma omp parallel num_threads(threads)
@@ -580,6 +631,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
     start_batch(b, pairs);
     b.torques = torques;
     b.owner = owner;
+    b.chunk_owned = sums.chunk_owned.data();
     const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
     const double t_start = omp_get_wtime();
@@ -610,17 +662,55 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
         passed.end = std::min<std::size_t>(blocks, (zero_cut[g + 1] + kParticleBlock - 1) / kParticleBlock);
         passed.in_loop = true;
       }
-      pair_range<Rolling>(chunks, pair_cut[g], pair_cut[g + 1], b, mix, ratio_damping, cell, dt, record, pairs, p,
-                          chunk_sums, passed);
+      std::uint64_t taken = 0, upto = pair_cut[g] / kPairChunk;  // chunks below upto are this thread's
+      const std::size_t left = pair_range<Rolling>(
+          chunks, pair_cut[g], pair_cut[g + 1], true,
+          [&](std::size_t k0) {
+            if (k0 / kPairChunk < upto) return true;
+            upto = take_front(g);
+            return k0 / kPairChunk < upto;
+          },
+          b, mix, ratio_damping, cell, dt, record, pairs, p, chunk_sums, passed);
+      taken = (left + kPairChunk - 1) / kPairChunk - pair_cut[g] / kPairChunk;
+      taken_from[g] = static_cast<std::uint32_t>(left);
+      own_chunks[g] += taken;
       pair_seconds[g] += omp_get_wtime() - t0;
       pairs_done[g].epoch.store(epoch, std::memory_order_release);
     }
+    // Then the other parts' chunks still open, from their backs, every load kept per pair
+    // (no part owns a body here).
+    const double t_steal = omp_get_wtime();
+    std::uint64_t stolen = 0;
+    b.part = kShared;
+    b.n = 0;
+    b.nseg = 0;
+    for (std::size_t step = 1; step < parts; ++step) {
+      const std::size_t g = (me + step) % parts;
+      std::size_t c;
+      while (take_back(g, c)) {
+        const std::size_t k0 = std::max<std::size_t>(pair_cut[g], c * kPairChunk);
+        const std::size_t k1 = std::min<std::size_t>(pair_cut[g + 1], (c + 1) * kPairChunk);
+        chunks(k0, k1, b, mix, ratio_damping, cell, dt, record, first, pairs.second.data(), pairs.image.data(),
+               pairs.history.data(), pairs.state.data(), pairs.force.data(), pairs.screen_at.data(),
+               p.position.data(), p.velocity.data(), p.angular_velocity.data(), p.radius.data(), p.mass.data(),
+               p.rolling_friction.data(), fsum, tsum, chunk_sums);
+        ++stolen;
+      }
+    }
+    if (stolen > 0)
+      flush_batch<Rolling>(b, mix, ratio_damping, cell, dt, record, first, pairs.second.data(), pairs.image.data(),
+                           pairs.history.data(), pairs.state.data(), pairs.force.data(), pairs.screen_at.data(), fsum,
+                           tsum, chunk_sums);
     const double t_pairs = omp_get_wtime();
     // The blocks a part owns whole not passed in its loop (past the caches) are complete
     // once its pairs are: advanced while the other parts' pairs run.
     if (done.call) {
       for (std::size_t g = me; g < parts; g += team) {
-        const std::size_t c1 = std::min<std::size_t>(blocks, (zero_cut[g + 1] + kParticleBlock - 1) / kParticleBlock);
+        // Only below the chunks the others took, if they took any.
+        const std::size_t c1 =
+            taken_from[g] < pair_cut[g + 1]
+                ? first[taken_from[g]] / kParticleBlock
+                : std::min<std::size_t>(blocks, (zero_cut[g + 1] + kParticleBlock - 1) / kParticleBlock);
         for (std::size_t c = zero_cut[g] / kParticleBlock; c < c1 && !all_pairs_done(); ++c)
           if (block_owner[c] == g && claim(c)) advance_block(c);
       }
@@ -650,6 +740,8 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
       clock.own_blocks += t_own - t_pairs;
       clock.wait += t0 - t_own;
       clock.claimed_blocks += t_end - t0;
+      clock.stealing += t_pairs - t_steal;
+      clock.chunks_taken += stolen;
       ++clock.steps;
     }
   }

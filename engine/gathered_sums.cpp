@@ -90,8 +90,18 @@ void assign_owners(std::size_t n, const PairList& pairs, GatheredSums& s) {
     for (std::size_t i = i0; i < i1; ++i) whole = whole && s.owner[i] == o && s.shared[i] == 0;
     s.block_owner[c] = whole ? o : kShared;
   }
+  s.chunk_owned.assign((m + kPairChunk - 1) / kPairChunk, 0);
+  for (std::size_t g = 0; g < parts; ++g)
+    for (std::size_t k0 = s.pair_cut[g]; k0 < s.pair_cut[g + 1]; k0 += kPairChunk) {
+      bool all = true;
+      for (std::size_t k = k0; k < std::min<std::size_t>(k0 + kPairChunk, s.pair_cut[g + 1]); ++k)
+        all = all && s.owner[pairs.first[k]] == g && s.owner[pairs.second[k]] == g;
+      s.chunk_owned[k0 / kPairChunk] = all ? 1 : 0;
+    }
   s.claimed.resize(s.block_owner.size());
   if (s.pairs_done.size() != parts) s.pairs_done = std::vector<GatheredSums::PartDone>(parts);
+  if (s.open_chunks.size() != parts) s.open_chunks = std::vector<GatheredSums::OpenChunks>(parts);
+  s.taken_from.assign(s.pair_cut.begin() + 1, s.pair_cut.end());
   s.restart_epochs();
 }
 
@@ -104,6 +114,13 @@ void GatheredSums::restart_epochs() {
 }
 
 void GatheredSums::rebalance(const PairList& pairs) {
+  // A part's time covers the chunks its own thread computed: scaled to all of its chunks.
+  for (std::size_t g = 0; g < parts(); ++g) {
+    const std::uint64_t all = steps_timed * ((pair_cut[g + 1] - pair_cut[g] + kPairChunk - 1) / kPairChunk);
+    if (own_chunks[g] > 0 && own_chunks[g] < all)
+      pair_seconds[g] *= static_cast<double>(all) / static_cast<double>(own_chunks[g]);
+  }
+  std::fill(own_chunks.begin(), own_chunks.end(), 0);
   even_out(pair_cut, pair_seconds, kPairChunk, scratch_cut);
   even_out(particle_cut, particle_seconds, kParticleBlock, scratch_cut);
   assign_owners(owner.size(), pairs, *this);
@@ -115,8 +132,9 @@ void GatheredSums::rebalance(const PairList& pairs) {
 std::size_t GatheredSums::memory_bytes() const {
   return capacity_bytes(pair_cut) + capacity_bytes(particle_cut) + capacity_bytes(zero_cut) +
          capacity_bytes(zero_extra) + capacity_bytes(zero_extra_offset) + capacity_bytes(owner) +
-         capacity_bytes(shared) + capacity_bytes(block_owner) + capacity_bytes(claimed) +
-         capacity_bytes(pairs_done) + capacity_bytes(phase_clock) +
+         capacity_bytes(shared) + capacity_bytes(block_owner) + capacity_bytes(chunk_owned) + capacity_bytes(claimed) +
+         capacity_bytes(pairs_done) + capacity_bytes(open_chunks) + capacity_bytes(taken_from) +
+         capacity_bytes(own_chunks) + capacity_bytes(phase_clock) +
          capacity_bytes(by_second_offset) + capacity_bytes(by_second) + capacity_bytes(torques) +
          capacity_bytes(pair_seconds) + capacity_bytes(particle_seconds) +
          capacity_bytes(scratch_cut);
@@ -131,8 +149,12 @@ void GatheredSums::clear() {
   release(owner);
   release(shared);
   release(block_owner);
+  release(chunk_owned);
   release(claimed);
   std::vector<PartDone>().swap(pairs_done);
+  std::vector<OpenChunks>().swap(open_chunks);
+  release(taken_from);
+  release(own_chunks);
   release(phase_clock);
   release(by_second_offset);
   release(by_second);
@@ -191,6 +213,7 @@ void build_gathered_sums(std::size_t n, const PairList& pairs, int threads, Gath
   out.scratch_cut.assign(parts + 1, 0);
   out.pair_seconds.assign(parts, 0.0);
   out.particle_seconds.assign(parts, 0.0);
+  out.own_chunks.assign(parts, 0);
   out.steps_timed = 0;
 }
 

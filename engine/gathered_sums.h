@@ -53,6 +53,9 @@ struct GatheredSums {
   // a block's sums are complete when its part's pairs are, so that part's thread advances
   // it before the barrier (the other threads never read its particles).
   HugePageVector<std::uint8_t> block_owner;
+  // Per energy chunk: 1 if its part owns both bodies of every pair in it (its loads then go
+  // straight into the sums, without a test per body).
+  HugePageVector<std::uint8_t> chunk_owned;
   // Who advances which block is decided as the step runs, so that a thread held up (the
   // host's other work preempts one now and then) leaves the other threads its blocks: a
   // thread advances a block it claims by setting the block's word to this step's epoch.
@@ -65,6 +68,19 @@ struct GatheredSums {
     std::atomic<std::uint32_t> epoch{0};  // the step whose pairs this part has finished
   };
   std::vector<PartDone> pairs_done;  // per part
+  // A part's chunks not yet taken this step, [front, back) as front << 32 | back: its own
+  // thread takes them from the front; a thread done with its own parts takes the others'
+  // from the back, so that a thread held up leaves the rest of its pairs to the others.
+  // Those keep every load per pair (as for a body the part does not own), and each
+  // particle of the part with a pair from taken_from on is continued over those after
+  // the barrier, in ascending order, like a shared one: the one-thread order again,
+  // wherever the part's run was cut this step.
+  struct alignas(64) OpenChunks {
+    std::atomic<std::uint64_t> span{0};
+  };
+  std::vector<OpenChunks> open_chunks;  // per part
+  std::vector<std::uint32_t> taken_from;  // per part, this step: the first pair its own thread left (pair_cut[g+1] if none)
+  std::vector<std::uint64_t> own_chunks;  // per part: chunks its own thread computed since the last rebalance
   std::uint32_t epoch = 0;           // this step's (never 0 while stepping)
   // No block claimed, no part done, epoch 0: at each cut, and when the epoch wraps.
   void restart_epochs();
@@ -72,9 +88,10 @@ struct GatheredSums {
   // the steps since the sums were first cut for this many parts (`shearlab bench --phases`):
   // its pairs (zeroing its particles' sums first), the blocks it owns whole before the
   // barrier, the wait at the barrier, and the blocks it claimed after it.
+  // (`stealing` is within `pairs`: the chunks taken from other parts, chunks_taken many.)
   struct alignas(64) PhaseClock {
-    double pairs = 0.0, own_blocks = 0.0, wait = 0.0, claimed_blocks = 0.0;
-    std::uint64_t steps = 0;
+    double pairs = 0.0, own_blocks = 0.0, wait = 0.0, claimed_blocks = 0.0, stealing = 0.0;
+    std::uint64_t steps = 0, chunks_taken = 0;
   };
   std::vector<PhaseClock> phase_clock;  // per thread
   HugePageVector<std::uint32_t> by_second_offset;  // particle i is the second body of pairs

@@ -163,6 +163,19 @@ void expect_owners(const GatheredSums& g, const PairList& l, std::size_t n) {
     shared += is_shared;
     from_before += owner != part_of(g.zero_cut, i);
   }
+  // A chunk is marked owned exactly when its part owns both bodies of each of its pairs.
+  ASSERT_EQ(g.chunk_owned.size(), (l.size() + kPairChunk - 1) / kPairChunk);
+  std::size_t owned_chunks = 0;
+  for (std::size_t k0 = 0; k0 < l.size(); k0 += kPairChunk) {
+    const std::size_t p = part_of(g.pair_cut, k0);
+    bool all = true;
+    for (std::size_t k = k0; k < std::min(l.size(), k0 + kPairChunk); ++k)
+      all = all && g.owner[l.first[k]] == p && g.owner[l.second[k]] == p;
+    ASSERT_EQ(g.chunk_owned[k0 / kPairChunk] != 0, all) << "chunk " << k0 / kPairChunk;
+    owned_chunks += all;
+  }
+  EXPECT_GT(owned_chunks, 0u);
+  EXPECT_LT(owned_chunks, g.chunk_owned.size());  // the chunks at a cut are not
   // A chain shares only the particles within its span of a cut, each owned from the part
   // before its range.
   EXPECT_GT(whole, n / 2);
