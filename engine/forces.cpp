@@ -67,6 +67,7 @@ struct alignas(4096) Batch {
   Vec3* torques = nullptr;  // GatheredSums::torques
   const std::uint8_t* owner = nullptr;  // GatheredSums::owner
   const std::uint8_t* chunk_owned = nullptr;  // GatheredSums::chunk_owned
+  const std::uint8_t* continued = nullptr;    // GatheredSums::continued
   std::uint8_t part = 0;  // kShared: a chunk taken from another part (all kept per pair)
 };
 
@@ -214,7 +215,9 @@ SHEARLAB_INLINE void write_back(Batch& b, const PairMixing& mix, bool ratio_damp
       const Vec3 f(b.fx[c], b.fy[c], b.fz[c]);
       if (kept) {
         const std::uint32_t i = first[k], j = second[k];
-        const bool own_i = b.owner[i] == b.part, own_j = b.owner[j] == b.part;
+        // (Never for a chunk taken from another part: kShared is no part.)
+        const bool own_i = b.owner[i] == b.part || b.continued[i] == b.part;
+        const bool own_j = b.owner[j] == b.part || b.continued[j] == b.part;
         const Vec3 ti(b.tix[c], b.tiy[c], b.tiz[c]), tj(b.tjx[c], b.tjy[c], b.tjz[c]);
         if (record || !(own_i && own_j)) {
           pair_force[k] = f;
@@ -506,6 +509,25 @@ void serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing
 // (GatheredSums::rebalance).
 constexpr std::uint32_t kRebalanceSteps = 100;
 
+// Until `pairs` reaches `at`: spinning a while, then asleep (with more threads than cores
+// the thread waited for may need this core: spinning on, or yielding, the tests ran 10-20
+// times slower side by side).
+void wait_for(const std::atomic<std::uint32_t>& pairs, std::uint32_t at) {
+  for (int spins = 0; spins < 2000; ++spins) {
+    if (pairs.load(std::memory_order_acquire) >= at) return;
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  }
+  for (std::uint32_t v = pairs.load(std::memory_order_acquire); v < at; v = pairs.load(std::memory_order_acquire))
+    pairs.wait(v, std::memory_order_acquire);
+}
+
+void publish(std::atomic<std::uint32_t>& pairs, std::uint32_t at) {
+  pairs.store(at, std::memory_order_release);
+  pairs.notify_all();
+}
+
 template <bool Rolling>
 void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing& mix, double dt,
                                      PairList& pairs, GatheredSums& sums, EnergyIncrement* chunk_sums, int threads,
@@ -521,6 +543,11 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
   const std::uint32_t* zero_cut = sums.zero_cut.data();
   const std::uint8_t* owner = sums.owner.data();
   const std::uint8_t* shared = sums.shared.data();
+  const std::uint8_t* continued = sums.continued.data();
+  const std::uint8_t* wait_part = sums.wait_part.data();
+  const std::uint32_t* wait_pairs = sums.wait_pairs.data();
+  const std::uint32_t* steal_floor = sums.steal_floor.data();
+  GatheredSums::Progress* progress = sums.progress.data();
   const std::uint32_t* zero_extra = sums.zero_extra.data();
   const std::uint32_t* zero_extra_offset = sums.zero_extra_offset.data();
   const std::uint8_t* block_owner = sums.block_owner.data();
@@ -548,8 +575,9 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
     for (std::size_t i = i0; i < i1; ++i) {
       // Its pairs from here on keep their loads per pair: those of later parts, and those
       // of its own part that other threads took (GatheredSums::open_chunks).
-      const std::uint32_t later = taken_from[owner[i]];
-      if (!shared[i]) {  // summed in the pair loop unless it has a pair among those taken
+      const bool summed = !shared[i] || continued[i] != kNotContinued;  // in the pair loop, by one part
+      const std::uint32_t later = taken_from[shared[i] && summed ? continued[i] : owner[i]];
+      if (summed) {  // complete unless it has a pair among those taken
         const std::uint32_t s1 = by_second_offset[i + 1];
         if (off[i + 1] <= std::max(off[i], later) && !(s1 > by_second_offset[i] && by_second[s1 - 1] >= later))
           continue;
@@ -600,6 +628,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
     const std::uint64_t c0 = pair_cut[g] / kPairChunk;
     const std::uint64_t c1 = pair_cut[g + 1] > pair_cut[g] ? (pair_cut[g + 1] + kPairChunk - 1) / kPairChunk : c0;
     open_chunks[g].span.store(c0 << 32 | c1, std::memory_order_relaxed);
+    progress[g].pairs.store(pair_cut[g], std::memory_order_relaxed);
   }
   // The chunk at the front of part g's span (its own thread), or at its back (another).
   // The front takes a quarter of what is open at once (at least one chunk): a locked
@@ -614,10 +643,12 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
       if (span.compare_exchange_weak(s, to << 32 | back, std::memory_order_relaxed)) return to;
     }
   };
+  // (Not below the part's steal floor: its own thread must pass those pairs.)
   const auto take_back = [=](std::size_t g, std::size_t& chunk) {
     std::atomic<std::uint64_t>& span = open_chunks[g].span;
+    const std::uint64_t floor = (steal_floor[g] + kPairChunk - 1) / kPairChunk;
     std::uint64_t s = span.load(std::memory_order_relaxed);
-    while ((s >> 32) < (s & 0xffffffffu))
+    while ((s >> 32) < (s & 0xffffffffu) && (s & 0xffffffffu) > floor)
       if (span.compare_exchange_weak(s, s - 1, std::memory_order_relaxed)) {
         chunk = (s & 0xffffffffu) - 1;
         return true;
@@ -632,6 +663,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
     b.torques = torques;
     b.owner = owner;
     b.chunk_owned = sums.chunk_owned.data();
+    b.continued = continued;
     const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
     const double t_start = omp_get_wtime();
@@ -666,6 +698,11 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
       const std::size_t left = pair_range<Rolling>(
           chunks, pair_cut[g], pair_cut[g + 1], true,
           [&](std::size_t k0) {
+            // Its pairs below the batch's first lane are written back; the particles it
+            // continues wait for the earlier parts' threads to pass theirs.
+            publish(progress[g].pairs, static_cast<std::uint32_t>(b.n > 0 ? b.pair[0] : k0));
+            const std::uint8_t o = wait_part[k0 / kPairChunk];
+            if (o != kNotContinued) wait_for(progress[o].pairs, wait_pairs[k0 / kPairChunk]);
             if (k0 / kPairChunk < upto) return true;
             upto = take_front(g);
             return k0 / kPairChunk < upto;
@@ -673,6 +710,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
           b, mix, ratio_damping, cell, dt, record, pairs, p, chunk_sums, passed);
       taken = (left + kPairChunk - 1) / kPairChunk - pair_cut[g] / kPairChunk;
       taken_from[g] = static_cast<std::uint32_t>(left);
+      publish(progress[g].pairs, static_cast<std::uint32_t>(left));
       own_chunks[g] += taken;
       pair_seconds[g] += omp_get_wtime() - t0;
       pairs_done[g].epoch.store(epoch, std::memory_order_release);

@@ -40,6 +40,57 @@ void even_out(std::vector<std::uint32_t>& cut, const std::vector<double>& second
   cut.swap(out);
 }
 
+// Which shared particles a later part continues in its loop (GatheredSums::continued), and
+// what its thread waits for: a particle with pairs in two parts only, whose last pair in
+// its owner lies in the first part of the owner's run and whose first pair in the other in
+// the last part of that one's, at least half a run apart, so that the wait is almost
+// never a wait. O(pairs of the shared particles).
+constexpr double kContinuedLead = 0.5;
+
+void assign_continued(std::size_t n, const PairList& pairs, GatheredSums& s) {
+  const std::size_t parts = s.parts();
+  const std::uint32_t* off = pairs.first_offset.data();
+  const std::vector<std::uint32_t>& cut = s.pair_cut;
+  const auto part_of = [&](std::uint32_t k) {
+    return static_cast<std::size_t>(std::upper_bound(cut.begin(), cut.end(), k) - cut.begin()) - 1;
+  };
+  const auto at = [&](std::size_t g, std::uint32_t k) {  // where in part g's run pair k lies, 0 to 1
+    return static_cast<double>(k - cut[g]) / static_cast<double>(std::max<std::uint32_t>(1, cut[g + 1] - cut[g]));
+  };
+  s.continued.assign(n, kNotContinued);
+  s.wait_part.assign((pairs.size() + kPairChunk - 1) / kPairChunk, kNotContinued);
+  s.wait_pairs.assign(s.wait_part.size(), 0);
+  s.steal_floor.assign(parts, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!s.shared[i]) continue;
+    // Its pairs in ascending order: as second body, then as first (first < second).
+    const std::size_t o = s.owner[i];
+    std::uint32_t last_in_owner = 0, first_in_later = 0;
+    std::size_t later = parts;
+    bool two = true;
+    const auto visit = [&](std::uint32_t k) {
+      const std::size_t g = part_of(k);
+      if (g == o) {
+        last_in_owner = k;
+      } else if (later == parts) {
+        later = g;
+        first_in_later = k;
+      } else if (g != later) {
+        two = false;
+      }
+    };
+    for (std::uint32_t e = s.by_second_offset[i]; e < s.by_second_offset[i + 1]; ++e) visit(s.by_second[e]);
+    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) visit(k);
+    if (!two || later == parts || at(later, first_in_later) - at(o, last_in_owner) < kContinuedLead) continue;
+    const std::uint32_t c = first_in_later / kPairChunk;
+    if (s.wait_part[c] != kNotContinued && s.wait_part[c] != o) continue;
+    s.continued[i] = static_cast<std::uint8_t>(later);
+    s.wait_part[c] = static_cast<std::uint8_t>(o);
+    s.wait_pairs[c] = std::max(s.wait_pairs[c], last_in_owner + 1);
+    s.steal_floor[o] = std::max(s.steal_floor[o], last_in_owner + 1);
+  }
+}
+
 // Each part's range of particles, the owners and the shared particles, and what each part
 // zeroes, from the cuts. O(pairs), at a build and at a rebalance.
 void assign_owners(std::size_t n, const PairList& pairs, GatheredSums& s) {
@@ -82,12 +133,17 @@ void assign_owners(std::size_t n, const PairList& pairs, GatheredSums& s) {
       if (s.owner[i] != h) s.zero_extra[s.zero_extra_offset[s.owner[i]]++] = i;
   for (std::size_t g = parts; g > 0; --g) s.zero_extra_offset[g] = s.zero_extra_offset[g - 1];
   s.zero_extra_offset[0] = 0;
+  assign_continued(n, pairs, s);
+  // The part whose loop completes a particle: its owner, the part continuing it, or none.
+  const auto completes = [&](std::size_t i) {
+    return s.shared[i] == 0 ? s.owner[i] : s.continued[i] != kNotContinued ? s.continued[i] : kShared;
+  };
   s.block_owner.resize((n + kParticleBlock - 1) / kParticleBlock);
   for (std::size_t c = 0; c < s.block_owner.size(); ++c) {
     const std::size_t i0 = c * kParticleBlock, i1 = std::min(n, i0 + kParticleBlock);
-    const std::uint8_t o = s.owner[i0];
+    const std::uint8_t o = completes(i0);
     bool whole = true;
-    for (std::size_t i = i0; i < i1; ++i) whole = whole && s.owner[i] == o && s.shared[i] == 0;
+    for (std::size_t i = i0; i < i1; ++i) whole = whole && completes(i) == o;
     s.block_owner[c] = whole ? o : kShared;
   }
   s.chunk_owned.assign((m + kPairChunk - 1) / kPairChunk, 0);
@@ -95,12 +151,14 @@ void assign_owners(std::size_t n, const PairList& pairs, GatheredSums& s) {
     for (std::size_t k0 = s.pair_cut[g]; k0 < s.pair_cut[g + 1]; k0 += kPairChunk) {
       bool all = true;
       for (std::size_t k = k0; k < std::min<std::size_t>(k0 + kPairChunk, s.pair_cut[g + 1]); ++k)
-        all = all && s.owner[pairs.first[k]] == g && s.owner[pairs.second[k]] == g;
+        for (const std::uint32_t b : {pairs.first[k], pairs.second[k]})
+          all = all && (s.owner[b] == g || s.continued[b] == g);
       s.chunk_owned[k0 / kPairChunk] = all ? 1 : 0;
     }
   s.claimed.resize(s.block_owner.size());
   if (s.pairs_done.size() != parts) s.pairs_done = std::vector<GatheredSums::PartDone>(parts);
   if (s.open_chunks.size() != parts) s.open_chunks = std::vector<GatheredSums::OpenChunks>(parts);
+  if (s.progress.size() != parts) s.progress = std::vector<GatheredSums::Progress>(parts);
   s.taken_from.assign(s.pair_cut.begin() + 1, s.pair_cut.end());
   s.restart_epochs();
 }
@@ -132,7 +190,8 @@ void GatheredSums::rebalance(const PairList& pairs) {
 std::size_t GatheredSums::memory_bytes() const {
   return capacity_bytes(pair_cut) + capacity_bytes(particle_cut) + capacity_bytes(zero_cut) +
          capacity_bytes(zero_extra) + capacity_bytes(zero_extra_offset) + capacity_bytes(owner) +
-         capacity_bytes(shared) + capacity_bytes(block_owner) + capacity_bytes(chunk_owned) + capacity_bytes(claimed) +
+         capacity_bytes(shared) + capacity_bytes(continued) + capacity_bytes(wait_part) +
+         capacity_bytes(wait_pairs) + capacity_bytes(steal_floor) + capacity_bytes(progress) + capacity_bytes(block_owner) + capacity_bytes(chunk_owned) + capacity_bytes(claimed) +
          capacity_bytes(pairs_done) + capacity_bytes(open_chunks) + capacity_bytes(taken_from) +
          capacity_bytes(own_chunks) + capacity_bytes(phase_clock) +
          capacity_bytes(by_second_offset) + capacity_bytes(by_second) + capacity_bytes(torques) +
@@ -148,6 +207,11 @@ void GatheredSums::clear() {
   release(zero_extra_offset);
   release(owner);
   release(shared);
+  release(continued);
+  release(wait_part);
+  release(wait_pairs);
+  release(steal_floor);
+  std::vector<Progress>().swap(progress);
   release(block_owner);
   release(chunk_owned);
   release(claimed);
@@ -169,9 +233,9 @@ void build_gathered_sums(std::size_t n, const PairList& pairs, int threads, Gath
   const std::size_t m = pairs.size();
   const std::size_t nchunks = (m + kPairChunk - 1) / kPairChunk;
   const std::size_t blocks = (n + kParticleBlock - 1) / kParticleBlock;
-  // At most 255 parts: owner holds a part in a byte, kShared aside.
+  // At most 254 parts: owner holds a part in a byte, kNotContinued and kShared aside.
   const std::size_t parts = std::min<std::size_t>({threads > 1 ? static_cast<std::size_t>(threads) : 1, nchunks,
-                                                   blocks, kShared});
+                                                   blocks, kNotContinued});
   if (parts < 2) {
     out.clear();
     return;

@@ -11,9 +11,13 @@
 // continued over those in ascending order: first those where it is the second body (they
 // all precede its own, since first < second and the list is sorted by first), then those
 // where it is the first. That is again the one-thread order, so forces do not depend on
-// the thread count. (Earlier schemes, docs/performance.md: the pairs crossing between
-// particle ranges computed first, then each range, sixth round; every particle gathered,
-// seventh round; only the shared particles, each over all its pairs, eighth round.)
+// the thread count. Two refinements keep that order (docs/performance.md, tenth round):
+// a thread done early takes the chunks left at the end of another part (open_chunks), and
+// a shared particle whose two parts meet it at opposite ends of their runs is continued by
+// the later part in its own loop (continued). (Earlier schemes, docs/performance.md: the
+// pairs crossing between particle ranges computed first, then each range, sixth round;
+// every particle gathered, seventh round; only the shared particles, each over all its
+// pairs, eighth round.)
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -32,6 +36,8 @@ constexpr std::size_t kPairChunk = 512;
 
 // block_owner of a block with a particle that is shared or owned by another part.
 constexpr std::uint8_t kShared = 0xff;
+// `continued` of a particle no later part continues in the pair loop.
+constexpr std::uint8_t kNotContinued = 0xfe;
 
 struct GatheredSums {
   std::vector<std::uint32_t> pair_cut;      // part g computes pairs [pair_cut[g], pair_cut[g+1])
@@ -49,9 +55,32 @@ struct GatheredSums {
   // pairs keep their loads, and it is continued over them after the barrier).
   HugePageVector<std::uint8_t> owner;
   HugePageVector<std::uint8_t> shared;
-  // Per block of kParticleBlock particles: the part that owns all of them, or kShared. Such
-  // a block's sums are complete when its part's pairs are, so that part's thread advances
-  // it before the barrier (the other threads never read its particles).
+  // A shared particle with pairs in just two parts, whose pairs in the owner come early in
+  // its run and those in the other late in that one's (in a spatially sorted list, the
+  // layer that the periodic wrap shares between the first and the last run): the later
+  // part continues its sum at once in its own loop, once the owner's thread has passed
+  // the particle's last pair there (`progress`, waited for before the chunk of its first
+  // pair in the later part),
+  // and advances it with the blocks it owns whole; nothing is kept per pair or gathered
+  // for it. continued[i]: that part, or kNotContinued.
+  HugePageVector<std::uint8_t> continued;
+  // Per chunk: before it, its part's thread waits until part wait_part[c]'s thread has
+  // passed pair wait_pairs[c] (kNotContinued: no wait), the last pair there of the
+  // particles continued from this chunk on. Per part o: no chunk below steal_floor[o] (in
+  // pairs) goes to another thread, so that its own thread does pass those pairs. (One
+  // earlier part per chunk: a particle whose owner differs from the one its chunk already
+  // waits for is not continued.)
+  HugePageVector<std::uint8_t> wait_part;
+  HugePageVector<std::uint32_t> wait_pairs;
+  std::vector<std::uint32_t> steal_floor;
+  struct alignas(64) Progress {
+    std::atomic<std::uint32_t> pairs{0};  // this step: its own thread's pairs below this are written back
+  };
+  std::vector<Progress> progress;  // per part
+  // Per block of kParticleBlock particles: the part that owns all of them (or continues
+  // them), or kShared. Such a block's sums are complete when its part's pairs are, so that
+  // part's thread advances it before the barrier (the other threads never read its
+  // particles after their own pairs with it).
   HugePageVector<std::uint8_t> block_owner;
   // Per energy chunk: 1 if its part owns both bodies of every pair in it (its loads then go
   // straight into the sums, without a test per body).

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <set>
 
 #include "engine/gathered_sums.h"
 #include "engine/neighbors.h"
@@ -25,6 +26,29 @@ PairList chain(std::size_t n, std::size_t span) {
     }
     l.first_offset[i + 1] = static_cast<std::uint32_t>(l.first.size());
   }
+  l.state.assign(l.first.size(), kTouching);
+  return l;
+}
+
+// The same with the chain closed into a ring (i with i+1 .. i+span modulo n): the pairs
+// that close it have a low first body and a high second one, as across a periodic
+// boundary in a spatially sorted list.
+PairList ring(std::size_t n, std::size_t span) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> bodies;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t d = 1; d <= span; ++d) {
+      const auto a = static_cast<std::uint32_t>(i), b = static_cast<std::uint32_t>((i + d) % n);
+      bodies.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  std::sort(bodies.begin(), bodies.end());
+  PairList l;
+  l.first_offset.assign(n + 1, 0);
+  for (const auto& [i, j] : bodies) {
+    l.first.push_back(i);
+    l.second.push_back(j);
+    ++l.first_offset[i + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) l.first_offset[i + 1] += l.first_offset[i];
   l.state.assign(l.first.size(), kTouching);
   return l;
 }
@@ -163,21 +187,62 @@ void expect_owners(const GatheredSums& g, const PairList& l, std::size_t n) {
     shared += is_shared;
     from_before += owner != part_of(g.zero_cut, i);
   }
-  // A chunk is marked owned exactly when its part owns both bodies of each of its pairs.
+  // A shared particle is continued by the later of exactly two parts when its last pair
+  // in its owner lies at least half a run before its first in the other (each chunk waiting
+  // for one earlier part); the chunk of its first pair there waits for the owner's thread
+  // to pass its last, and no other thread takes that pair from the owner.
+  const std::size_t parts = g.parts();
+  const auto at = [&](std::size_t p, std::size_t k) {
+    return static_cast<double>(k - g.pair_cut[p]) / static_cast<double>(g.pair_cut[p + 1] - g.pair_cut[p]);
+  };
+  std::vector<std::uint8_t> wait_part(g.wait_part.size(), kNotContinued);
+  std::vector<std::uint32_t> wait_pairs(g.wait_part.size(), 0), steal_floor(parts, 0);
+  ASSERT_EQ(g.continued.size(), n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<std::size_t> parts_met;
+    std::size_t last_in_owner = 0, first_in_later = 0;
+    for (std::size_t k = 0; k < l.size(); ++k) {
+      if (l.first[k] != i && l.second[k] != i) continue;
+      const std::size_t p = part_of(g.pair_cut, k);
+      if (std::find(parts_met.begin(), parts_met.end(), p) == parts_met.end()) {
+        parts_met.push_back(p);
+        if (parts_met.size() == 2) first_in_later = k;
+      }
+      if (p == g.owner[i]) last_in_owner = k;
+    }
+    const std::size_t c = first_in_later / kPairChunk;
+    const bool continued = parts_met.size() == 2 && at(parts_met[1], first_in_later) - at(parts_met[0], last_in_owner) >= 0.5 &&
+                           (wait_part[c] == kNotContinued || wait_part[c] == g.owner[i]);
+    ASSERT_EQ(g.continued[i], continued ? parts_met[1] : kNotContinued) << "particle " << i;
+    if (!continued) continue;
+    wait_part[c] = g.owner[i];
+    wait_pairs[c] = std::max<std::uint32_t>(wait_pairs[c], static_cast<std::uint32_t>(last_in_owner + 1));
+    steal_floor[g.owner[i]] = std::max<std::uint32_t>(steal_floor[g.owner[i]], static_cast<std::uint32_t>(last_in_owner + 1));
+  }
+  EXPECT_EQ(std::vector<std::uint8_t>(g.wait_part.begin(), g.wait_part.end()), wait_part);
+  EXPECT_EQ(std::vector<std::uint32_t>(g.wait_pairs.begin(), g.wait_pairs.end()), wait_pairs);
+  EXPECT_EQ(g.steal_floor, steal_floor);
+  // A block is its part's when every particle in it is owned whole or continued by it.
+  for (std::size_t b = 0; b < g.block_owner.size(); ++b) {
+    std::set<std::size_t> completing;
+    for (std::size_t i = b * kParticleBlock; i < std::min(n, (b + 1) * kParticleBlock); ++i)
+      completing.insert(!g.shared[i] ? g.owner[i] : g.continued[i] != kNotContinued ? g.continued[i] : kShared);
+    ASSERT_EQ(g.block_owner[b], completing.size() == 1 ? *completing.begin() : kShared) << "block " << b;
+  }
+  // A chunk is marked owned exactly when its part owns (or continues) both bodies of each
+  // of its pairs.
   ASSERT_EQ(g.chunk_owned.size(), (l.size() + kPairChunk - 1) / kPairChunk);
   std::size_t owned_chunks = 0;
   for (std::size_t k0 = 0; k0 < l.size(); k0 += kPairChunk) {
     const std::size_t p = part_of(g.pair_cut, k0);
     bool all = true;
     for (std::size_t k = k0; k < std::min(l.size(), k0 + kPairChunk); ++k)
-      all = all && g.owner[l.first[k]] == p && g.owner[l.second[k]] == p;
+      for (const std::uint32_t b : {l.first[k], l.second[k]}) all = all && (g.owner[b] == p || g.continued[b] == p);
     ASSERT_EQ(g.chunk_owned[k0 / kPairChunk] != 0, all) << "chunk " << k0 / kPairChunk;
     owned_chunks += all;
   }
   EXPECT_GT(owned_chunks, 0u);
   EXPECT_LT(owned_chunks, g.chunk_owned.size());  // the chunks at a cut are not
-  // A chain shares only the particles within its span of a cut, each owned from the part
-  // before its range.
   EXPECT_GT(whole, n / 2);
   EXPECT_GT(shared, 0u);
   EXPECT_GE(from_before, shared);
@@ -186,10 +251,13 @@ void expect_owners(const GatheredSums& g, const PairList& l, std::size_t n) {
 }  // namespace
 
 TEST(GatheredSums, a_part_owns_the_particles_whose_pairs_are_all_its_own) {
+  // A chain shares only the particles within its span of a cut, each owned from the part
+  // before its range, and none continued (its two parts' pairs lie together at the cut).
   const std::size_t n = kChainParticles;
   const PairList l = chain(n, 12);
   GatheredSums g = cut(l, n, 3);
   expect_owners(g, l, n);
+  EXPECT_EQ(std::count(g.continued.begin(), g.continued.end(), kNotContinued), static_cast<std::ptrdiff_t>(n));
   // The owners follow the cuts when they move.
   g.pair_seconds = {3.0, 1.0, 1.0};
   g.particle_seconds = {1.0, 1.0, 1.0};
@@ -197,6 +265,24 @@ TEST(GatheredSums, a_part_owns_the_particles_whose_pairs_are_all_its_own) {
   g.rebalance(l);
   ASSERT_LT(g.pair_cut[1], before);
   expect_owners(g, l, n);
+}
+
+TEST(GatheredSums, the_last_part_continues_the_particles_that_close_a_ring) {
+  // The particles at the end of a ring are shared: the pairs that close it come first in
+  // part 0's run, their own last in part 1's. Part 1 continues them; those at the cut in the
+  // middle stay gathered.
+  const std::size_t n = kChainParticles;
+  const PairList l = ring(n, 12);
+  for (int threads : {2, 3}) {
+    GatheredSums g = cut(l, n, threads);
+    expect_owners(g, l, n);
+    const auto last = static_cast<std::uint8_t>(threads - 1);
+    std::size_t continued = 0;
+    for (std::size_t i = n - 12; i < n; ++i) continued += g.continued[i] == last;
+    EXPECT_EQ(continued, 12u) << threads;  // every particle that the ring's closing pairs reach
+    EXPECT_GT(g.steal_floor[0], 0u);
+    EXPECT_EQ(g.block_owner.back(), last) << threads;  // the ring's last block: the last part completes it
+  }
 }
 
 TEST(GatheredSums, one_thread_or_a_single_chunk_gives_no_parts) {
