@@ -694,7 +694,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
         passed.end = std::min<std::size_t>(blocks, (zero_cut[g + 1] + kParticleBlock - 1) / kParticleBlock);
         passed.in_loop = true;
       }
-      std::uint64_t taken = 0, upto = pair_cut[g] / kPairChunk;  // chunks below upto are this thread's
+      std::uint64_t upto = pair_cut[g] / kPairChunk;  // chunks below upto are this thread's
       const std::size_t left = pair_range<Rolling>(
           chunks, pair_cut[g], pair_cut[g + 1], true,
           [&](std::size_t k0) {
@@ -708,10 +708,9 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
             return k0 / kPairChunk < upto;
           },
           b, mix, ratio_damping, cell, dt, record, pairs, p, chunk_sums, passed);
-      taken = (left + kPairChunk - 1) / kPairChunk - pair_cut[g] / kPairChunk;
       taken_from[g] = static_cast<std::uint32_t>(left);
       publish(progress[g].pairs, static_cast<std::uint32_t>(left));
-      own_chunks[g] += taken;
+      if (left > pair_cut[g]) own_chunks[g] += (left + kPairChunk - 1) / kPairChunk - pair_cut[g] / kPairChunk;
       pair_seconds[g] += omp_get_wtime() - t0;
       pairs_done[g].epoch.store(epoch, std::memory_order_release);
     }
