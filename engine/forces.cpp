@@ -462,6 +462,9 @@ std::size_t pair_range(PairChunks<Rolling> chunks, std::size_t k_begin, std::siz
   return k0;
 }
 
+// pair_range's `take` where no other thread takes chunks.
+constexpr auto all_chunks = [](std::size_t) { return true; };
+
 // The screening bound of this step (contacts.h), read by every batch.
 SHEARLAB_INLINE void start_batch(Batch& b, const PairList& pairs) {
   b.approach = pairs.approach;
@@ -486,7 +489,7 @@ void serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing
     passed.end = (n + kParticleBlock - 1) / kParticleBlock;
     passed.in_loop = n < kPassFrom;
   }
-  pair_range<Rolling>(pair_chunks_for<Rolling>(n), 0, pairs.size(), false, [](std::size_t) { return true; }, b, mix,
+  pair_range<Rolling>(pair_chunks_for<Rolling>(n), 0, pairs.size(), false, all_chunks, b, mix,
                       mix.ratio_damping(), cell, dt, record, pairs, p, chunk_sums, passed);
 }
 
@@ -719,25 +722,18 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
     const double t_steal = omp_get_wtime();
     std::uint64_t stolen = 0;
     b.part = kShared;
-    b.n = 0;
-    b.nseg = 0;
+    PassedBlocks none;  // a taken chunk completes no particle
     for (std::size_t step = 1; step < parts; ++step) {
       const std::size_t g = (me + step) % parts;
       std::size_t c;
       while (take_back(g, c)) {
         const std::size_t k0 = std::max<std::size_t>(pair_cut[g], c * kPairChunk);
         const std::size_t k1 = std::min<std::size_t>(pair_cut[g + 1], (c + 1) * kPairChunk);
-        chunks(k0, k1, b, mix, ratio_damping, cell, dt, record, first, pairs.second.data(), pairs.image.data(),
-               pairs.history.data(), pairs.state.data(), pairs.force.data(), pairs.screen_at.data(),
-               p.position.data(), p.velocity.data(), p.angular_velocity.data(), p.radius.data(), p.mass.data(),
-               p.rolling_friction.data(), fsum, tsum, chunk_sums);
+        pair_range<Rolling>(chunks, k0, k1, false, all_chunks, b, mix, ratio_damping, cell, dt,
+                            record, pairs, p, chunk_sums, none);
         ++stolen;
       }
     }
-    if (stolen > 0)
-      flush_batch<Rolling>(b, mix, ratio_damping, cell, dt, record, first, pairs.second.data(), pairs.image.data(),
-                           pairs.history.data(), pairs.state.data(), pairs.force.data(), pairs.screen_at.data(), fsum,
-                           tsum, chunk_sums);
     const double t_pairs = omp_get_wtime();
     // The blocks a part owns whole not passed in its loop (past the caches) are complete
     // once its pairs are: advanced while the other parts' pairs run.
