@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstring>
 #include <utility>
+#include <thread>
 #include <vector>
 
 #include "dense_packing.h"
@@ -151,8 +152,9 @@ TEST(PairLoop, chunks_taken_from_a_part_held_up_give_the_one_thread_sums_each_bl
     // A part's own thread stopped short of its end exactly when chunks were taken.
     EXPECT_EQ(g.taken_from[0] < g.pair_cut[1] || g.taken_from[1] < g.pair_cut[2], taken) << "run " << run;
   }
-  // A test of taken chunks, not only of one thread doing it all.
-  EXPECT_GT(runs_taken, 0u);
+  // A test of taken chunks, not only of one thread doing it all (with one core the two
+  // threads take turns, and the second may start only once the first is done).
+  if (std::thread::hardware_concurrency() > 1) EXPECT_GT(runs_taken, 0u);
 }
 
 }  // namespace
