@@ -154,7 +154,9 @@ TEST(PairLoop, chunks_taken_from_a_part_held_up_give_the_one_thread_sums_each_bl
   }
   // A test of taken chunks, not only of one thread doing it all (with one core the two
   // threads take turns, and the second may start only once the first is done).
-  if (std::thread::hardware_concurrency() > 1) EXPECT_GT(runs_taken, 0u);
+  if (std::thread::hardware_concurrency() > 1) {
+    EXPECT_GT(runs_taken, 0u);
+  }
 }
 
 }  // namespace
