@@ -191,7 +191,8 @@ std::size_t GatheredSums::memory_bytes() const {
   return capacity_bytes(pair_cut) + capacity_bytes(particle_cut) + capacity_bytes(zero_cut) +
          capacity_bytes(zero_extra) + capacity_bytes(zero_extra_offset) + capacity_bytes(owner) +
          capacity_bytes(shared) + capacity_bytes(continued) + capacity_bytes(wait_part) +
-         capacity_bytes(wait_pairs) + capacity_bytes(steal_floor) + capacity_bytes(progress) + capacity_bytes(block_owner) + capacity_bytes(chunk_owned) + capacity_bytes(claimed) +
+         capacity_bytes(wait_pairs) + capacity_bytes(steal_floor) + capacity_bytes(progress) +
+         capacity_bytes(block_owner) + capacity_bytes(chunk_owned) + capacity_bytes(claimed) +
          capacity_bytes(pairs_done) + capacity_bytes(open_chunks) + capacity_bytes(taken_from) +
          capacity_bytes(own_chunks) + capacity_bytes(phase_clock) +
          capacity_bytes(by_second_offset) + capacity_bytes(by_second) + capacity_bytes(torques) +

@@ -108,7 +108,8 @@ struct GatheredSums {
     std::atomic<std::uint64_t> span{0};
   };
   std::vector<OpenChunks> open_chunks;  // per part
-  std::vector<std::uint32_t> taken_from;  // per part, this step: the first pair its own thread left (pair_cut[g+1] if none)
+  // Per part, this step: the first pair its own thread left to others (pair_cut[g+1] if none).
+  std::vector<std::uint32_t> taken_from;
   std::vector<std::uint64_t> own_chunks;  // per part: chunks its own thread computed since the last rebalance
   std::uint32_t epoch = 0;           // this step's (never 0 while stepping)
   // No block claimed, no part done, epoch 0: at each cut, and when the epoch wraps.

@@ -211,13 +211,15 @@ void expect_owners(const GatheredSums& g, const PairList& l, std::size_t n) {
       if (p == g.owner[i]) last_in_owner = k;
     }
     const std::size_t c = first_in_later / kPairChunk;
-    const bool continued = parts_met.size() == 2 && at(parts_met[1], first_in_later) - at(parts_met[0], last_in_owner) >= 0.5 &&
-                           (wait_part[c] == kNotContinued || wait_part[c] == g.owner[i]);
+    const bool lead =
+        parts_met.size() == 2 && at(parts_met[1], first_in_later) - at(parts_met[0], last_in_owner) >= 0.5;
+    const bool continued = lead && (wait_part[c] == kNotContinued || wait_part[c] == g.owner[i]);
     ASSERT_EQ(g.continued[i], continued ? parts_met[1] : kNotContinued) << "particle " << i;
     if (!continued) continue;
     wait_part[c] = g.owner[i];
     wait_pairs[c] = std::max<std::uint32_t>(wait_pairs[c], static_cast<std::uint32_t>(last_in_owner + 1));
-    steal_floor[g.owner[i]] = std::max<std::uint32_t>(steal_floor[g.owner[i]], static_cast<std::uint32_t>(last_in_owner + 1));
+    const auto floor = static_cast<std::uint32_t>(last_in_owner + 1);
+    steal_floor[g.owner[i]] = std::max(steal_floor[g.owner[i]], floor);
   }
   EXPECT_EQ(std::vector<std::uint8_t>(g.wait_part.begin(), g.wait_part.end()), wait_part);
   EXPECT_EQ(std::vector<std::uint32_t>(g.wait_pairs.begin(), g.wait_pairs.end()), wait_pairs);
