@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Agreement with LAMMPS gran/hooke/history on the shared workload (rolling resistance off):
 # the mean stress p and the shear stress s_xz every 1,000 steps, for LAMMPS in four
-# realisations (its default, no spatial sort, newton on, coarser bins) and for shearlab in
+# realisations (its default, no spatial sort, newton on, coarser bins; all from the state of
+# packing.csv, and once more from the data file's spins, outside the means) and for shearlab in
 # several particle orders (the bench's sort, the file's order and SHUFFLES random orders).
 # Each code's realisations differ in the order of their sums only, so they are one chaotic
 # run with other round-off; their spread says how far apart two correct runs can be after
@@ -20,17 +21,23 @@ command -v lmp >/dev/null || apt-get install -y -q lammps >/dev/null
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# LAMMPS: the shared input, printing p and p_xz (c_p[5]) every 1,000 steps; and as many
-# realisations of its own: without its spatial sort, with newton on (each pair once), and
-# with coarser neighbour bins (both change the order of its sums).
+# LAMMPS: the shared input, printing p and p_xz (c_p[5]) every 1,000 steps, from the state
+# of packing.csv: packing.data also holds the spins its preparation left (up to 0.01 rad/s),
+# which the CSV does not, so they are zeroed after read_data (the input as shared, spins and
+# all, runs too: lammps-spins, outside the means). Then as many realisations of its own:
+# without its spatial sort, with newton on (each pair once), and with coarser neighbour bins
+# (both change the order of its sums).
 cp "$peers"/packing.data "$work"/
 sed -e 's/^thermo_style .*/thermo_style    custom step c_p c_p[5]/' -e 's/^thermo .*/thermo          1000/' \
-  "$peers"/shear.lmp > "$work"/shear.default.lmp
+  "$peers"/shear.lmp > "$work"/shear.spins.lmp
+sed -e '/read_data packing.data/a set             group all omega 0.0 0.0 0.0' "$work"/shear.spins.lmp \
+  > "$work"/shear.default.lmp
+grep -q '^set *group all omega' "$work"/shear.default.lmp || { echo "agreement.sh: no read_data line in shear.lmp" >&2; exit 2; }
 sed -e 's/^atom_modify .*/atom_modify     map array sort 0 0.0/' "$work"/shear.default.lmp > "$work"/shear.nosort.lmp
 sed -e 's/^newton .*/newton          on/' "$work"/shear.default.lmp > "$work"/shear.newton.lmp
 sed -e 's/^neigh_modify .*/neigh_modify    delay 0 every 1 check yes binsize 4.0e-3/' "$work"/shear.default.lmp \
   > "$work"/shear.bins.lmp
-lammps=(default nosort newton bins)
+lammps=(default nosort newton bins spins)
 for v in "${lammps[@]}"; do
   (cd "$work" && OMP_NUM_THREADS=1 lmp -in "shear.$v.lmp" -var model hh -var steps "$steps" -log "lmp.$v.log" -screen none)
   awk -v name="lammps-$v" '/^ *Step /{on=1; next} /^Loop time/{on=0}
@@ -49,6 +56,7 @@ done
 
 awk '
   function lmp(name) { return name ~ /^lammps-/ }
+  function other_start(name) { return name == "lammps-spins" }  # printed, outside the ranges and means
   {
     if (!($1 in seen)) { seen[$1] = 1; names[++k] = $1 }
     if (!($2 in at)) { at[$2] = 1; step[++n] = $2 }
@@ -60,6 +68,7 @@ awk '
       s = step[i]
       for (c = 0; c < 2; ++c) { pl[c] = xl[c] = 1e300; ph[c] = xh[c] = -1e300 }
       for (r = 1; r <= k; ++r) {
+        if (other_start(names[r])) continue
         c = lmp(names[r]) ? 0 : 1
         if (p[names[r], s] < pl[c]) pl[c] = p[names[r], s]; if (p[names[r], s] > ph[c]) ph[c] = p[names[r], s]
         if (x[names[r], s] < xl[c]) xl[c] = x[names[r], s]; if (x[names[r], s] > xh[c]) xh[c] = x[names[r], s]
@@ -72,6 +81,7 @@ awk '
     for (r = 1; r <= k; ++r) {
       pm[r] = xm[r] = 0
       for (i = 1; i <= n; ++i) { pm[r] += p[names[r], step[i]] / n; xm[r] += x[names[r], step[i]] / n }
+      if (other_start(names[r])) continue
       c = lmp(names[r]) ? 0 : 1; cnt[c]++
       ep[c] += p[names[r], last]; ex[c] += x[names[r], last]; epm[c] += pm[r]; exm[c] += xm[r]
     }
