@@ -551,10 +551,12 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
   const std::uint32_t* wait_pairs = sums.wait_pairs.data();
   const std::uint32_t* steal_floor = sums.steal_floor.data();
   GatheredSums::Progress* progress = sums.progress.data();
+  const auto left_from = [progress](std::size_t g) {  // GatheredSums::left_from, for the lambdas below
+    return progress[g].pairs.load(std::memory_order_relaxed);
+  };
   const std::uint32_t* zero_extra = sums.zero_extra.data();
   const std::uint32_t* zero_extra_offset = sums.zero_extra_offset.data();
   const std::uint8_t* block_owner = sums.block_owner.data();
-  std::uint32_t* taken_from = sums.taken_from.data();
   GatheredSums::OpenChunks* open_chunks = sums.open_chunks.data();
   std::uint64_t* own_chunks = sums.own_chunks.data();
   const std::uint32_t* first = pairs.first.data();
@@ -579,7 +581,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
       // Its pairs from here on keep their loads per pair: those of later parts, and those
       // of its own part that other threads took (GatheredSums::open_chunks).
       const bool summed = !shared[i] || continued[i] != kNotContinued;  // in the pair loop, by one part
-      const std::uint32_t later = taken_from[shared[i] && summed ? continued[i] : owner[i]];
+      const std::uint32_t later = left_from(shared[i] && summed ? continued[i] : owner[i]);
       if (summed) {  // complete unless it has a pair among those taken
         const std::uint32_t s1 = by_second_offset[i + 1];
         if (off[i + 1] <= std::max(off[i], later) && !(s1 > by_second_offset[i] && by_second[s1 - 1] >= later))
@@ -621,7 +623,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
   const auto advance_block = [=](std::size_t c) {
     const std::size_t i0 = c * kParticleBlock, i1 = std::min(n, i0 + kParticleBlock);
     const std::uint8_t o = block_owner[c];
-    if (o == kShared || taken_from[o] < pair_cut[o + 1]) gather_shared(i0, i1);
+    if (o == kShared || left_from(o) < pair_cut[o + 1]) gather_shared(i0, i1);
     if (done.call) done.call(done.context, i0, i1);
   };
 
@@ -711,7 +713,6 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
             return k0 / kPairChunk < upto;
           },
           b, mix, ratio_damping, cell, dt, record, pairs, p, chunk_sums, passed);
-      taken_from[g] = static_cast<std::uint32_t>(left);
       publish(progress[g].pairs, static_cast<std::uint32_t>(left));
       if (left > pair_cut[g]) own_chunks[g] += (left + kPairChunk - 1) / kPairChunk - pair_cut[g] / kPairChunk;
       pair_seconds[g] += omp_get_wtime() - t0;
@@ -741,8 +742,8 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
       for (std::size_t g = me; g < parts; g += team) {
         // Only below the chunks the others took, if they took any.
         const std::size_t c1 =
-            taken_from[g] < pair_cut[g + 1]
-                ? first[taken_from[g]] / kParticleBlock
+            left_from(g) < pair_cut[g + 1]
+                ? first[left_from(g)] / kParticleBlock
                 : std::min<std::size_t>(blocks, (zero_cut[g + 1] + kParticleBlock - 1) / kParticleBlock);
         for (std::size_t c = zero_cut[g] / kParticleBlock; c < c1 && !all_pairs_done(); ++c)
           if (block_owner[c] == g && claim(c)) advance_block(c);

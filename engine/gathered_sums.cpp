@@ -159,7 +159,6 @@ void assign_owners(std::size_t n, const PairList& pairs, GatheredSums& s) {
   if (s.pairs_done.size() != parts) s.pairs_done = std::vector<GatheredSums::PartDone>(parts);
   if (s.open_chunks.size() != parts) s.open_chunks = std::vector<GatheredSums::OpenChunks>(parts);
   if (s.progress.size() != parts) s.progress = std::vector<GatheredSums::Progress>(parts);
-  s.taken_from.assign(s.pair_cut.begin() + 1, s.pair_cut.end());
   s.restart_epochs();
 }
 
@@ -193,7 +192,7 @@ std::size_t GatheredSums::memory_bytes() const {
          capacity_bytes(shared) + capacity_bytes(continued) + capacity_bytes(wait_part) +
          capacity_bytes(wait_pairs) + capacity_bytes(steal_floor) + capacity_bytes(progress) +
          capacity_bytes(block_owner) + capacity_bytes(chunk_owned) + capacity_bytes(claimed) +
-         capacity_bytes(pairs_done) + capacity_bytes(open_chunks) + capacity_bytes(taken_from) +
+         capacity_bytes(pairs_done) + capacity_bytes(open_chunks) +
          capacity_bytes(own_chunks) + capacity_bytes(phase_clock) +
          capacity_bytes(by_second_offset) + capacity_bytes(by_second) + capacity_bytes(torques) +
          capacity_bytes(pair_seconds) + capacity_bytes(particle_seconds) +
@@ -218,7 +217,6 @@ void GatheredSums::clear() {
   release(claimed);
   std::vector<PartDone>().swap(pairs_done);
   std::vector<OpenChunks>().swap(open_chunks);
-  release(taken_from);
   release(own_chunks);
   release(phase_clock);
   release(by_second_offset);

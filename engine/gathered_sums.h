@@ -73,10 +73,14 @@ struct GatheredSums {
   HugePageVector<std::uint8_t> wait_part;
   HugePageVector<std::uint32_t> wait_pairs;
   std::vector<std::uint32_t> steal_floor;
+  // Per part, this step: its own thread's pairs below `pairs` are written back; once its
+  // loop is done, `pairs` is the first pair it left to the others (pair_cut[g+1] if none).
   struct alignas(64) Progress {
-    std::atomic<std::uint32_t> pairs{0};  // this step: its own thread's pairs below this are written back
+    std::atomic<std::uint32_t> pairs{0};
   };
-  std::vector<Progress> progress;  // per part
+  std::vector<Progress> progress;
+  // After part g's own thread is done with its run (its thread, or after the barrier).
+  std::uint32_t left_from(std::size_t g) const { return progress[g].pairs.load(std::memory_order_relaxed); }
   // Per block of kParticleBlock particles: the part that owns all of them (or continues
   // them), or kShared. Such a block's sums are complete when its part's pairs are, so that
   // part's thread advances it before the barrier (the other threads never read its
@@ -101,15 +105,13 @@ struct GatheredSums {
   // thread takes them from the front; a thread done with its own parts takes the others'
   // from the back, so that a thread held up leaves the rest of its pairs to the others.
   // Those keep every load per pair (as for a body the part does not own), and each
-  // particle of the part with a pair from taken_from on is continued over those after
+  // particle of the part with a pair from left_from(g) on is continued over those after
   // the barrier, in ascending order, like a shared one: the one-thread order again,
   // wherever the part's run was cut this step.
   struct alignas(64) OpenChunks {
     std::atomic<std::uint64_t> span{0};
   };
   std::vector<OpenChunks> open_chunks;  // per part
-  // Per part, this step: the first pair its own thread left to others (pair_cut[g+1] if none).
-  std::vector<std::uint32_t> taken_from;
   std::vector<std::uint64_t> own_chunks;  // per part: chunks its own thread computed since the last rebalance
   std::uint32_t epoch = 0;           // this step's (never 0 while stepping)
   // No block claimed, no part done, epoch 0: at each cut, and when the epoch wraps.

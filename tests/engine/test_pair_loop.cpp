@@ -150,7 +150,7 @@ TEST(PairLoop, chunks_taken_from_a_part_held_up_give_the_one_thread_sums_each_bl
           << "pair " << k;
     }
     // A part's own thread stopped short of its end exactly when chunks were taken.
-    EXPECT_EQ(g.taken_from[0] < g.pair_cut[1] || g.taken_from[1] < g.pair_cut[2], taken) << "run " << run;
+    EXPECT_EQ(g.left_from(0) < g.pair_cut[1] || g.left_from(1) < g.pair_cut[2], taken) << "run " << run;
   }
   // A test of taken chunks, not only of one thread doing it all (with one core the two
   // threads take turns, and the second may start only once the first is done).
