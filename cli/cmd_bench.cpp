@@ -172,9 +172,10 @@ void print_phases(const std::vector<GatheredSums::PhaseClock>& phases) {
     const GatheredSums::PhaseClock& c = phases[t];
     const double per_step = c.steps > 0 ? 1e6 / static_cast<double>(c.steps) : 0.0;
     std::printf(
-        "  thread %zu, us per step: pairs %.1f (of which other parts' chunks %.1f, %.2f chunks), own blocks %.1f, "
-        "barrier wait %.1f, claimed blocks %.1f\n",
+        "  thread %zu, us per step: pairs %.1f (of which other parts' chunks %.1f, %.2f chunks; waits for earlier "
+        "parts %.1f, %.2f waits), own blocks %.1f, barrier wait %.1f, claimed blocks %.1f\n",
         t, c.pairs * per_step, c.stealing * per_step, static_cast<double>(c.chunks_taken) * per_step * 1e-6,
+        c.continued_wait * per_step, static_cast<double>(c.continued_waits) * per_step * 1e-6,
         c.own_blocks * per_step, c.wait * per_step, c.claimed_blocks * per_step);
   }
 }

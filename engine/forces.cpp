@@ -672,6 +672,8 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
     const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
     const double t_start = omp_get_wtime();
+    double waited = 0.0;  // on earlier parts' threads, for the particles this one continues
+    std::uint64_t waits = 0;
     // The sums this thread's parts own: in their ranges, and owned from a later range.
     for (std::size_t g = me; g < parts; g += team) {
       for (std::size_t i = zero_cut[g]; i < zero_cut[g + 1]; ++i) {
@@ -707,7 +709,12 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
             // continues wait for the earlier parts' threads to pass theirs.
             publish(progress[g].pairs, static_cast<std::uint32_t>(b.n > 0 ? b.pair[0] : k0));
             const std::uint8_t o = wait_part[k0 / kPairChunk];
-            if (o != kNotContinued) wait_for(progress[o].pairs, wait_pairs[k0 / kPairChunk]);
+            if (o != kNotContinued && progress[o].pairs.load(std::memory_order_acquire) < wait_pairs[k0 / kPairChunk]) {
+              const double w0 = omp_get_wtime();
+              wait_for(progress[o].pairs, wait_pairs[k0 / kPairChunk]);
+              waited += omp_get_wtime() - w0;
+              ++waits;
+            }
             if (k0 / kPairChunk < upto) return true;
             upto = take_front(g);
             return k0 / kPairChunk < upto;
@@ -776,6 +783,8 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
       clock.claimed_blocks += t_end - t0;
       clock.stealing += t_pairs - t_steal;
       clock.chunks_taken += stolen;
+      clock.continued_wait += waited;
+      clock.continued_waits += waits;
       ++clock.steps;
     }
   }

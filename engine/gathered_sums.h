@@ -120,10 +120,12 @@ struct GatheredSums {
   // the steps since the sums were first cut for this many parts (`shearlab bench --phases`):
   // its pairs (zeroing its particles' sums first), the blocks it owns whole before the
   // barrier, the wait at the barrier, and the blocks it claimed after it.
-  // (`stealing` is within `pairs`: the chunks taken from other parts, chunks_taken many.)
+  // (`stealing` is within `pairs`: the chunks taken from other parts, chunks_taken many;
+  // so is `continued_wait`: the waits for an earlier part's thread to pass the pairs of the
+  // particles this one continues, continued_waits many, counted only where one waited.)
   struct alignas(64) PhaseClock {
-    double pairs = 0.0, own_blocks = 0.0, wait = 0.0, claimed_blocks = 0.0, stealing = 0.0;
-    std::uint64_t steps = 0, chunks_taken = 0;
+    double pairs = 0.0, own_blocks = 0.0, wait = 0.0, claimed_blocks = 0.0, stealing = 0.0, continued_wait = 0.0;
+    std::uint64_t steps = 0, chunks_taken = 0, continued_waits = 0;
   };
   std::vector<PhaseClock> phase_clock;  // per thread
   HugePageVector<std::uint32_t> by_second_offset;  // particle i is the second body of pairs

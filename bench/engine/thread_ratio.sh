@@ -7,4 +7,8 @@
 set -euo pipefail
 rounds=$1 shearlab=$2
 shift 2
+# The cores' probe, built beside the binary (build/bench/engine/core_probe for
+# build/cli/shearlab), frames each round where it exists (paired.sh, PROBE).
+probe="$(dirname "$shearlab")/../bench/engine/core_probe"
+[[ -z "${PROBE+x}" && -x "$probe" ]] && export PROBE="$probe"
 exec "$(dirname "$0")/paired.sh" "$rounds" "$shearlab --threads 1" "$shearlab --threads 2" "$@"
