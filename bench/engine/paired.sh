@@ -13,10 +13,11 @@
 # With PROBE set to the core_probe program (bench/engine/core_probe.cpp), each round is
 # framed by a probe of every core's streaming rate and of a cache line's round trip
 # between cores, and two more lines give the same figures over the rounds whose cores
-# were alike (streams' slowest/fastest at least PROBE_MIN, default 0.9, before and after
-# the round) and near (round trip at most PROBE_MAX_NS, default 200, before and after),
-# and over those alike but far (round trip above it, before and after): the host moves
-# the virtual cores. The per-round probes go to stderr.
+# were near (round trip at most PROBE_MAX_NS, default 200, before and after the round)
+# and over those far (above it, before and after): the host moves the virtual cores, and
+# two threads run 1.8 times one on near cores, 1.3 on far ones. PROBE_MIN (default 0)
+# also asks the streams' slowest/fastest to be at least that (40 ms streams: noisy). The
+# per-round probes go to stderr.
 set -euo pipefail
 rounds=$1 old=$2 new=$3
 shift 3
@@ -53,11 +54,11 @@ summary() {  # LABEL RUNS
 }
 summary "NEW/OLD per round" "$work/runs"
 if [[ -n "${PROBE:-}" ]]; then
-  awk -v m="${PROBE_MIN:-0.9}" -v t="${PROBE_MAX_NS:-200}" '$3 >= m && $4 >= m && $5 <= t && $6 <= t' \
+  awk -v m="${PROBE_MIN:-0}" -v t="${PROBE_MAX_NS:-200}" '$3 >= m && $4 >= m && $5 <= t && $6 <= t' \
     "$work/runs" > "$work/alike"
-  summary "NEW/OLD, rounds on alike, near cores (streams >= ${PROBE_MIN:-0.9}, round trip <= ${PROBE_MAX_NS:-200} ns)" \
+  summary "NEW/OLD, rounds on near cores (round trip <= ${PROBE_MAX_NS:-200} ns, streams >= ${PROBE_MIN:-0})" \
     "$work/alike"
-  awk -v m="${PROBE_MIN:-0.9}" -v t="${PROBE_MAX_NS:-200}" '$3 >= m && $4 >= m && $5 > t && $6 > t' \
+  awk -v m="${PROBE_MIN:-0}" -v t="${PROBE_MAX_NS:-200}" '$3 >= m && $4 >= m && $5 > t && $6 > t' \
     "$work/runs" > "$work/far"
-  summary "NEW/OLD, rounds on alike, far cores (round trip > ${PROBE_MAX_NS:-200} ns)" "$work/far"
+  summary "NEW/OLD, rounds on far cores (round trip > ${PROBE_MAX_NS:-200} ns, streams >= ${PROBE_MIN:-0})" "$work/far"
 fi
