@@ -104,9 +104,22 @@ TEST(Workers, sigkill_of_workers_at_random_moments_loses_nothing) {
   // Six rounds in which both worker processes die by SIGKILL at random moments (one of
   // them with its job mid-way, the fixture sleeping 150 ms per job), then one clean run.
   const auto log = (dir / "workers.log").string();
+  auto attempts = [&] {  // jobs started so far, over all attempts
+    db::Database d(db, db::Database::Mode::read_only);
+    db::Statement s(d, "SELECT COALESCE(SUM(attempts), 0) FROM jobs");
+    s.step();
+    return s.column_int(0);
+  };
   for (int round = 0; round < 6 && done() < 20; ++round) {
+    const int started = attempts();
     const pid_t a = test::spawn(run_args(db, {"--workers", "2", "--lease-s", "1"}), env, log);
     const pid_t b = test::spawn(run_args(db, {"--workers", "1", "--lease-s", "1"}), env, log);
+    // The random moments count from the first job this round starts: on a loaded machine
+    // the workers' start-up alone can outlast the longest delay, and the kills then hit
+    // no job at all.
+    const auto wait_until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (attempts() == started && done() < 20 && std::chrono::steady_clock::now() < wait_until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
     const bool a_first = rng() % 2;
     for (const pid_t victim : {a_first ? a : b, a_first ? b : a}) {
       std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
