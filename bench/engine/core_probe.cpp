@@ -90,28 +90,23 @@ int main(int argc, char** argv) {
     std::perror("core_probe: sched_getaffinity");
     return 1;
   }
+  std::vector<int> cpus;
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu)
+    if (CPU_ISSET(cpu, &allowed)) cpus.push_back(cpu);
   std::vector<double> buffer(static_cast<std::size_t>(kib) * 1024 / sizeof(double), 1.0);
   std::string line;
   double slowest = 0.0, fastest = 0.0;
-  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
-    if (!CPU_ISSET(cpu, &allowed)) continue;
-    cpu_set_t one;
-    CPU_ZERO(&one);
-    CPU_SET(cpu, &one);
-    if (sched_setaffinity(0, sizeof one, &one) != 0) continue;
+  char item[64];
+  for (const int cpu : cpus) {
+    pin(pthread_self(), cpu);
     stream_rate(buffer, ms / 4);  // into this core's caches first
     const double rate = stream_rate(buffer, ms);
     slowest = fastest == 0.0 ? rate : std::min(slowest, rate);
     fastest = std::max(fastest, rate);
-    char item[64];
     std::snprintf(item, sizeof item, "cpu%d %.1f ", cpu, rate);
     line += item;
   }
-  std::vector<int> cpus;
-  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu)
-    if (CPU_ISSET(cpu, &allowed)) cpus.push_back(cpu);
   for (std::size_t k = 1; k < cpus.size(); ++k) {
-    char item[64];
     std::snprintf(item, sizeof item, "roundtrip%d-%d %.0f ", cpus[0], cpus[k], round_trip_ns(cpus[0], cpus[k]));
     line += item;
   }

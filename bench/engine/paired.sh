@@ -54,11 +54,12 @@ summary() {  # LABEL RUNS
 }
 summary "NEW/OLD per round" "$work/runs"
 if [[ -n "${PROBE:-}" ]]; then
-  awk -v m="${PROBE_MIN:-0}" -v t="${PROBE_MAX_NS:-200}" '$3 >= m && $4 >= m && $5 <= t && $6 <= t' \
-    "$work/runs" > "$work/alike"
-  summary "NEW/OLD, rounds on near cores (round trip <= ${PROBE_MAX_NS:-200} ns, streams >= ${PROBE_MIN:-0})" \
-    "$work/alike"
-  awk -v m="${PROBE_MIN:-0}" -v t="${PROBE_MAX_NS:-200}" '$3 >= m && $4 >= m && $5 > t && $6 > t' \
-    "$work/runs" > "$work/far"
-  summary "NEW/OLD, rounds on far cores (round trip > ${PROBE_MAX_NS:-200} ns, streams >= ${PROBE_MIN:-0})" "$work/far"
+  # Rounds whose round trips before and after were both near (at most PROBE_MAX_NS) or
+  # both far, and whose streams met PROBE_MIN.
+  for class in near far; do
+    awk -v c="$class" -v m="${PROBE_MIN:-0}" -v t="${PROBE_MAX_NS:-200}" \
+      '$3 >= m && $4 >= m && (c == "near" ? $5 <= t && $6 <= t : $5 > t && $6 > t)' "$work/runs" > "$work/$class"
+    summary "NEW/OLD, rounds on $class cores (round trip $([[ $class == near ]] && echo "<=" || echo ">") ${PROBE_MAX_NS:-200} ns, streams >= ${PROBE_MIN:-0})" \
+      "$work/$class"
+  done
 fi
