@@ -178,9 +178,16 @@ void GatheredSums::rebalance(const PairList& pairs) {
       pair_seconds[g] *= static_cast<double>(all) / static_cast<double>(own_chunks[g]);
   }
   std::fill(own_chunks.begin(), own_chunks.end(), 0);
+  scratch_cut = pair_cut;
   even_out(pair_cut, pair_seconds, kPairChunk, scratch_cut);
+  // even_out leaves the cut it replaced (or the same one) in scratch_cut.
+  const bool pairs_moved = pair_cut != scratch_cut;
   even_out(particle_cut, particle_seconds, kParticleBlock, scratch_cut);
-  assign_owners(owner.size(), pairs, *this);
+  // The owners, the shared and continued particles and the blocks owned whole follow from
+  // the pair cut alone (the particle cut only orders the claims after the barrier). Most
+  // rebalances leave the pair cut where it was (about 3 in 4 on the shared workload), and
+  // redoing them is O(pairs) on one thread while the others wait.
+  if (pairs_moved) assign_owners(owner.size(), pairs, *this);
   std::fill(pair_seconds.begin(), pair_seconds.end(), 0.0);
   std::fill(particle_seconds.begin(), particle_seconds.end(), 0.0);
   steps_timed = 0;

@@ -269,6 +269,30 @@ TEST(GatheredSums, a_part_owns_the_particles_whose_pairs_are_all_its_own) {
   expect_owners(g, l, n);
 }
 
+TEST(GatheredSums, a_rebalance_that_keeps_the_pair_cut_keeps_the_owners) {
+  // Even pair times leave the pair cut where it is; uneven particle times still move the
+  // particle cut. The owners, shared particles and blocks owned whole stay those of the cut.
+  const std::size_t n = kChainParticles;
+  const PairList l = chain(n, 12);
+  GatheredSums g = cut(l, n, 3);
+  const std::vector<std::uint32_t> pair_cut = g.pair_cut, particle_cut = g.particle_cut;
+  const auto owner = g.owner;
+  const auto shared = g.shared;
+  const auto block_owner = g.block_owner;
+  g.pair_seconds = {1.0, 1.0, 1.0};
+  g.particle_seconds = {3.0, 1.0, 1.0};
+  g.steps_timed = 100;
+  g.rebalance(l);
+  EXPECT_EQ(g.pair_cut, pair_cut);
+  EXPECT_LT(g.particle_cut[1], particle_cut[1]);
+  EXPECT_EQ(g.owner, owner);
+  EXPECT_EQ(g.shared, shared);
+  EXPECT_EQ(g.block_owner, block_owner);
+  expect_owners(g, l, n);
+  EXPECT_EQ(g.particle_seconds, (std::vector<double>{0.0, 0.0, 0.0}));
+  EXPECT_EQ(g.steps_timed, 0u);
+}
+
 TEST(GatheredSums, the_last_part_continues_the_particles_that_close_a_ring) {
   // The particles at the end of a ring are shared: the pairs that close it come first in
   // part 0's run, their own last in part 1's. Part 1 continues them; those at the cut in the
