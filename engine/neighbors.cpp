@@ -11,6 +11,9 @@ namespace shearlab::engine {
 namespace {
 
 constexpr std::size_t kMaxCellsPerParticle = 8;
+// Fewer particles build on one thread: the fork and join would cost about as much as the
+// build's share of the other thread.
+constexpr std::size_t kThreadedBuildFrom = 512;
 
 int axis_cell(double coord, double lo, double inv_size) {
   return static_cast<int>(std::floor((coord - lo) * inv_size));
@@ -212,21 +215,9 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
     return q;  // image index
   };
 
-  // Two passes: count, reserve with a little room (vectors grown by doubling would hold
-  // up to twice the memory), then fill. A rebuild is rare; memory per particle counts.
-  std::size_t count = 0;
-  for (int pass = 0; pass < 2; ++pass) {
-  const bool fill = pass == 1;
-  if (fill && count > out.first.capacity()) {
-    const std::size_t room = count + count / 16 + 16;
-    out.first.reserve(room);
-    out.second.reserve(room);
-    out.image.reserve(room);
-    out.history.reserve(room);
-    out.state.reserve(room);
-    out.force.reserve(room);
-  }
-  for (std::size_t i = 0; i < n; ++i) {
+  // Every j > i within cut-off of i, in a fixed order (cells z, y, x with their images, then
+  // each cell's list): visit(j, image).
+  const auto for_each_neighbor = [&](std::size_t i, auto&& visit) {
     const Vec3 xi = p.position[i];
     const double reach = p.radius[i] + rmax + skin;
     int z0, z1;
@@ -253,32 +244,67 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
             if (static_cast<std::size_t>(j) <= i) continue;
             const double cut = p.radius[i] + p.radius[j] + skin;
             if ((p.position[j] + shift - xi).squaredNorm() >= cut * cut) continue;
-            if (!fill) {
-              ++count;
-              continue;
-            }
-            out.first.push_back(static_cast<std::uint32_t>(i));
-            out.second.push_back(static_cast<std::uint32_t>(j));
-            out.image.push_back(im);
-            // Carry the history of the same pair from the old list (same i, same j:
-            // with the minimum-image box at most one image of j can touch i).
-            contact::History h;
-            if (i + 1 < old_first_offset_.size()) {
-              for (std::uint32_t k = old_first_offset_[i]; k < old_first_offset_[i + 1]; ++k) {
-                if (old_second_[k] == static_cast<std::uint32_t>(j)) {
-                  h.shear_force = old_history_[2 * k];
-                  h.rolling_moment = old_history_[2 * k + 1];
-                  break;
-                }
-              }
-            }
-            out.history.push_back(h);
+            visit(static_cast<std::uint32_t>(j), im);
           }
         }
       }
     }
-    if (fill) out.first_offset[i + 1] = static_cast<std::uint32_t>(out.first.size());
+  };
+
+  // Two passes over contiguous runs of particles, one per thread: count each particle's
+  // pairs, then fill them in at their offsets. Each particle's pairs and their order are
+  // those of one thread, so the list is the same whatever the thread count; the build is
+  // serial work between steps otherwise (with 4 builds in 10,000 steps of the shared
+  // workload, about 1 % of a two-thread run).
+  const long long count_n = static_cast<long long>(n);
+  const int build_threads = n >= kThreadedBuildFrom ? std::max(1, threads_) : 1;
+#pragma omp parallel for num_threads(build_threads) schedule(static) if (build_threads > 1)
+  for (long long ii = 0; ii < count_n; ++ii) {
+    std::uint32_t c = 0;
+    for_each_neighbor(static_cast<std::size_t>(ii), [&](std::uint32_t, const Image&) { ++c; });
+    out.first_offset[ii + 1] = c;
   }
+  for (std::size_t i = 0; i < n; ++i) out.first_offset[i + 1] += out.first_offset[i];
+  const std::size_t count = out.first_offset[n];
+  // Reserved with a little room: vectors grown by doubling would hold up to twice the
+  // memory. A rebuild is rare; memory per particle counts.
+  if (count > out.first.capacity()) {
+    const std::size_t room = count + count / 16 + 16;
+    out.first.reserve(room);
+    out.second.reserve(room);
+    out.image.reserve(room);
+    out.history.reserve(room);
+    out.state.reserve(room);
+    out.force.reserve(room);
+  }
+  out.first.resize(count);
+  out.second.resize(count);
+  out.image.resize(count);
+  out.history.resize(count);
+#pragma omp parallel for num_threads(build_threads) schedule(static) if (build_threads > 1)
+  for (long long ii = 0; ii < count_n; ++ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    std::uint32_t k = out.first_offset[i];
+    const bool had = i + 1 < old_first_offset_.size();
+    for_each_neighbor(i, [&](std::uint32_t j, const Image& im) {
+      out.first[k] = static_cast<std::uint32_t>(i);
+      out.second[k] = j;
+      out.image[k] = im;
+      // Carry the history of the same pair from the old list (same i, same j: with the
+      // minimum-image box at most one image of j can touch i).
+      contact::History h;
+      if (had) {
+        for (std::uint32_t q = old_first_offset_[i]; q < old_first_offset_[i + 1]; ++q) {
+          if (old_second_[q] == j) {
+            h.shear_force = old_history_[2 * q];
+            h.rolling_moment = old_history_[2 * q + 1];
+            break;
+          }
+        }
+      }
+      out.history[k] = h;
+      ++k;
+    });
   }
   const std::size_t m = out.first.size();
   // A pair that carries history was touching: flag it so that the force loop clears

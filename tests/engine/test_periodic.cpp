@@ -194,6 +194,43 @@ TEST(NeighborList, a_sheared_cell_finds_every_contact) {
   EXPECT_GE(sim.neighbor_builds() - builds0, 4u);  // the criterion was exercised
 }
 
+TEST(NeighborList, two_threads_build_the_list_of_one) {
+  // Past kThreadedBuildFrom particles the build counts and fills runs of particles on
+  // each thread: the pairs, their order and the history carried over must be the one
+  // thread's, at the first build and at a rebuild of a sheared cell with contacts.
+  Simulation sim = test::dense_periodic_packing(1200, 0.6, 1);
+  test::start_simple_shear(sim, 200.0);
+  sim.step(200);
+  ASSERT_GT(sim.contact_count(), 1000u);
+  PairList lists[2];
+  for (int t = 0; t < 2; ++t) {
+    Particles p = sim.particles();
+    PeriodicCell cell = sim.cell();
+    NeighborList list;
+    list.set_threads(t + 1);
+    list.build(p, cell, {}, 2e-4);
+    // The same particles moved a little: history is carried from the first list.
+    for (std::size_t i = 0; i < p.size(); ++i) p.position[i] += Vec3(1e-6 * std::sin(i), 0.0, 1e-6 * std::cos(i));
+    for (std::size_t k = 0; k < list.pairs().size(); ++k)
+      if (k % 3 == 0) list.pairs().history[k].shear_force = Vec3(1.0 + k, 0.0, 0.0);
+    list.build(p, cell, {}, 2e-4);
+    lists[t] = list.pairs();
+  }
+  ASSERT_GT(lists[0].size(), 2000u);
+  EXPECT_EQ(lists[1].first, lists[0].first);
+  EXPECT_EQ(lists[1].second, lists[0].second);
+  EXPECT_EQ(lists[1].first_offset, lists[0].first_offset);
+  ASSERT_EQ(lists[1].size(), lists[0].size());
+  std::size_t carried = 0;
+  for (std::size_t k = 0; k < lists[0].size(); ++k) {
+    ASSERT_EQ(lists[1].image[k], lists[0].image[k]) << k;
+    ASSERT_EQ(lists[1].history[k].shear_force, lists[0].history[k].shear_force) << k;
+    ASSERT_EQ(lists[1].state[k], lists[0].state[k]) << k;
+    carried += lists[0].history[k].shear_force.x() >= 1.0;
+  }
+  EXPECT_GT(carried, lists[0].size() / 4);  // the carry was exercised
+}
+
 // Two spheres closing on each other, checked against brute force on every step: a pair
 // found apart is not screened again until the pairs' approach bound (contacts.h) has grown
 // by its gap, and these tests fail if the bound grows by less than the pair really closes
