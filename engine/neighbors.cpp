@@ -146,10 +146,6 @@ bool NeighborList::stale(double max_nonaffine, double max_displacement, const Pe
 void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, double skin) {
   const std::size_t n = p.size();
   PairList& out = pairs_;
-  out.first.clear();
-  out.second.clear();
-  out.image.clear();
-  out.history.clear();
   out.first_offset.assign(n + 1, 0);
 
   double rmax = 0.0;
@@ -277,6 +273,7 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
     out.state.reserve(room);
     out.force.reserve(room);
   }
+  // Every entry is written below (resizing without clearing zeroes only the new ones).
   out.first.resize(count);
   out.second.resize(count);
   out.image.resize(count);
