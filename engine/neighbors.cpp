@@ -273,11 +273,14 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
     out.state.reserve(room);
     out.force.reserve(room);
   }
-  // Every entry is written below (resizing without clearing zeroes only the new ones).
+  // Every entry is written below, on the build's threads (resizing without clearing
+  // zeroes only the new ones).
   out.first.resize(count);
   out.second.resize(count);
   out.image.resize(count);
   out.history.resize(count);
+  out.state.resize(count);
+  out.force.resize(count);
 #pragma omp parallel for num_threads(build_threads) schedule(static) if (build_threads > 1)
   for (long long ii = 0; ii < count_n; ++ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
@@ -300,18 +303,13 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
         }
       }
       out.history[k] = h;
+      // A pair that carries history was touching: flag it so that the force loop clears
+      // that history if the pair has come apart (it skips pairs already flagged apart).
+      out.state[k] = (h.shear_force.squaredNorm() > 0.0 || h.rolling_moment.squaredNorm() > 0.0) ? kTouching : 0;
+      out.force[k] = Vec3::Zero();
       ++k;
     });
   }
-  const std::size_t m = out.first.size();
-  // A pair that carries history was touching: flag it so that the force loop clears
-  // that history if the pair has come apart (it skips pairs already flagged apart).
-  out.state.resize(m);
-  for (std::size_t k = 0; k < m; ++k) {
-    const contact::History& h = out.history[k];
-    out.state[k] = (h.shear_force.squaredNorm() > 0.0 || h.rolling_moment.squaredNorm() > 0.0) ? kTouching : 0;
-  }
-  out.force.assign(m, Vec3::Zero());
 }
 
 void NeighborList::set_threads(int threads) {
