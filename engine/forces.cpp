@@ -161,8 +161,8 @@ void evaluate_batch(Batch& b, const PairMixing& mix, bool ratio_damping, double 
 #define SHEARLAB_PAIR_ARGS first, second, image, history, state, pair_force, screen_at
 #define SHEARLAB_PARTICLE_ARRAYS                                                                   \
   const Vec3 *__restrict x, const Vec3 *__restrict v, const Vec3 *__restrict w,                    \
-      const double *__restrict r, const double *__restrict mass, const double *__restrict mu_r
-#define SHEARLAB_PARTICLE_ARGS x, v, w, r, mass, mu_r
+      const PairBody *__restrict body
+#define SHEARLAB_PARTICLE_ARGS x, v, w, body
 
 // The rare redo of one lane whose contact plane turned by a large angle: from its old
 // history, with the exact rescale.
@@ -262,9 +262,9 @@ SHEARLAB_INLINE void fill_lane(Batch& b, std::uint32_t k, std::uint32_t i, std::
   b.pair[l] = k;
   b.dx[l] = d.x(), b.dy[l] = d.y(), b.dz[l] = d.z();
   b.dist2[l] = dist2;
-  b.ri[l] = r[i], b.rj[l] = r[j];
-  b.mi[l] = mass[i], b.mj[l] = mass[j];
-  b.mui[l] = mu_r[i], b.muj[l] = mu_r[j];
+  b.ri[l] = body[i].radius, b.rj[l] = body[j].radius;
+  b.mi[l] = body[i].mass, b.mj[l] = body[j].mass;
+  b.mui[l] = body[i].rolling_friction, b.muj[l] = body[j].rolling_friction;
   (void)x;
   const Vec3 dv = v[j] - v[i];
   const Vec3 u = imaged ? cell.image_velocity(im) : Vec3(Vec3::Zero());
@@ -345,9 +345,7 @@ template <bool Rolling, bool Prefetch>
         __builtin_prefetch(&x[jp]);
         __builtin_prefetch(&v[jp]);
         __builtin_prefetch(&w[jp]);
-        __builtin_prefetch(&r[jp]);
-        __builtin_prefetch(&mass[jp]);
-        __builtin_prefetch(&mu_r[jp]);
+        __builtin_prefetch(&body[jp]);
         if (fsum) {
           __builtin_prefetch(&fsum[jp], 1);
           __builtin_prefetch(&tsum[jp], 1);
@@ -358,7 +356,7 @@ template <bool Rolling, bool Prefetch>
       const bool imaged = (im[0] | im[1] | im[2]) != 0;
       const Vec3 shift = imaged ? cell.image_shift(im) : Vec3(Vec3::Zero());
       const Vec3 d = x[j] + shift - x[i];
-      const double rsum = r[i] + r[j];
+      const double rsum = body[i].radius + body[j].radius;
       const double dist2 = d.squaredNorm();
       if (dist2 >= rsum * rsum) {
         found_apart(b, k, dist2, rsum, history, state, pair_force, screen_at);
@@ -449,8 +447,7 @@ std::size_t pair_range(PairChunks<Rolling> chunks, std::size_t k_begin, std::siz
     if (!take(k0)) break;
     chunks(k0, k1, b, mix, ratio_damping, cell, dt, record, first, pairs.second.data(), pairs.image.data(),
            pairs.history.data(), pairs.state.data(), pairs.force.data(), pairs.screen_at.data(), p.position.data(),
-           p.velocity.data(), p.angular_velocity.data(), p.radius.data(), p.mass.data(),
-           p.rolling_friction.data(), p.force.data(), p.torque.data(), energy);
+           p.velocity.data(), p.angular_velocity.data(), p.pair_body.data(), p.force.data(), p.torque.data(), energy);
     if (passed.in_loop && k1 < k_end) passed.pass(first[b.n > 0 ? b.pair[0] : k1]);
     k0 = k1;
   }

@@ -27,13 +27,21 @@ struct HugePageAllocator {
   HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
   T* allocate(std::size_t n) {
     const std::size_t bytes = n * sizeof(T);
-    if (bytes < kHugePageBytes) return static_cast<T*>(::operator new(bytes));
+    if (bytes < kHugePageBytes) {
+      if constexpr (alignof(T) > __STDCPP_DEFAULT_NEW_ALIGNMENT__)
+        return static_cast<T*>(::operator new(bytes, std::align_val_t{alignof(T)}));
+      else
+        return static_cast<T*>(::operator new(bytes));
+    }
     return static_cast<T*>(allocate_on_huge_pages(bytes));
   }
   void deallocate(T* p, std::size_t n) noexcept {
-    if (n * sizeof(T) < kHugePageBytes)
-      ::operator delete(p);
-    else
+    if (n * sizeof(T) < kHugePageBytes) {
+      if constexpr (alignof(T) > __STDCPP_DEFAULT_NEW_ALIGNMENT__)
+        ::operator delete(p, std::align_val_t{alignof(T)});
+      else
+        ::operator delete(p);
+    } else
       free_from_huge_pages(p);
   }
   friend bool operator==(const HugePageAllocator&, const HugePageAllocator&) { return true; }

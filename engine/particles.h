@@ -20,6 +20,17 @@ struct ParticleSpec {
   std::int64_t id = -1;  // caller's label; -1 = the index
 };
 
+// The three constants of a particle that the pair loop reads for both bodies of every
+// contact, side by side: a particle met by index then costs one cache line for them instead
+// of one in each of three arrays (past the caches: 1.4 % faster at 135,000 particles,
+// docs/performance.md, thirteenth round). A copy of radius, mass and rolling_friction, kept
+// in step by Particles::sync_pair_body wherever those change.
+struct alignas(32) PairBody {
+  double radius = 0.0;
+  double mass = 0.0;
+  double rolling_friction = 0.0;
+};
+
 // Spheres in structure-of-arrays storage. Indices are stable: the engine never
 // reorders particles, so index i is the same sphere for the whole run. The arrays the
 // step reads go on huge pages once they are that large (engine/huge_pages.h).
@@ -38,12 +49,18 @@ struct Particles {
   HugePageVector<double> rolling_friction;  // mu_r
   std::vector<double> sphericity;        // S
   std::vector<std::int64_t> id;
+  HugePageVector<PairBody> pair_body;  // derived: radius, mass, rolling_friction (above)
   // The wall each particle is attached to (moved rigidly with it, its loads the wall's:
   // engine/attached_particles.h), -1 for a free particle. Empty while none is attached, so
   // a run without attached particles holds and stores nothing more.
   std::vector<std::int32_t> driver_wall;
 
   std::size_t size() const { return radius.size(); }
+  void sync_pair_body(std::size_t i) { pair_body.at(i) = {radius[i], mass[i], rolling_friction[i]}; }
+  void sync_pair_body() {
+    pair_body.resize(size());
+    for (std::size_t i = 0; i < size(); ++i) sync_pair_body(i);
+  }
   bool attached(std::size_t i) const { return !driver_wall.empty() && driver_wall[i] >= 0; }
   bool empty() const { return radius.empty(); }
 };

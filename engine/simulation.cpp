@@ -76,6 +76,7 @@ std::size_t Simulation::add_particle(const ParticleSpec& s) {
   p.rolling_friction.push_back(s.rolling_friction);
   p.sphericity.push_back(s.sphericity);
   p.id.push_back(s.id >= 0 ? s.id : static_cast<std::int64_t>(i));
+  p.pair_body.emplace_back();
   if (!p.driver_wall.empty()) p.driver_wall.push_back(-1);
   set_radius(i, s.radius);
   return i;
@@ -88,6 +89,7 @@ void Simulation::set_radius(std::size_t i, double r) {
   p.mass[i] = m;
   p.inv_mass[i] = 1.0 / m;
   p.inv_inertia[i] = 1.0 / (0.4 * m * r * r);
+  p.sync_pair_body(i);
   neighbors_.invalidate();
   if (settings_.timestep <= 0.0) dt_ = 0.0;  // the automatic timestep depends on the sizes
 }
@@ -401,7 +403,7 @@ std::size_t Simulation::memory_bytes() const {
                   capacity_bytes(p.force) + capacity_bytes(p.torque) + capacity_bytes(p.radius) +
                   capacity_bytes(p.density) + capacity_bytes(p.mass) + capacity_bytes(p.inv_mass) +
                   capacity_bytes(p.inv_inertia) + capacity_bytes(p.rolling_friction) +
-                  capacity_bytes(p.sphericity) + capacity_bytes(p.id) +
+                  capacity_bytes(p.sphericity) + capacity_bytes(p.id) + capacity_bytes(p.pair_body) +
                   capacity_bytes(p.driver_wall) + capacity_bytes(attached_);
   b += neighbors_.memory_bytes();
   b += capacity_bytes(force_chunks_) + capacity_bytes(motion_scratch_.chunks);

@@ -73,7 +73,10 @@ class Simulation {
   void set_angular_velocity(std::size_t i, const Vec3& w) { particles_.angular_velocity.at(i) = w; }
   void set_position(std::size_t i, const Vec3& x);  // forces a neighbour rebuild
   void set_radius(std::size_t i, double r);         // radius growth; mass follows; rebuild
-  void set_rolling_friction(std::size_t i, double mu_r) { particles_.rolling_friction.at(i) = mu_r; }
+  void set_rolling_friction(std::size_t i, double mu_r) {
+    particles_.rolling_friction.at(i) = mu_r;
+    particles_.sync_pair_body(i);
+  }
   // Attaches particle i to wall w for good (a grain glued to a plate): from the next step it
   // moves rigidly with the wall and its loads are the wall's (engine/attached_particles.h).
   void attach_to_wall(std::size_t i, std::size_t w);

@@ -244,6 +244,7 @@ Simulation load_checkpoint(const std::string& path) {
   f.read("/particles/rolling_friction", p.rolling_friction);
   f.read("/particles/sphericity", p.sphericity);
   f.read("/particles/id", p.id);
+  p.sync_pair_body();
   // Absent in files written before particles could be attached to walls (and in runs with none).
   if (f.exists("/particles/driver_wall")) {
     std::vector<std::int64_t> driver;

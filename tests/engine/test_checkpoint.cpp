@@ -1,6 +1,8 @@
 // A run split at a checkpoint and restarted equals the uninterrupted run bit for bit.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 
 #include "core/errors.h"
 #include "engine/io/checkpoint.h"
@@ -23,6 +25,35 @@ TEST(Checkpoint, restart_of_a_sheared_periodic_run_is_bit_identical) {
   b.step(4000);
   test::expect_identical_states(a, b);
   EXPECT_EQ(a.rng()(), b.rng()());
+}
+
+// The pair loop reads radius, mass and mu_r from a copy side by side (Particles::pair_body):
+// a mu_r set mid-run must reach it as it does a run restarted from the arrays. And the
+// change must matter, or the comparison shows nothing.
+TEST(Checkpoint, a_rolling_friction_set_mid_run_acts_as_in_a_run_restarted_with_it) {
+  shearlab::test::TempDir dir;
+  Simulation a = test::dense_periodic_packing(300, 0.6, 1);
+  test::start_simple_shear(a, 10.0);
+  a.step(1000);
+  save_checkpoint(a, (dir / "before.h5").string());
+  const double at_change = a.energy().ledger.rolling_dissipated;
+  Simulation unchanged = load_checkpoint((dir / "before.h5").string());
+  for (std::size_t i = 0; i < a.particle_count(); ++i) a.set_rolling_friction(i, 0.5 + 1e-3 * (i % 7));
+  for (std::size_t i = 0; i < a.particle_count(); ++i) {
+    EXPECT_EQ(a.particles().pair_body[i].rolling_friction, a.particles().rolling_friction[i]);
+    EXPECT_EQ(a.particles().pair_body[i].radius, a.particles().radius[i]);
+    EXPECT_EQ(a.particles().pair_body[i].mass, a.particles().mass[i]);
+  }
+  save_checkpoint(a, (dir / "cp.h5").string());
+  Simulation b = load_checkpoint((dir / "cp.h5").string());
+  a.step(1000);
+  b.step(1000);
+  unchanged.step(1000);
+  test::expect_identical_states(a, b);
+  // (A higher limit slips less: less is dissipated in rolling.)
+  const double rolled = a.energy().ledger.rolling_dissipated - at_change;
+  const double before = unchanged.energy().ledger.rolling_dissipated - at_change;
+  EXPECT_LT(rolled, 0.8 * before) << rolled << " against " << before;
 }
 
 TEST(Checkpoint, restart_with_walls_gravity_and_damping_is_bit_identical) {

@@ -44,6 +44,20 @@ TEST(HugePages, a_small_array_is_an_ordinary_allocation) {
   EXPECT_EQ(w, v);
 }
 
+// Elements aligned beyond what operator new gives (PairBody: 32 bytes, so that none spans
+// two cache lines) keep their alignment in small arrays as in large ones.
+TEST(HugePages, over_aligned_elements_keep_their_alignment) {
+  struct alignas(32) Wide {
+    double a[3];
+  };
+  for (std::size_t n : {std::size_t{1}, std::size_t{3}, std::size_t{1000}, kHugePageBytes / sizeof(Wide) + 5}) {
+    HugePageVector<Wide> v(n);
+    EXPECT_EQ(address(v.data()) % 32, 0u) << n;
+    v.back().a[2] = 4.0;
+    EXPECT_EQ(v.back().a[2], 4.0);
+  }
+}
+
 // Where the kernel hands out transparent huge pages on request, a large array written
 // through is backed by them (at least one whole huge page of it). Skipped where THP is off.
 TEST(HugePages, a_large_array_is_backed_by_huge_pages_where_the_kernel_offers_them) {
