@@ -164,10 +164,18 @@ struct Result {
   std::uint64_t builds = 0;
   double pairs_per_particle = 0.0;
   std::vector<GatheredSums::PhaseClock> phases;  // per thread (threaded runs)
+  std::uint64_t steps = 0, steps_prefetched = 0, prefetch_trials = 0;  // engine/prefetch_choice.h
+  bool prefetch_tuned = false;
 };
 
 // Microseconds per step of each phase of the threaded step, per thread (--phases).
-void print_phases(const std::vector<GatheredSums::PhaseClock>& phases) {
+void print_phases(const Result& r) {
+  std::printf("  pair loop prefetched in %llu of %llu steps (%s)\n",
+              static_cast<unsigned long long>(r.steps_prefetched), static_cast<unsigned long long>(r.steps),
+              r.prefetch_tuned
+                  ? ("chosen by timing both ways, " + std::to_string(r.prefetch_trials) + " trials").c_str()
+                  : "by the list's size");
+  const std::vector<GatheredSums::PhaseClock>& phases = r.phases;
   for (std::size_t t = 0; t < phases.size(); ++t) {
     const GatheredSums::PhaseClock& c = phases[t];
     const double per_step = c.steps > 0 ? 1e6 / static_cast<double>(c.steps) : 0.0;
@@ -222,6 +230,10 @@ Result run_once(const std::vector<ParticleSpec>& specs, double side, bool rollin
   r.builds = sim.neighbor_builds();
   r.pairs_per_particle = static_cast<double>(sim.pair_list_size()) / static_cast<double>(sim.particle_count());
   r.phases = sim.thread_phase_clocks();
+  r.steps = sim.prefetch_choice().steps();
+  r.steps_prefetched = sim.prefetch_choice().steps_prefetched();
+  r.prefetch_trials = sim.prefetch_choice().trials();
+  r.prefetch_tuned = sim.prefetch_choice().tuned();
   return r;
 }
 
@@ -289,7 +301,7 @@ void run_bench(const BenchOptions& o) {
                   work / median, work / cpu, last.mean_stress,
                   last.shear_stress, last.coordination, last.pairs_per_particle, last.bytes_per_particle,
                   static_cast<unsigned long long>(last.builds));
-      if (o.phases) print_phases(last.phases);
+      if (o.phases) print_phases(last);
       std::fflush(stdout);
     }
   }

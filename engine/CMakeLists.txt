@@ -6,6 +6,7 @@ add_library(shearlab_engine STATIC
   neighbors.cpp
   gathered_sums.cpp
   huge_pages.cpp
+  prefetch_choice.cpp
   forces.cpp
   integrator.cpp
   simulation.cpp

@@ -24,13 +24,9 @@ namespace {
 // root, divisions, the slip tests) left the core waiting; lanes keep it busy.
 constexpr int kLanes = 64;
 
-// Software prefetch in the pair loop, for lists past the caches: with 135,000 particles
-// (110 MB) the loop waited on the second particle's data and the pair's history (perf:
-// the first loads of each), and prefetching them kPrefetch pairs ahead ran 15-20 % faster
-// (`shearlab bench --tile 3`); with 5,000 (4 MB, mostly in the core's 2 MB L2 and the L3
-// slice next to it) the same prefetches cost 2-3 %. So they are on above kPrefetchFrom.
+// Software prefetch in the pair loop (kPrefetch pairs ahead; on or off per call:
+// PairPrefetch, forces.h).
 constexpr std::size_t kPrefetch = 16;
-constexpr std::size_t kPrefetchFrom = 20000;  // particles
 
 // Page-aligned: the batch lives on the stack, and where it fell relative to a 4 KiB page
 // moved with unrelated changes to the callers' frames; the same pair loop and lane pass
@@ -423,10 +419,9 @@ struct PassedBlocks {
 template <bool Rolling>
 using PairChunks = decltype(&pair_chunks<Rolling, false>);
 
-// The pair loop for a run of n particles: with prefetching past the caches (kPrefetchFrom).
 template <bool Rolling>
-PairChunks<Rolling> pair_chunks_for(std::size_t n) {
-  return n >= kPrefetchFrom ? pair_chunks<Rolling, true> : pair_chunks<Rolling, false>;
+PairChunks<Rolling> pair_chunks_for(bool prefetch) {
+  return prefetch ? pair_chunks<Rolling, true> : pair_chunks<Rolling, false>;
 }
 
 // Passes 1 to 3 over the pairs [k_begin, k_end), k_begin at the start of an energy chunk
@@ -471,7 +466,8 @@ SHEARLAB_INLINE void start_batch(Batch& b, const PairList& pairs) {
 // One thread: the whole list as a single range, the loads summed at once.
 template <bool Rolling>
 void serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing& mix, double dt,
-                                   PairList& pairs, EnergyIncrement* chunk_sums, bool record, RangeDone done) {
+                                   PairList& pairs, EnergyIncrement* chunk_sums, bool record, RangeDone done,
+                                   bool prefetch) {
   const std::size_t n = p.size();
   for (std::size_t i = 0; i < n; ++i) {
     p.force[i].setZero();
@@ -486,7 +482,7 @@ void serial_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing
     passed.end = (n + kParticleBlock - 1) / kParticleBlock;
     passed.in_loop = n < kPassFrom;
   }
-  pair_range<Rolling>(pair_chunks_for<Rolling>(n), 0, pairs.size(), false, all_chunks, b, mix,
+  pair_range<Rolling>(pair_chunks_for<Rolling>(prefetch), 0, pairs.size(), false, all_chunks, b, mix,
                       mix.ratio_damping(), cell, dt, record, pairs, p, chunk_sums, passed);
 }
 
@@ -531,7 +527,7 @@ void publish(std::atomic<std::uint32_t>& pairs, std::uint32_t at) {
 template <bool Rolling>
 void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixing& mix, double dt,
                                      PairList& pairs, GatheredSums& sums, EnergyIncrement* chunk_sums, int threads,
-                                     bool record, RangeDone done) {
+                                     bool record, RangeDone done, bool prefetch) {
   const bool ratio_damping = mix.ratio_damping();
   const std::size_t n = p.size();
   Vec3* pair_force = pairs.force.data();
@@ -561,7 +557,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
   Vec3* torques = sums.torques.data();
   Vec3* fsum = p.force.data();
   Vec3* tsum = p.torque.data();
-  const auto chunks = pair_chunks_for<Rolling>(n);
+  const auto chunks = pair_chunks_for<Rolling>(prefetch);
   const bool pass_in_loop = n < kPassFrom;
   const std::size_t parts = sums.parts();
   double* pair_seconds = sums.pair_seconds.data();
@@ -792,21 +788,23 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
 
 EnergyIncrement compute_pair_forces(Particles& p, const PeriodicCell& cell_in, const ContactModel& model, double dt,
                                     PairList& pairs, GatheredSums& sums, std::vector<EnergyIncrement>& chunks,
-                                    int threads, bool record_pair_forces, RangeDone done) {
+                                    int threads, bool record_pair_forces, RangeDone done, PairPrefetch prefetch) {
   const PairMixing mix(model);
+  const bool fetch = prefetch == PairPrefetch::by_size ? p.size() >= kPrefetchFrom : prefetch == PairPrefetch::on;
   const PeriodicCell cell = cell_in;
   const std::size_t nchunks = (pairs.size() + kPairChunk - 1) / kPairChunk;
   if (chunks.size() < nchunks) chunks.resize(nchunks);
   const bool rolling = model.rolling_resistance;
   if (threads <= 1 || sums.parts() < 2) {
     if (rolling)
-      serial_pair_forces<true>(p, cell, mix, dt, pairs, chunks.data(), record_pair_forces, done);
+      serial_pair_forces<true>(p, cell, mix, dt, pairs, chunks.data(), record_pair_forces, done, fetch);
     else
-      serial_pair_forces<false>(p, cell, mix, dt, pairs, chunks.data(), record_pair_forces, done);
+      serial_pair_forces<false>(p, cell, mix, dt, pairs, chunks.data(), record_pair_forces, done, fetch);
   } else if (rolling) {
-    gathered_pair_forces<true>(p, cell, mix, dt, pairs, sums, chunks.data(), threads, record_pair_forces, done);
+    gathered_pair_forces<true>(p, cell, mix, dt, pairs, sums, chunks.data(), threads, record_pair_forces, done, fetch);
   } else {
-    gathered_pair_forces<false>(p, cell, mix, dt, pairs, sums, chunks.data(), threads, record_pair_forces, done);
+    gathered_pair_forces<false>(p, cell, mix, dt, pairs, sums, chunks.data(), threads, record_pair_forces, done,
+                                fetch);
   }
   // The chunks' sums in chunk order: the same total whoever computed each chunk.
   EnergyIncrement total;

@@ -49,9 +49,19 @@ struct RangeDone {
   void (*call)(void* context, std::size_t begin, std::size_t end) = nullptr;
   void* context = nullptr;
 };
+
+// Whether the pair loop prefetches each pair's second body and history some pairs ahead.
+// It changes no bit, only the speed. by_size: from kPrefetchFrom particles on: with
+// 135,000 particles (110 MB) the loop waited on the second body's data and the pair's
+// history, and prefetching them ran 15-20 % faster; with 5,000 (4 MB) one thread ran 2-3 %
+// slower with it. Threaded runs within the caches are left to measurement
+// (engine/prefetch_choice.h).
+constexpr std::size_t kPrefetchFrom = 20000;  // particles
+enum class PairPrefetch { by_size, on, off };
 EnergyIncrement compute_pair_forces(Particles& p, const PeriodicCell& cell, const ContactModel& model, double dt,
                                     PairList& pairs, GatheredSums& sums, std::vector<EnergyIncrement>& chunks,
-                                    int threads, bool record_pair_forces = true, RangeDone done = {});
+                                    int threads, bool record_pair_forces = true, RangeDone done = {},
+                                    PairPrefetch prefetch = PairPrefetch::by_size);
 
 // Fills the wall contact list and each wall's load (serial: walls touch few particles).
 EnergyIncrement compute_wall_forces(const Particles& p, const std::vector<Wall>& walls, const ContactModel& model,

@@ -57,6 +57,15 @@ struct Particles {
 
   std::size_t size() const { return radius.size(); }
   void sync_pair_body(std::size_t i) { pair_body.at(i) = {radius[i], mass[i], rolling_friction[i]}; }
+  // Gives back what push_back's doubling left unused (up to as much again as is used)
+  // once that is more than an eighth, so that a specimen added one particle at a time
+  // holds what it uses.
+  void shrink_to_fit() {
+    if (position.capacity() <= size() + size() / 8) return;
+    auto fit = [](auto&... v) { (v.shrink_to_fit(), ...); };
+    fit(position, velocity, angular_velocity, rotation, force, torque, radius, density, mass, inv_mass, inv_inertia,
+        rolling_friction, sphericity, id, driver_wall, pair_body);
+  }
   void sync_pair_body() {
     pair_body.resize(size());
     for (std::size_t i = 0; i < size(); ++i) sync_pair_body(i);

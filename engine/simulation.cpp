@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 
@@ -207,6 +208,12 @@ void Simulation::prepare() {
   resolve_timestep();
   threads_ = settings_.threads > 0 ? settings_.threads : omp_get_max_threads();
   neighbors_.set_threads(threads_);
+  particles_.shrink_to_fit();
+  const bool past_caches = particles_.size() >= kPrefetchFrom, tuned = threads_ > 1 && !past_caches;
+  if (const int key = 2 * past_caches + tuned; key != prefetch_key_) {
+    prefetch_.reset(tuned, past_caches);
+    prefetch_key_ = key;
+  }
   if (settings_.skin > 0.0) {
     skin_ = settings_.skin;
   } else {
@@ -255,9 +262,14 @@ void Simulation::step(std::uint64_t n) {
           compute_wall_forces(particles_, walls_, settings_.contact, dt_, neighbors_.wall_contacts(), wall_loads_);
     prepare_motion(motion_scratch_, particles_.size());
     AdvanceRange advance{this, &motion};
+    const auto pairs_start = std::chrono::steady_clock::now();
     EnergyIncrement e = compute_pair_forces(particles_, cell_, settings_.contact, dt_, neighbors_.pairs(),
                                             neighbors_.gathered_sums(), force_chunks_, threads_,
-                                            /*record_pair_forces=*/s + 1 == n, {&AdvanceRange::call, &advance});
+                                            /*record_pair_forces=*/s + 1 == n, {&AdvanceRange::call, &advance},
+                                            prefetch_.prefetch() ? PairPrefetch::on : PairPrefetch::off);
+    prefetch_.record(prefetch_.tuned()
+                         ? std::chrono::duration<double>(std::chrono::steady_clock::now() - pairs_start).count()
+                         : 0.0);
     if (!walls_.empty()) e += wall_energy;
     const MotionIncrement mi = motion_increment(motion_scratch_, particles_.size());
     max_displacement_ = mi.max_displacement;

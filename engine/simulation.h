@@ -14,6 +14,7 @@
 #include "engine/forces.h"
 #include "engine/integrator.h"
 #include "engine/neighbors.h"
+#include "engine/prefetch_choice.h"
 #include "engine/particles.h"
 #include "engine/walls.h"
 
@@ -121,6 +122,8 @@ class Simulation {
   void set_gravity(const Vec3& g) { settings_.gravity = g; }
   void set_contact_model(const ContactModel& m);
   std::uint64_t neighbor_builds() const { return neighbors_.builds(); }
+  // Whether the pair loop prefetched, step by step, and how that was chosen (prefetch_choice.h).
+  const PrefetchChoice& prefetch_choice() const { return prefetch_; }
   std::size_t pair_list_size() const { return neighbors_.pairs().size(); }  // Verlet pairs, touching or not
   // Threaded runs: the seconds each thread spent in each phase of the step (empty on one
   // thread; gathered_sums.h).
@@ -179,6 +182,8 @@ class Simulation {
   std::mt19937_64 rng_;
   std::vector<EnergyIncrement> force_chunks_;
   MotionScratch motion_scratch_;
+  PrefetchChoice prefetch_;
+  int prefetch_key_ = -1;  // the (size, threads) case prefetch_ was set up for
 };
 
 template <class F>

@@ -24,3 +24,5 @@ shearlab_add_test(NAME test_engine_huge_pages LABELS unit
   SOURCES test_huge_pages.cpp LIBS shearlab::engine)
 shearlab_add_test(NAME test_engine_pair_loop LABELS unit
   SOURCES test_pair_loop.cpp LIBS shearlab::engine)
+shearlab_add_test(NAME test_engine_prefetch_choice LABELS unit
+  SOURCES test_prefetch_choice.cpp LIBS shearlab::engine)
