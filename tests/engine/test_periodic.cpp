@@ -110,6 +110,11 @@ TEST(Determinism, one_and_two_threads_give_bit_identical_states) {
   const Simulation b = test::sheared_dense_packing(600, 2, 3000);
   ASSERT_GT(a.neighbor_builds(), 1u);
   test::expect_identical_states(a, b);
+  // The two-thread run prefetched in some steps and not in others (its trials run both
+  // ways: engine/prefetch_choice.h), and the bits are those of one thread all the same.
+  EXPECT_TRUE(b.prefetch_choice().tuned());
+  EXPECT_GT(b.prefetch_choice().steps_prefetched(), 0u);
+  EXPECT_LT(b.prefetch_choice().steps_prefetched(), b.prefetch_choice().steps());
 }
 
 TEST(ContactHistory, survives_neighbour_rebuilds) {
