@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "engine/contact/mixing.h"
+#include "engine/write_prefetch.h"
 
 namespace shearlab::engine {
 
@@ -21,8 +22,10 @@ inline Vec3 local_damping(const Vec3& f, const Vec3& rate, double alpha) {
 // Chunks [c0, c1) of kMotionChunk particles (the last may be short).
 // Attached: some particles move with their walls (engine/attached_particles.h): their sums
 // are stored, they are not integrated. A template, so that runs without them compile to
-// the loop as it was (a test per particle in it measured 5-8 % slower on one thread).
-template <bool Attached>
+// the loop as it was (a test per particle in it measured 5-8 % slower on one thread); so
+// is ForWrite (MotionSettings::prefetch_for_write), for the same reason.
+constexpr std::size_t kWriteAhead = 8;  // particles
+template <bool Attached, bool ForWrite>
 void advance_chunks(Particles& p, const WallContactList& walls, const MotionSettings& s,
                     const HugePageVector<Vec3>& reference, MotionScratch::Chunk* chunks, std::size_t c0,
                     std::size_t c1) {
@@ -36,6 +39,16 @@ void advance_chunks(Particles& p, const WallContactList& walls, const MotionSett
     MotionScratch::Chunk sum;
     const std::size_t end = std::min(n, (c + 1) * kMotionChunk);
     for (std::size_t i = c * kMotionChunk; i < end; ++i) {
+      if constexpr (ForWrite) {
+        // (Within the chunk: the next chunk may be another thread's.)
+        if (i + kWriteAhead < end) {
+          prefetch_for_write(&p.position[i + kWriteAhead]);
+          prefetch_for_write(&p.velocity[i + kWriteAhead]);
+          prefetch_for_write(&p.angular_velocity[i + kWriteAhead]);
+          prefetch_for_write(&p.force[i + kWriteAhead]);
+          prefetch_for_write(&p.torque[i + kWriteAhead]);
+        }
+      }
       Vec3 f = p.force[i];  // the pair sums (compute_pair_forces), then the walls
       Vec3 t = p.torque[i];
       for (std::uint32_t k = walls.particle_offset[i]; k < walls.particle_offset[i + 1]; ++k) {
@@ -87,10 +100,13 @@ void advance_chunks(Particles& p, const WallContactList& walls, const MotionSett
 
 void advance_chunks(Particles& p, const WallContactList& walls, const MotionSettings& s,
                     const HugePageVector<Vec3>& reference, MotionScratch& scratch, std::size_t c0, std::size_t c1) {
+  MotionScratch::Chunk* chunks = scratch.chunks.data();
   if (p.driver_wall.empty())
-    advance_chunks<false>(p, walls, s, reference, scratch.chunks.data(), c0, c1);
+    s.prefetch_for_write ? advance_chunks<false, true>(p, walls, s, reference, chunks, c0, c1)
+                         : advance_chunks<false, false>(p, walls, s, reference, chunks, c0, c1);
   else
-    advance_chunks<true>(p, walls, s, reference, scratch.chunks.data(), c0, c1);
+    s.prefetch_for_write ? advance_chunks<true, true>(p, walls, s, reference, chunks, c0, c1)
+                         : advance_chunks<true, false>(p, walls, s, reference, chunks, c0, c1);
 }
 
 std::size_t motion_chunks(std::size_t n) { return (n + kMotionChunk - 1) / kMotionChunk; }

@@ -10,6 +10,7 @@
 #include "core/errors.h"
 #include "engine/attached_particles.h"
 #include "engine/contact/law.h"
+#include "engine/write_prefetch.h"
 
 namespace shearlab::engine {
 
@@ -238,6 +239,7 @@ void Simulation::step(std::uint64_t n) {
   if (n == 0) return;
   prepare();
   MotionSettings motion{dt_, settings_.local_damping, settings_.gravity};
+  motion.prefetch_for_write = threads_ > 1 && write_prefetch_available();
   for (std::uint64_t s = 0; s < n; ++s) {
     if (neighbors_.stale(max_nonaffine_, max_displacement_, cell_, walls_, skin_)) {
       neighbors_.build(particles_, cell_, walls_, skin_);
