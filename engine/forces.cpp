@@ -8,6 +8,7 @@
 
 #include "engine/contact/lane_vec.h"
 #include "engine/contact/law.h"
+#include "engine/write_prefetch.h"
 
 namespace shearlab::engine {
 
@@ -65,6 +66,9 @@ struct alignas(4096) Batch {
   const std::uint8_t* chunk_owned = nullptr;  // GatheredSums::chunk_owned
   const std::uint8_t* continued = nullptr;    // GatheredSums::continued
   std::uint8_t part = 0;  // kShared: a chunk taken from another part (all kept per pair)
+  // Threaded, where the CPU has it: the lines of the loads kept per pair are fetched for
+  // writing (engine/write_prefetch.h; two threads on far cores 1.028 and 1.114, paired).
+  bool write_prefetch = false;
 };
 
 using contact::LaneVec;
@@ -331,6 +335,7 @@ template <bool Rolling, bool Prefetch>
     ++b.nseg;
     const std::size_t k0 = std::max(k_begin, c * kPairChunk), k1 = std::min(k_end, (c + 1) * kPairChunk);
     const std::size_t ns = pairs_to_screen(b, k0, k1, screen_at);
+    const bool kept_chunk = b.write_prefetch && (b.part == kShared || !b.chunk_owned[chunk]);
     for (std::size_t a = 0; a < ns; ++a) {
       const std::size_t k = b.screened[a];
       const std::uint32_t i = first[k];
@@ -357,6 +362,13 @@ template <bool Rolling, bool Prefetch>
       if (dist2 >= rsum * rsum) {
         found_apart(b, k, dist2, rsum, history, state, pair_force, screen_at);
         continue;
+      }
+      if (kept_chunk) {
+        // Its loads are kept per pair (write_back), in lines the other core read at its
+        // gather last step: fetched for writing now, a batch before the stores.
+        prefetch_for_write(&pair_force[k]);
+        prefetch_for_write(&b.torques[2 * k]);
+        prefetch_for_write(&b.torques[2 * k + 1]);
       }
       fill_lane(b, static_cast<std::uint32_t>(k), i, j, d, dist2, imaged, im, cell, history[k],
                 SHEARLAB_PARTICLE_ARGS);
@@ -558,6 +570,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
   Vec3* fsum = p.force.data();
   Vec3* tsum = p.torque.data();
   const auto chunks = pair_chunks_for<Rolling>(prefetch);
+  const bool write_prefetch = write_prefetch_available();
   const bool pass_in_loop = n < kPassFrom;
   const std::size_t parts = sums.parts();
   double* pair_seconds = sums.pair_seconds.data();
@@ -662,6 +675,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
     b.owner = owner;
     b.chunk_owned = sums.chunk_owned.data();
     b.continued = continued;
+    b.write_prefetch = write_prefetch;
     const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
     const double t_start = omp_get_wtime();

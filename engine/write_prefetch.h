@@ -15,10 +15,14 @@
 
 namespace shearlab::engine {
 
+// Asked once (CPUID may trap to the hypervisor in a virtual machine).
 inline bool write_prefetch_available() {
 #if defined(__x86_64__) || defined(__i386__)
-  unsigned a = 0, b = 0, c = 0, d = 0;
-  return __get_cpuid(0x80000001u, &a, &b, &c, &d) && (c & bit_PRFCHW) != 0;
+  static const bool available = [] {
+    unsigned a = 0, b = 0, c = 0, d = 0;
+    return __get_cpuid(0x80000001u, &a, &b, &c, &d) && (c & bit_PRFCHW) != 0;
+  }();
+  return available;
 #else
   return true;
 #endif
