@@ -66,8 +66,9 @@ struct alignas(4096) Batch {
   const std::uint8_t* chunk_owned = nullptr;  // GatheredSums::chunk_owned
   const std::uint8_t* continued = nullptr;    // GatheredSums::continued
   std::uint8_t part = 0;  // kShared: a chunk taken from another part (all kept per pair)
-  // Threaded, where the CPU has it: the lines of the loads kept per pair are fetched for
-  // writing (engine/write_prefetch.h; two threads on far cores 1.028 and 1.114, paired).
+  // Threaded and prefetching, where the CPU has it: the lines of the loads kept per pair
+  // are fetched for writing (engine/write_prefetch.h; two threads on far cores 1.028 and
+  // 1.114, paired).
   bool write_prefetch = false;
 };
 
@@ -570,7 +571,7 @@ void gathered_pair_forces(Particles& p, const PeriodicCell& cell, const PairMixi
   Vec3* fsum = p.force.data();
   Vec3* tsum = p.torque.data();
   const auto chunks = pair_chunks_for<Rolling>(prefetch);
-  const bool write_prefetch = write_prefetch_available();
+  const bool write_prefetch = prefetch && write_prefetch_available();  // with the loop's prefetching
   const bool pass_in_loop = n < kPassFrom;
   const std::size_t parts = sums.parts();
   double* pair_seconds = sums.pair_seconds.data();

@@ -20,9 +20,9 @@ struct MotionSettings {
   double affine_shear = 0.0;
   double affine_z0 = 0.0;
   double step_shear = 0.0;  // the cell's shear strain over this step alone (0 unsheared)
-  // Threaded steps: fetch each particle's lines for writing a few particles ahead
-  // (engine/write_prefetch.h; only where the CPU has it). One thread: 0.992 at 5,000
-  // particles, 1.004 at 135,000 (paired), so off there.
+  // Threaded steps that prefetch in the pair loop: fetch each particle's lines for writing
+  // a few particles ahead (engine/write_prefetch.h; only where the CPU has it). One
+  // thread: 0.992 at 5,000 particles, 1.004 at 135,000 (paired), so off there.
   bool prefetch_for_write = false;
 };
 

@@ -12,7 +12,10 @@
 // of kTrialSteps steps each way (which goes first alternates), then the way whose median
 // step was shorter holds for a while, doubling from kFirstHold to kLongestHold steps while
 // the trials keep choosing the same way, back to kFirstHold when they change it. The
-// steps spent the slower way cost about 1 % of a difference under 5 %.
+// steps spent the slower way cost about 1 % of a difference under 5 %. The threaded step's
+// write prefetches (engine/write_prefetch.h) go with this choice: they too gained on far
+// cores (4-9 %), and on near ones the build with them ran about 2 % behind the one
+// without (5 rounds), as prefetching did there (4 %).
 #include <array>
 #include <cstddef>
 #include <cstdint>

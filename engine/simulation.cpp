@@ -239,7 +239,6 @@ void Simulation::step(std::uint64_t n) {
   if (n == 0) return;
   prepare();
   MotionSettings motion{dt_, settings_.local_damping, settings_.gravity};
-  motion.prefetch_for_write = threads_ > 1 && write_prefetch_available();
   for (std::uint64_t s = 0; s < n; ++s) {
     if (neighbors_.stale(max_nonaffine_, max_displacement_, cell_, walls_, skin_)) {
       neighbors_.build(particles_, cell_, walls_, skin_);
@@ -263,6 +262,9 @@ void Simulation::step(std::uint64_t n) {
       wall_energy =
           compute_wall_forces(particles_, walls_, settings_.contact, dt_, neighbors_.wall_contacts(), wall_loads_);
     prepare_motion(motion_scratch_, particles_.size());
+    // The write prefetches of the threaded step go with the pair loop's prefetching
+    // (prefetch_choice.h): both pay on far cores and cost on near ones.
+    motion.prefetch_for_write = threads_ > 1 && prefetch_.prefetch() && write_prefetch_available();
     AdvanceRange advance{this, &motion};
     const auto pairs_start = std::chrono::steady_clock::now();
     EnergyIncrement e = compute_pair_forces(particles_, cell_, settings_.contact, dt_, neighbors_.pairs(),
