@@ -45,6 +45,15 @@ struct PairList {
   }
 
   std::size_t size() const { return first.size(); }
+  void reserve(std::size_t n) {
+    first.reserve(n);
+    second.reserve(n);
+    image.reserve(n);
+    history.reserve(n);
+    state.reserve(n);
+    force.reserve(n);
+    screen_at.reserve(n);
+  }
   void resize(std::size_t n) {
     first.resize(n);
     second.resize(n);

@@ -264,23 +264,10 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
   const std::size_t count = out.first_offset[n];
   // Reserved with a little room: vectors grown by doubling would hold up to twice the
   // memory. A rebuild is rare; memory per particle counts.
-  if (count > out.first.capacity()) {
-    const std::size_t room = count + count / 16 + 16;
-    out.first.reserve(room);
-    out.second.reserve(room);
-    out.image.reserve(room);
-    out.history.reserve(room);
-    out.state.reserve(room);
-    out.force.reserve(room);
-  }
+  if (count > out.first.capacity()) out.reserve(count + count / 16 + 16);
   // Every entry is written below, on the build's threads (resizing without clearing
-  // zeroes only the new ones).
-  out.first.resize(count);
-  out.second.resize(count);
-  out.image.resize(count);
-  out.history.resize(count);
-  out.state.resize(count);
-  out.force.resize(count);
+  // zeroes only the new ones; the screening marks are reset after the build).
+  out.resize(count);
 #pragma omp parallel for num_threads(build_threads) schedule(static) if (build_threads > 1)
   for (long long ii = 0; ii < count_n; ++ii) {
     const std::size_t i = static_cast<std::size_t>(ii);

@@ -266,7 +266,8 @@ void Simulation::step(std::uint64_t n) {
     // (prefetch_choice.h): both pay on far cores and cost on near ones.
     motion.prefetch_for_write = threads_ > 1 && prefetch_.prefetch() && write_prefetch_available();
     AdvanceRange advance{this, &motion};
-    const auto pairs_start = std::chrono::steady_clock::now();
+    // (The clock only where the choice is timed: the step does no more than it needs.)
+    const auto pairs_start = prefetch_.tuned() ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     EnergyIncrement e = compute_pair_forces(particles_, cell_, settings_.contact, dt_, neighbors_.pairs(),
                                             neighbors_.gathered_sums(), force_chunks_, threads_,
                                             /*record_pair_forces=*/s + 1 == n, {&AdvanceRange::call, &advance},
