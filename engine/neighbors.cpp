@@ -357,7 +357,7 @@ NeighborList::State NeighborList::state() const {
           max_cutoff_, builds_};
 }
 
-void NeighborList::restore(const State& s, PairList pairs, WallContactList walls) {
+void NeighborList::restore(const State& s, PairList pairs, WallContactList walls, bool built) {
   reference_ = s.reference;
   reference_offset_ = s.reference_offset;
   wall_reference_point_ = s.wall_reference_point;
@@ -370,8 +370,9 @@ void NeighborList::restore(const State& s, PairList pairs, WallContactList walls
   pairs_.reach = max_cutoff_;
   pairs_.reset_screening();  // exact either way: screening everything once changes nothing
   walls_ = std::move(walls);
-  built_ = true;
-  build_sums();
+  // Not built: the lists only carry their history into the next build, which builds the sums.
+  built_ = built;
+  if (built) build_sums();
 }
 
 }  // namespace shearlab::engine

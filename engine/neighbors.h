@@ -71,7 +71,7 @@ class NeighborList {
     std::uint64_t builds = 0;
   };
   State state() const;
-  void restore(const State& s, PairList pairs, WallContactList walls);
+  void restore(const State& s, PairList pairs, WallContactList walls, bool built = true);
 
  private:
   void keep_history(std::size_t n);

@@ -65,10 +65,46 @@ void put_d(io::Hdf5File& f, const std::string& path, const std::vector<double, A
   f.write(path, v.data(), v.size());
 }
 
-std::vector<double> get_d(const io::Hdf5File& f, const std::string& path) {
+// A record of `least` values or more (the fields read from it by position).
+std::vector<double> get_d(const io::Hdf5File& f, const std::string& path, std::size_t least = 0) {
   std::vector<double> v;
   f.read(path, v);
+  if (v.size() < least)
+    throw InputError(f.path(), path,
+                     "must hold at least " + std::to_string(least) + " values, holds " + std::to_string(v.size()));
   return v;
+}
+
+// The step indexes these arrays by particle or by contact: a file whose arrays disagree
+// (cut short, or edited by hand) would be read out of bounds, so it is refused whole.
+void expect_entries(const io::Hdf5File& f, const std::string& field, std::size_t held, std::size_t expected,
+                    const char* per) {
+  if (held != expected)
+    throw InputError(f.path(), field,
+                     "must hold one entry per " + std::string(per) + " (" + std::to_string(expected) + "), holds " +
+                         std::to_string(held));
+}
+template <class T, class A>
+void expect_below(const io::Hdf5File& f, const std::string& field, const std::vector<T, A>& v, std::size_t bound,
+                  const char* what) {
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (static_cast<std::size_t>(v[k]) >= bound)
+      throw InputError(f.path(), field,
+                       "entry " + std::to_string(k) + " is " + std::to_string(v[k]) + ": must name a " + what +
+                           " in [0, " + std::to_string(bound) + ")");
+}
+// Offsets per particle into a list of `entries` (for `particles` of them; 0: lists kept
+// from before a change of the particles, for the history the next build carries over).
+template <class A>
+void expect_offsets(const io::Hdf5File& f, const std::string& field, const std::vector<std::uint32_t, A>& off,
+                    std::size_t particles, std::size_t entries) {
+  if (off.empty() && particles == 0 && entries == 0) return;  // never built
+  if (particles > 0 || off.empty()) expect_entries(f, field, off.size(), particles + 1, "particle and one more");
+  bool ok = off.front() == 0 && off.back() == entries;
+  for (std::size_t i = 0; ok && i + 1 < off.size(); ++i) ok = off[i] <= off[i + 1];
+  if (!ok)
+    throw InputError(f.path(), field,
+                     "must rise from 0 to the number of entries (" + std::to_string(entries) + ")");
 }
 Vec3 vec_of(const std::vector<double>& v, std::size_t at = 0) { return {v[at], v[at + 1], v[at + 2]}; }
 
@@ -185,7 +221,7 @@ Simulation load_checkpoint(const std::string& path) {
                      "checkpoint format " + std::to_string(format) + " is not this version's (" +
                          std::to_string(kFormat) + "): written by another shearlab version, start the run afresh");
   SimulationSettings s;
-  const auto cm = get_d(f, "/settings/contact");
+  const auto cm = get_d(f, "/settings/contact", 12);
   ContactModel& m = s.contact;
   m.stiffness_rule = static_cast<StiffnessRule>(static_cast<int>(cm[0]));
   m.e_star = cm[1];
@@ -199,7 +235,7 @@ Simulation load_checkpoint(const std::string& path) {
   m.rolling_resistance = cm[9] != 0.0;
   m.rolling_mixing = static_cast<RollingMixing>(static_cast<int>(cm[10]));
   m.no_tension = cm[11] != 0.0;
-  const auto nu = get_d(f, "/settings/numerics");
+  const auto nu = get_d(f, "/settings/numerics", 9);
   s.timestep = nu[0];
   s.timestep_safety = nu[1];
   s.local_damping = nu[2];
@@ -208,7 +244,7 @@ Simulation load_checkpoint(const std::string& path) {
   s.skin = nu[7];
   s.threads = static_cast<int>(nu[8]);
   s.seed = static_cast<std::uint64_t>(f.attribute_int("/settings", "seed"));
-  const auto box = get_d(f, "/cell/box");
+  const auto box = get_d(f, "/cell/box", 12);
   PeriodicCell c;
   c.lo = vec_of(box, 0);
   c.hi = vec_of(box, 3);
@@ -218,7 +254,7 @@ Simulation load_checkpoint(const std::string& path) {
   c.shear_strain = box[11];
   Simulation sim(s, c);
 
-  const auto sc = get_d(f, "/state/scalars");
+  const auto sc = get_d(f, "/state/scalars", 11);
   sim.dt_ = sc[0];
   sim.skin_ = sc[1];
   sim.time_ = sc[2];
@@ -244,6 +280,21 @@ Simulation load_checkpoint(const std::string& path) {
   f.read("/particles/rolling_friction", p.rolling_friction);
   f.read("/particles/sphericity", p.sphericity);
   f.read("/particles/id", p.id);
+  const std::size_t n = p.radius.size();
+  for (const auto& [field, held] : {std::pair<const char*, std::size_t>{"/particles/position", p.position.size()},
+                                    {"/particles/velocity", p.velocity.size()},
+                                    {"/particles/angular_velocity", p.angular_velocity.size()},
+                                    {"/particles/rotation", p.rotation.size()},
+                                    {"/particles/force", p.force.size()},
+                                    {"/particles/torque", p.torque.size()},
+                                    {"/particles/density", p.density.size()},
+                                    {"/particles/mass", p.mass.size()},
+                                    {"/particles/inv_mass", p.inv_mass.size()},
+                                    {"/particles/inv_inertia", p.inv_inertia.size()},
+                                    {"/particles/rolling_friction", p.rolling_friction.size()},
+                                    {"/particles/sphericity", p.sphericity.size()},
+                                    {"/particles/id", p.id.size()}})
+    expect_entries(f, field, held, n, "particle (as /particles/radius)");
   p.sync_pair_body();
   // Absent in files written before particles could be attached to walls (and in runs with none).
   if (f.exists("/particles/driver_wall")) {
@@ -255,7 +306,7 @@ Simulation load_checkpoint(const std::string& path) {
   const auto nwalls = static_cast<std::size_t>(f.attribute_int("/walls", "count"));
   for (std::size_t w = 0; w < nwalls; ++w) {
     const std::string g = "/walls/" + std::to_string(w);
-    const auto d = get_d(f, g + "/data");
+    const auto d = get_d(f, g + "/data", 29);
     Wall x;
     x.point = vec_of(d, 0);
     x.normal = vec_of(d, 3);
@@ -276,11 +327,16 @@ Simulation load_checkpoint(const std::string& path) {
     sim.wall_loads_.push_back(ld);
   }
 
-  if (f.attribute_int("/neighbors", "built") != 0) {
+  // Lists that are not built (a change since the last step asked for a rebuild) still hold
+  // the history the next build carries over: restored too, so that the restarted run
+  // carries what the uninterrupted one does.
+  const bool built = f.attribute_int("/neighbors", "built") != 0;
+  if (built || f.exists("/neighbors/pairs/first")) {
+    const std::size_t n_built = built ? n : 0;  // the particles the lists index (checked when built)
     NeighborList::State ns;
     ns.builds = static_cast<std::uint64_t>(f.attribute_int("/neighbors", "builds"));
     get_vec3(f, "/neighbors/reference", ns.reference);
-    const auto nsc = get_d(f, "/neighbors/scalars");
+    const auto nsc = get_d(f, "/neighbors/scalars", 3);
     ns.reference_offset = nsc[0];
     ns.affine_slack = nsc[1];
     ns.max_cutoff = nsc[2];
@@ -304,6 +360,19 @@ Simulation load_checkpoint(const std::string& path) {
       for (std::size_t k = 0; k < pl.force.size(); ++k) pl.force[k] = vec_of(raw, stride * k);
     }
     f.read("/neighbors/pairs/first_offset", pl.first_offset);
+    if (built) expect_entries(f, "/neighbors/reference", ns.reference.size(), n, "particle");
+    const std::size_t np = pl.first.size();
+    for (const auto& [field, held] : {std::pair<const char*, std::size_t>{"/neighbors/pairs/second", pl.second.size()},
+                                      {"/neighbors/pairs/image", pl.image.size()},
+                                      {"/neighbors/pairs/history", pl.history.size()},
+                                      {"/neighbors/pairs/state", pl.state.size()},
+                                      {"/neighbors/pairs/force", pl.force.size()}})
+      expect_entries(f, field, held, np, "pair (as /neighbors/pairs/first)");
+    if (built) {
+      expect_below(f, "/neighbors/pairs/first", pl.first, n, "particle");
+      expect_below(f, "/neighbors/pairs/second", pl.second, n, "particle");
+    }
+    expect_offsets(f, "/neighbors/pairs/first_offset", pl.first_offset, n_built, np);
     WallContactList wl;
     f.read("/neighbors/walls/particle", wl.particle);
     f.read("/neighbors/walls/wall", wl.wall);
@@ -313,7 +382,25 @@ Simulation load_checkpoint(const std::string& path) {
     get_vec3(f, "/neighbors/walls/torque", wl.torque);
     get_vec3(f, "/neighbors/walls/point", wl.point);
     f.read("/neighbors/walls/particle_offset", wl.particle_offset);
-    sim.neighbors_.restore(ns, std::move(pl), std::move(wl));
+    const std::size_t nw = wl.particle.size();
+    for (const auto& [field, held] : {std::pair<const char*, std::size_t>{"/neighbors/walls/wall", wl.wall.size()},
+                                      {"/neighbors/walls/history", wl.history.size()},
+                                      {"/neighbors/walls/state", wl.state.size()},
+                                      {"/neighbors/walls/force", wl.force.size()},
+                                      {"/neighbors/walls/torque", wl.torque.size()},
+                                      {"/neighbors/walls/point", wl.point.size()}})
+      expect_entries(f, field, held, nw, "ball-wall candidate (as /neighbors/walls/particle)");
+    expect_offsets(f, "/neighbors/walls/particle_offset", wl.particle_offset, n_built, nw);
+    if (built) {
+      expect_below(f, "/neighbors/walls/particle", wl.particle, n, "particle");
+      expect_below(f, "/neighbors/walls/wall", wl.wall, sim.walls_.size(), "wall");
+      for (const auto& [field, held] :
+           {std::pair<const char*, std::size_t>{"/neighbors/wall_reference_point", ns.wall_reference_point.size()},
+            {"/neighbors/wall_reference_normal", ns.wall_reference_normal.size()},
+            {"/neighbors/wall_reach", ns.wall_reach.size()}})
+        expect_entries(f, field, held, sim.walls_.size(), "wall");
+    }
+    sim.neighbors_.restore(ns, std::move(pl), std::move(wl), built);
   }
   for (const std::int32_t w : sim.particles_.driver_wall)
     if (w >= static_cast<std::int32_t>(sim.walls_.size()))

@@ -6,6 +6,7 @@
 
 #include "core/errors.h"
 #include "engine/io/checkpoint.h"
+#include "engine/io/hdf5_file.h"
 #include "tests/engine/dense_packing.h"
 #include "tests/engine/identical_states.h"
 #include "tests/support/temp_dir.h"
@@ -95,4 +96,80 @@ TEST(Checkpoint, restart_with_walls_gravity_and_damping_is_bit_identical) {
 
 TEST(Checkpoint, missing_file_is_an_input_error) {
   EXPECT_THROW(load_checkpoint("/nonexistent/cp.h5"), shearlab::InputError);
+}
+
+// A change between steps (here a position set again) asks for a rebuild, which carries
+// the contacts' history over from the lists: a checkpoint taken before that rebuild must
+// keep them too, or the restarted run starts its contacts afresh.
+TEST(Checkpoint, a_checkpoint_taken_while_a_rebuild_is_pending_keeps_the_contact_history) {
+  shearlab::test::TempDir dir;
+  Simulation a = test::dense_periodic_packing(300, 0.6, 1);
+  test::start_simple_shear(a, 10.0);
+  a.step(1000);
+  a.set_position(0, a.particles().position[0]);
+  save_checkpoint(a, (dir / "cp.h5").string());
+  ASSERT_EQ(io::Hdf5File((dir / "cp.h5").string(), io::Hdf5File::Mode::read).attribute_int("/neighbors", "built"), 0);
+  Simulation b = load_checkpoint((dir / "cp.h5").string());
+  a.step(1000);
+  b.step(1000);
+  test::expect_identical_states(a, b);
+}
+
+namespace {
+// A checkpoint of a short sheared run with one dataset replaced by `values`.
+template <class T>
+std::string checkpoint_with(const shearlab::test::TempDir& dir, const std::string& dataset, std::vector<T> values) {
+  Simulation a = test::dense_periodic_packing(300, 0.6, 1);
+  test::start_simple_shear(a, 10.0);
+  a.step(20);
+  const std::string path = (dir / "cp.h5").string();
+  save_checkpoint(a, path);
+  io::Hdf5File f(path, io::Hdf5File::Mode::append);
+  f.write(dataset, values.data(), values.size());
+  return path;
+}
+std::string load_error(const std::string& path) {
+  try {
+    load_checkpoint(path);
+  } catch (const shearlab::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+// The step indexes the arrays by particle and by pair: arrays that disagree are refused
+// with the file and the dataset named, not read out of bounds.
+TEST(Checkpoint, arrays_that_disagree_in_length_are_an_input_error_naming_the_dataset) {
+  shearlab::test::TempDir dir;
+  const std::string short_state = checkpoint_with(dir, "/neighbors/pairs/state", std::vector<std::uint8_t>(3, 0));
+  const std::string e = load_error(short_state);
+  EXPECT_NE(e.find(short_state), std::string::npos) << e;
+  EXPECT_NE(e.find("/neighbors/pairs/state"), std::string::npos) << e;
+  EXPECT_NE(e.find("one entry per pair"), std::string::npos) << e;
+  const std::string short_mass = checkpoint_with(dir, "/particles/mass", std::vector<double>(5, 1.0));
+  EXPECT_NE(load_error(short_mass).find("/particles/mass"), std::string::npos) << load_error(short_mass);
+}
+
+TEST(Checkpoint, a_pair_naming_a_particle_out_of_range_is_an_input_error) {
+  shearlab::test::TempDir dir;
+  std::vector<std::uint32_t> second;
+  {
+    const std::string path = checkpoint_with(dir, "/unused", std::vector<double>{});
+    io::Hdf5File(path, io::Hdf5File::Mode::read).read("/neighbors/pairs/second", second);
+  }
+  ASSERT_FALSE(second.empty());
+  second.back() = 300;  // of 300 particles
+  const std::string path = checkpoint_with(dir, "/neighbors/pairs/second", second);
+  const std::string e = load_error(path);
+  EXPECT_NE(e.find("/neighbors/pairs/second"), std::string::npos) << e;
+  EXPECT_NE(e.find("[0, 300)"), std::string::npos) << e;
+}
+
+TEST(Checkpoint, a_record_cut_short_is_an_input_error) {
+  shearlab::test::TempDir dir;
+  const std::string path = checkpoint_with(dir, "/settings/contact", std::vector<double>(4, 0.0));
+  const std::string e = load_error(path);
+  EXPECT_NE(e.find("/settings/contact"), std::string::npos) << e;
+  EXPECT_NE(e.find("at least 12"), std::string::npos) << e;
 }
