@@ -81,7 +81,7 @@ void expect_entries(const io::Hdf5File& f, const std::string& field, std::size_t
                     const char* per) {
   if (held != expected)
     throw InputError(f.path(), field,
-                     "must hold one entry per " + std::string(per) + " (" + std::to_string(expected) + "), holds " +
+                     "must hold " + std::to_string(expected) + " entries, one per " + per + "; holds " +
                          std::to_string(held));
 }
 template <class T, class A>
@@ -99,7 +99,7 @@ template <class A>
 void expect_offsets(const io::Hdf5File& f, const std::string& field, const std::vector<std::uint32_t, A>& off,
                     std::size_t particles, std::size_t entries) {
   if (off.empty() && particles == 0 && entries == 0) return;  // never built
-  if (particles > 0 || off.empty()) expect_entries(f, field, off.size(), particles + 1, "particle and one more");
+  if (particles > 0 || off.empty()) expect_entries(f, field, off.size(), particles + 1, "particle and one more (offsets)");
   bool ok = off.front() == 0 && off.back() == entries;
   for (std::size_t i = 0; ok && i + 1 < off.size(); ++i) ok = off[i] <= off[i + 1];
   if (!ok)
@@ -294,7 +294,7 @@ Simulation load_checkpoint(const std::string& path) {
                                     {"/particles/rolling_friction", p.rolling_friction.size()},
                                     {"/particles/sphericity", p.sphericity.size()},
                                     {"/particles/id", p.id.size()}})
-    expect_entries(f, field, held, n, "particle (as /particles/radius)");
+    expect_entries(f, field, held, n, "particle (as many as /particles/radius)");
   p.sync_pair_body();
   // Absent in files written before particles could be attached to walls (and in runs with none).
   if (f.exists("/particles/driver_wall")) {
@@ -367,7 +367,7 @@ Simulation load_checkpoint(const std::string& path) {
                                       {"/neighbors/pairs/history", pl.history.size()},
                                       {"/neighbors/pairs/state", pl.state.size()},
                                       {"/neighbors/pairs/force", pl.force.size()}})
-      expect_entries(f, field, held, np, "pair (as /neighbors/pairs/first)");
+      expect_entries(f, field, held, np, "pair (as many as /neighbors/pairs/first)");
     if (built) {
       expect_below(f, "/neighbors/pairs/first", pl.first, n, "particle");
       expect_below(f, "/neighbors/pairs/second", pl.second, n, "particle");
@@ -389,7 +389,7 @@ Simulation load_checkpoint(const std::string& path) {
                                       {"/neighbors/walls/force", wl.force.size()},
                                       {"/neighbors/walls/torque", wl.torque.size()},
                                       {"/neighbors/walls/point", wl.point.size()}})
-      expect_entries(f, field, held, nw, "ball-wall candidate (as /neighbors/walls/particle)");
+      expect_entries(f, field, held, nw, "ball-wall candidate (as many as /neighbors/walls/particle)");
     expect_offsets(f, "/neighbors/walls/particle_offset", wl.particle_offset, n_built, nw);
     if (built) {
       expect_below(f, "/neighbors/walls/particle", wl.particle, n, "particle");

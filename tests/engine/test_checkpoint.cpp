@@ -146,7 +146,7 @@ TEST(Checkpoint, arrays_that_disagree_in_length_are_an_input_error_naming_the_da
   const std::string e = load_error(short_state);
   EXPECT_NE(e.find(short_state), std::string::npos) << e;
   EXPECT_NE(e.find("/neighbors/pairs/state"), std::string::npos) << e;
-  EXPECT_NE(e.find("one entry per pair"), std::string::npos) << e;
+  EXPECT_NE(e.find("one per pair"), std::string::npos) << e;
   const std::string short_mass = checkpoint_with(dir, "/particles/mass", std::vector<double>(5, 1.0));
   EXPECT_NE(load_error(short_mass).find("/particles/mass"), std::string::npos) << load_error(short_mass);
 }

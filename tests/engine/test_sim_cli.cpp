@@ -117,3 +117,31 @@ TEST(SimCommand, run_split_at_a_checkpoint_and_resumed_in_a_new_process_equals_t
   EXPECT_EQ(slurp(dir / "whole" / "final_particles.csv"), slurp(dir / "split" / "final_particles.csv"));
   EXPECT_EQ(slurp(dir / "whole" / "series.csv"), slurp(dir / "split" / "series.csv"));
 }
+
+// A checkpoint that cannot be read (here its pair states cut short) stops the resumed run
+// with exit code 2 and a message naming the file and the dataset; the file stays, for
+// whoever looks into it, and no output of the first part is overwritten.
+TEST(SimCommand, a_damaged_checkpoint_is_refused_with_exit_code_2_and_kept) {
+  TempDir dir;
+  const std::string scene = std::string(SHEARLAB_SOURCE_DIR) + "/tests/engine/data/two_spheres_on_a_floor.json";
+  const auto first = run_shearlab("sim '" + scene + "' --out '" + (dir / "split").string() + "' --stop-after-steps 50000");
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const auto checkpoint = dir / "split" / "checkpoint.h5";
+  ASSERT_TRUE(std::filesystem::exists(checkpoint));
+  {
+    shearlab::engine::io::Hdf5File f(checkpoint.string(), shearlab::engine::io::Hdf5File::Mode::append);
+    std::vector<double> mass;
+    f.read("/particles/mass", mass);
+    ASSERT_GE(mass.size(), 2u);
+    mass.pop_back();
+    f.write("/particles/mass", mass);
+  }
+  const std::string series_before = slurp(dir / "split" / "scene.h5");
+  ASSERT_FALSE(series_before.empty());
+  const auto second = run_shearlab("sim '" + scene + "' --out '" + (dir / "split").string() + "'");
+  EXPECT_EQ(second.exit_code, 2) << second.output;
+  EXPECT_NE(second.output.find("checkpoint.h5"), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("/particles/mass"), std::string::npos) << second.output;
+  EXPECT_TRUE(std::filesystem::exists(checkpoint));
+  EXPECT_EQ(slurp(dir / "split" / "scene.h5"), series_before);
+}
