@@ -2,7 +2,9 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <initializer_list>
 #include <sstream>
+#include <utility>
 
 #include "core/errors.h"
 #include "engine/io/hdf5_file.h"
@@ -84,6 +86,10 @@ void expect_entries(const io::Hdf5File& f, const std::string& field, std::size_t
                      "must hold " + std::to_string(expected) + " entries, one per " + per + "; holds " +
                          std::to_string(held));
 }
+using Lengths = std::initializer_list<std::pair<const char*, std::size_t>>;  // dataset, entries held
+void expect_entries(const io::Hdf5File& f, Lengths fields, std::size_t expected, const char* per) {
+  for (const auto& [field, held] : fields) expect_entries(f, field, held, expected, per);
+}
 template <class T, class A>
 void expect_below(const io::Hdf5File& f, const std::string& field, const std::vector<T, A>& v, std::size_t bound,
                   const char* what) {
@@ -99,7 +105,8 @@ template <class A>
 void expect_offsets(const io::Hdf5File& f, const std::string& field, const std::vector<std::uint32_t, A>& off,
                     std::size_t particles, std::size_t entries) {
   if (off.empty() && particles == 0 && entries == 0) return;  // never built
-  if (particles > 0 || off.empty()) expect_entries(f, field, off.size(), particles + 1, "particle and one more (offsets)");
+  if (particles > 0 || off.empty())
+    expect_entries(f, field, off.size(), particles + 1, "particle and one more (offsets)");
   bool ok = off.front() == 0 && off.back() == entries;
   for (std::size_t i = 0; ok && i + 1 < off.size(); ++i) ok = off[i] <= off[i + 1];
   if (!ok)
@@ -281,20 +288,20 @@ Simulation load_checkpoint(const std::string& path) {
   f.read("/particles/sphericity", p.sphericity);
   f.read("/particles/id", p.id);
   const std::size_t n = p.radius.size();
-  for (const auto& [field, held] : {std::pair<const char*, std::size_t>{"/particles/position", p.position.size()},
-                                    {"/particles/velocity", p.velocity.size()},
-                                    {"/particles/angular_velocity", p.angular_velocity.size()},
-                                    {"/particles/rotation", p.rotation.size()},
-                                    {"/particles/force", p.force.size()},
-                                    {"/particles/torque", p.torque.size()},
-                                    {"/particles/density", p.density.size()},
-                                    {"/particles/mass", p.mass.size()},
-                                    {"/particles/inv_mass", p.inv_mass.size()},
-                                    {"/particles/inv_inertia", p.inv_inertia.size()},
-                                    {"/particles/rolling_friction", p.rolling_friction.size()},
-                                    {"/particles/sphericity", p.sphericity.size()},
-                                    {"/particles/id", p.id.size()}})
-    expect_entries(f, field, held, n, "particle (as many as /particles/radius)");
+  expect_entries(f, {{"/particles/position", p.position.size()},
+                     {"/particles/velocity", p.velocity.size()},
+                     {"/particles/angular_velocity", p.angular_velocity.size()},
+                     {"/particles/rotation", p.rotation.size()},
+                     {"/particles/force", p.force.size()},
+                     {"/particles/torque", p.torque.size()},
+                     {"/particles/density", p.density.size()},
+                     {"/particles/mass", p.mass.size()},
+                     {"/particles/inv_mass", p.inv_mass.size()},
+                     {"/particles/inv_inertia", p.inv_inertia.size()},
+                     {"/particles/rolling_friction", p.rolling_friction.size()},
+                     {"/particles/sphericity", p.sphericity.size()},
+                     {"/particles/id", p.id.size()}},
+                 n, "particle (as many as /particles/radius)");
   p.sync_pair_body();
   // Absent in files written before particles could be attached to walls (and in runs with none).
   if (f.exists("/particles/driver_wall")) {
@@ -362,12 +369,12 @@ Simulation load_checkpoint(const std::string& path) {
     f.read("/neighbors/pairs/first_offset", pl.first_offset);
     if (built) expect_entries(f, "/neighbors/reference", ns.reference.size(), n, "particle");
     const std::size_t np = pl.first.size();
-    for (const auto& [field, held] : {std::pair<const char*, std::size_t>{"/neighbors/pairs/second", pl.second.size()},
-                                      {"/neighbors/pairs/image", pl.image.size()},
-                                      {"/neighbors/pairs/history", pl.history.size()},
-                                      {"/neighbors/pairs/state", pl.state.size()},
-                                      {"/neighbors/pairs/force", pl.force.size()}})
-      expect_entries(f, field, held, np, "pair (as many as /neighbors/pairs/first)");
+    expect_entries(f, {{"/neighbors/pairs/second", pl.second.size()},
+                       {"/neighbors/pairs/image", pl.image.size()},
+                       {"/neighbors/pairs/history", pl.history.size()},
+                       {"/neighbors/pairs/state", pl.state.size()},
+                       {"/neighbors/pairs/force", pl.force.size()}},
+                   np, "pair (as many as /neighbors/pairs/first)");
     if (built) {
       expect_below(f, "/neighbors/pairs/first", pl.first, n, "particle");
       expect_below(f, "/neighbors/pairs/second", pl.second, n, "particle");
@@ -383,22 +390,21 @@ Simulation load_checkpoint(const std::string& path) {
     get_vec3(f, "/neighbors/walls/point", wl.point);
     f.read("/neighbors/walls/particle_offset", wl.particle_offset);
     const std::size_t nw = wl.particle.size();
-    for (const auto& [field, held] : {std::pair<const char*, std::size_t>{"/neighbors/walls/wall", wl.wall.size()},
-                                      {"/neighbors/walls/history", wl.history.size()},
-                                      {"/neighbors/walls/state", wl.state.size()},
-                                      {"/neighbors/walls/force", wl.force.size()},
-                                      {"/neighbors/walls/torque", wl.torque.size()},
-                                      {"/neighbors/walls/point", wl.point.size()}})
-      expect_entries(f, field, held, nw, "ball-wall candidate (as many as /neighbors/walls/particle)");
+    expect_entries(f, {{"/neighbors/walls/wall", wl.wall.size()},
+                       {"/neighbors/walls/history", wl.history.size()},
+                       {"/neighbors/walls/state", wl.state.size()},
+                       {"/neighbors/walls/force", wl.force.size()},
+                       {"/neighbors/walls/torque", wl.torque.size()},
+                       {"/neighbors/walls/point", wl.point.size()}},
+                   nw, "ball-wall candidate (as many as /neighbors/walls/particle)");
     expect_offsets(f, "/neighbors/walls/particle_offset", wl.particle_offset, n_built, nw);
     if (built) {
       expect_below(f, "/neighbors/walls/particle", wl.particle, n, "particle");
       expect_below(f, "/neighbors/walls/wall", wl.wall, sim.walls_.size(), "wall");
-      for (const auto& [field, held] :
-           {std::pair<const char*, std::size_t>{"/neighbors/wall_reference_point", ns.wall_reference_point.size()},
-            {"/neighbors/wall_reference_normal", ns.wall_reference_normal.size()},
-            {"/neighbors/wall_reach", ns.wall_reach.size()}})
-        expect_entries(f, field, held, sim.walls_.size(), "wall");
+      expect_entries(f, {{"/neighbors/wall_reference_point", ns.wall_reference_point.size()},
+                         {"/neighbors/wall_reference_normal", ns.wall_reference_normal.size()},
+                         {"/neighbors/wall_reach", ns.wall_reach.size()}},
+                     sim.walls_.size(), "wall");
     }
     sim.neighbors_.restore(ns, std::move(pl), std::move(wl), built);
   }
