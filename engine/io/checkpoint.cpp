@@ -99,14 +99,15 @@ void expect_below(const io::Hdf5File& f, const std::string& field, const std::ve
                        "entry " + std::to_string(k) + " is " + std::to_string(v[k]) + ": must name a " + what +
                            " in [0, " + std::to_string(bound) + ")");
 }
-// Offsets per particle into a list of `entries` (for `particles` of them; 0: lists kept
-// from before a change of the particles, for the history the next build carries over).
+// Offsets per particle into a list of `entries`: one more than `particles` where the lists
+// are built; lists not built (kept from before a change of the particles, for the history
+// the next build carries over) have as many as the particles had then.
 template <class A>
 void expect_offsets(const io::Hdf5File& f, const std::string& field, const std::vector<std::uint32_t, A>& off,
-                    std::size_t particles, std::size_t entries) {
-  if (off.empty() && particles == 0 && entries == 0) return;  // never built
-  if (particles > 0 || off.empty())
-    expect_entries(f, field, off.size(), particles + 1, "particle and one more (offsets)");
+                    bool built, std::size_t particles, std::size_t entries) {
+  if (!built && off.empty() && entries == 0) return;  // never built
+  if (built || off.empty())
+    expect_entries(f, field, off.size(), (built ? particles : 0) + 1, "particle and one more (offsets)");
   bool ok = off.front() == 0 && off.back() == entries;
   for (std::size_t i = 0; ok && i + 1 < off.size(); ++i) ok = off[i] <= off[i + 1];
   if (!ok)
@@ -339,7 +340,6 @@ Simulation load_checkpoint(const std::string& path) {
   // carries what the uninterrupted one does.
   const bool built = f.attribute_int("/neighbors", "built") != 0;
   if (built || f.exists("/neighbors/pairs/first")) {
-    const std::size_t n_built = built ? n : 0;  // the particles the lists index (checked when built)
     NeighborList::State ns;
     ns.builds = static_cast<std::uint64_t>(f.attribute_int("/neighbors", "builds"));
     get_vec3(f, "/neighbors/reference", ns.reference);
@@ -379,7 +379,7 @@ Simulation load_checkpoint(const std::string& path) {
       expect_below(f, "/neighbors/pairs/first", pl.first, n, "particle");
       expect_below(f, "/neighbors/pairs/second", pl.second, n, "particle");
     }
-    expect_offsets(f, "/neighbors/pairs/first_offset", pl.first_offset, n_built, np);
+    expect_offsets(f, "/neighbors/pairs/first_offset", pl.first_offset, built, n, np);
     WallContactList wl;
     f.read("/neighbors/walls/particle", wl.particle);
     f.read("/neighbors/walls/wall", wl.wall);
@@ -397,7 +397,7 @@ Simulation load_checkpoint(const std::string& path) {
                        {"/neighbors/walls/torque", wl.torque.size()},
                        {"/neighbors/walls/point", wl.point.size()}},
                    nw, "ball-wall candidate (as many as /neighbors/walls/particle)");
-    expect_offsets(f, "/neighbors/walls/particle_offset", wl.particle_offset, n_built, nw);
+    expect_offsets(f, "/neighbors/walls/particle_offset", wl.particle_offset, built, n, nw);
     if (built) {
       expect_below(f, "/neighbors/walls/particle", wl.particle, n, "particle");
       expect_below(f, "/neighbors/walls/wall", wl.wall, sim.walls_.size(), "wall");

@@ -116,14 +116,19 @@ TEST(Checkpoint, a_checkpoint_taken_while_a_rebuild_is_pending_keeps_the_contact
 }
 
 namespace {
-// A checkpoint of a short sheared run with one dataset replaced by `values`.
-template <class T>
-std::string checkpoint_with(const shearlab::test::TempDir& dir, const std::string& dataset, std::vector<T> values) {
+// A checkpoint of a short sheared run (300 particles).
+std::string sheared_checkpoint(const shearlab::test::TempDir& dir) {
   Simulation a = test::dense_periodic_packing(300, 0.6, 1);
   test::start_simple_shear(a, 10.0);
   a.step(20);
   const std::string path = (dir / "cp.h5").string();
   save_checkpoint(a, path);
+  return path;
+}
+// That checkpoint with one dataset replaced by `values`.
+template <class T>
+std::string checkpoint_with(const shearlab::test::TempDir& dir, const std::string& dataset, std::vector<T> values) {
+  const std::string path = sheared_checkpoint(dir);
   io::Hdf5File f(path, io::Hdf5File::Mode::append);
   f.write(dataset, values.data(), values.size());
   return path;
@@ -154,10 +159,7 @@ TEST(Checkpoint, arrays_that_disagree_in_length_are_an_input_error_naming_the_da
 TEST(Checkpoint, a_pair_naming_a_particle_out_of_range_is_an_input_error) {
   shearlab::test::TempDir dir;
   std::vector<std::uint32_t> second;
-  {
-    const std::string path = checkpoint_with(dir, "/unused", std::vector<double>{});
-    io::Hdf5File(path, io::Hdf5File::Mode::read).read("/neighbors/pairs/second", second);
-  }
+  io::Hdf5File(sheared_checkpoint(dir), io::Hdf5File::Mode::read).read("/neighbors/pairs/second", second);
   ASSERT_FALSE(second.empty());
   second.back() = 300;  // of 300 particles
   const std::string path = checkpoint_with(dir, "/neighbors/pairs/second", second);

@@ -118,7 +118,7 @@ TEST(SimCommand, run_split_at_a_checkpoint_and_resumed_in_a_new_process_equals_t
   EXPECT_EQ(slurp(dir / "whole" / "series.csv"), slurp(dir / "split" / "series.csv"));
 }
 
-// A checkpoint that cannot be read (here its pair states cut short) stops the resumed run
+// A checkpoint that cannot be read (here its masses cut short) stops the resumed run
 // with exit code 2 and a message naming the file and the dataset; the file stays, for
 // whoever looks into it, and no output of the first part is overwritten.
 TEST(SimCommand, a_damaged_checkpoint_is_refused_with_exit_code_2_and_kept) {
@@ -136,12 +136,12 @@ TEST(SimCommand, a_damaged_checkpoint_is_refused_with_exit_code_2_and_kept) {
     mass.pop_back();
     f.write("/particles/mass", mass);
   }
-  const std::string series_before = slurp(dir / "split" / "scene.h5");
-  ASSERT_FALSE(series_before.empty());
+  const std::string outputs_before = slurp(dir / "split" / "scene.h5");
+  ASSERT_FALSE(outputs_before.empty());
   const auto second = run_shearlab("sim '" + scene + "' --out '" + (dir / "split").string() + "'");
   EXPECT_EQ(second.exit_code, 2) << second.output;
   EXPECT_NE(second.output.find("checkpoint.h5"), std::string::npos) << second.output;
   EXPECT_NE(second.output.find("/particles/mass"), std::string::npos) << second.output;
   EXPECT_TRUE(std::filesystem::exists(checkpoint));
-  EXPECT_EQ(slurp(dir / "split" / "scene.h5"), series_before);
+  EXPECT_EQ(slurp(dir / "split" / "scene.h5"), outputs_before);
 }
