@@ -1,6 +1,8 @@
 // `shearlab sim FILE.json --out DIR`: a generic scene (docs/scene-format.md) runs on the
 // engine directly. A test spec (docs/test-spec.md, it has a "protocol" field) belongs
 // to the simple shear apparatus: it is dispatched to run_test_spec() (cli/sim_test.h).
+#include <charconv>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -28,13 +30,40 @@ struct SimOptions {
 };
 
 nlohmann::json read_json(const std::string& path) {
+  // A folder opens as a stream on Linux and fails only when read, with no file name.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "", "not a file (a folder)");
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "cannot open the file");
   try {
     return nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/true);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range.406 for a number such as 1e999 that no double holds.
     throw InputError(path, "", std::string("not valid JSON: ") + e.what());
   }
+}
+
+// DIR must be a folder or be creatable as one: checked before anything is read or written,
+// so that a file given by mistake is named, and left as it was.
+void check_out_dir(const std::string& out) {
+  std::error_code ec;
+  std::filesystem::path p = out;
+  while (!p.empty() && !std::filesystem::exists(p, ec)) p = p.parent_path();
+  if (!p.empty() && !std::filesystem::is_directory(p, ec))
+    throw InputError("command line", "--out",
+                     "'" + out + "' must be a folder or a new path, but " +
+                         (p == std::filesystem::path(out) ? "it is a file" : "'" + p.string() + "' is a file"));
+}
+
+// Steps are counted in uint64; CLI11 would wrap -1 (strtoull) or saturate an overflow, so
+// the text itself is checked: decimal digits that fit.
+std::string whole_number_of_steps(std::string& text) {
+  std::uint64_t n = 0;
+  const char* end = text.data() + text.size();
+  const auto r = std::from_chars(text.data(), end, n);
+  if (text.empty() || r.ec != std::errc() || r.ptr != end)
+    return "must be a whole number of steps in [0, " + std::to_string(UINT64_MAX) + "], got '" + text + "'";
+  return "";
 }
 
 void run_scene_file(const nlohmann::json& j, const SimOptions& o) {
@@ -89,10 +118,16 @@ void register_sim(CLI::App& app, Context&) {
   cmd->add_flag("--quiet", opts->quiet, "test specs: no progress display");
   cmd->add_option("--stop-after-steps", opts->stop_after_steps,
                   "stop at the first record at or after this step, leaving DIR/checkpoint.h5; "
-                  "running again continues from it");
+                  "running again continues from it (0 = run to the end)")
+      ->check(CLI::Validator(whole_number_of_steps, "UINT"));
   cmd->callback([opts] {
+    check_out_dir(opts->out);
     const nlohmann::json j = read_json(opts->spec);
     if (j.is_object() && j.contains("protocol")) {
+      // A test checkpoints itself every numerics.checkpoint_interval_s of wall time and
+      // continues from there when run again (docs/test-spec.md).
+      if (opts->stop_after_steps > 0)
+        throw InputError("command line", "--stop-after-steps", "applies to scenes only, not to test specs");
       run_test_spec(j, opts->spec, opts->out, {opts->threads, opts->quiet});
       return;
     }

@@ -1,6 +1,8 @@
 #include "cli/scene_json.h"
 
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <set>
@@ -43,6 +45,26 @@ class Fields {
                                              "], got " + fmt(x));
     return x;
   }
+  // A whole number: 3 or 3.0, not 3.7 (a count or a label must not be truncated silently).
+  std::int64_t integer(const std::string& key, std::int64_t fallback, std::int64_t lo, std::int64_t hi) {
+    if (!has(key)) return fallback;
+    const json& v = j_.at(key);
+    if (!v.is_number()) throw error(key, "must be an integer");
+    // Appended piece by piece: "[" + std::string&& trips GCC 12's -Wrestrict (a false positive).
+    std::string range = "[";
+    range.append(std::to_string(lo)).append(", ").append(std::to_string(hi)).append("]");
+    if (v.is_number_unsigned() || v.is_number_integer()) {
+      // Compared as unsigned first: a uint64 above INT64_MAX must not wrap to a negative.
+      const bool fits = v.is_number_unsigned() ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(hi)
+                                               : v.get<std::int64_t>() >= lo && v.get<std::int64_t>() <= hi;
+      if (!fits) throw error(key, "must be an integer in " + range + ", got " + v.dump());
+      return v.get<std::int64_t>();
+    }
+    const double x = v.get<double>();
+    if (!(x == std::floor(x) && x >= static_cast<double>(lo) && x <= static_cast<double>(hi)))
+      throw error(key, "must be an integer in " + range + ", got " + fmt(x));
+    return static_cast<std::int64_t>(x);
+  }
   bool boolean(const std::string& key, bool fallback) {
     if (!has(key)) return fallback;
     if (!j_.at(key).is_boolean()) throw InputError(source_, at(key), "must be true or false");
@@ -72,6 +94,9 @@ class Fields {
     }
     return x;
   }
+  InputError error(const std::string& key, const std::string& message) const {
+    return InputError(source_, at(key), message);
+  }
   // Rejects keys the format does not know (a typo must not pass silently).
   void finish() const {
     for (auto it = j_.begin(); it != j_.end(); ++it)
@@ -80,11 +105,12 @@ class Fields {
   }
 
  private:
+  // Shortest form that reads back as x: an offending 0.9999999 is not shown as 1.
   static std::string fmt(double x) {
     if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
     char b[32];
-    std::snprintf(b, sizeof b, "%g", x);
-    return b;
+    const auto r = std::to_chars(b, b + sizeof b, x);
+    return std::string(b, r.ptr);
   }
   const json& j_;
   std::string path_;
@@ -96,12 +122,22 @@ engine::ContactModel read_contact(Fields f) {
   engine::ContactModel m;
   const std::string rule = f.text("stiffness", "deformability", {"deformability", "given"});
   m.stiffness_rule = rule == "given" ? engine::StiffnessRule::given : engine::StiffnessRule::deformability;
-  m.e_star = f.number("e_star_Pa", m.e_star, 0, kInf, true);
-  m.kratio = f.number("kratio", m.kratio, 0, 100, true);
-  m.kn = f.number("kn_N_m", 0.0, 0, kInf);
-  m.ks = f.number("ks_N_m", 0.0, 0, kInf);
-  if (m.stiffness_rule == engine::StiffnessRule::given && !(m.kn > 0.0))
-    throw InputError("", f.at("kn_N_m"), "is required (> 0) with \"stiffness\": \"given\"");
+  // Each rule reads its own fields only: a field of the other rule would be ignored, so it
+  // is refused. ks may be 0 under "given" (no shear spring, hence no rolling spring either:
+  // the contact law skips both), but it must be said.
+  if (m.stiffness_rule == engine::StiffnessRule::given) {
+    for (const char* other : {"e_star_Pa", "kratio"})
+      if (f.has(other)) throw f.error(other, "applies to \"stiffness\": \"deformability\" only, not \"given\"");
+    if (!f.has("kn_N_m")) throw f.error("kn_N_m", "is required with \"stiffness\": \"given\", in (0, inf)");
+    if (!f.has("ks_N_m")) throw f.error("ks_N_m", "is required with \"stiffness\": \"given\", in [0, inf)");
+    m.kn = f.number("kn_N_m", 0.0, 0, kInf, true);
+    m.ks = f.number("ks_N_m", 0.0, 0, kInf);
+  } else {
+    for (const char* other : {"kn_N_m", "ks_N_m"})
+      if (f.has(other)) throw f.error(other, "applies to \"stiffness\": \"given\" only, not \"deformability\"");
+    m.e_star = f.number("e_star_Pa", m.e_star, 0, kInf, true);
+    m.kratio = f.number("kratio", m.kratio, 0, 100, true);
+  }
   m.friction = f.number("friction", m.friction, 0, 10);
   m.normal_damping_ratio = f.number("normal_damping_ratio", 0.0, 0, 0.999999);
   m.shear_damping_ratio = f.number("shear_damping_ratio", 0.0, 0, 0.999999);
@@ -116,16 +152,16 @@ engine::ContactModel read_contact(Fields f) {
 
 engine::ParticleSpec read_particle(Fields f, const engine::ParticleSpec& d) {
   engine::ParticleSpec p = d;
-  if (!f.has("position_m")) throw InputError("", f.at("position_m"), "is required");
+  if (!f.has("position_m")) throw f.error("position_m", "is required");
   p.position = f.vec3("position_m", d.position);
-  if (!f.has("radius_m") && !(d.radius > 0.0)) throw InputError("", f.at("radius_m"), "is required");
+  if (!f.has("radius_m") && !(d.radius > 0.0)) throw f.error("radius_m", "is required");
   p.radius = f.number("radius_m", d.radius, 0, 1e3, true);
   p.density = f.number("density_kg_m3", d.density, 0, 1e6, true);
   p.rolling_friction = f.number("rolling_friction", d.rolling_friction, 0, 100);
   p.sphericity = f.number("sphericity", d.sphericity, 0, 1, true);
   p.velocity = f.vec3("velocity_m_s", d.velocity);
   p.angular_velocity = f.vec3("angular_velocity_rad_s", d.angular_velocity);
-  if (f.has("id")) p.id = static_cast<std::int64_t>(f.number("id", 0, 0, 9e15));
+  p.id = f.integer("id", d.id, 0, 9'000'000'000'000'000);
   f.finish();
   return p;
 }
@@ -133,15 +169,15 @@ engine::ParticleSpec read_particle(Fields f, const engine::ParticleSpec& d) {
 engine::Wall read_wall(Fields f, std::size_t index) {
   engine::Wall w;
   w.name = f.text("name", "wall" + std::to_string(index));
-  if (!f.has("point_m")) throw InputError("", f.at("point_m"), "is required");
-  if (!f.has("normal")) throw InputError("", f.at("normal"), "is required");
+  if (!f.has("point_m")) throw f.error("point_m", "is required");
+  if (!f.has("normal")) throw f.error("normal", "is required");
   w.point = f.vec3("point_m", w.point);
   w.normal = f.vec3("normal", w.normal, true);
   // Default in-plane axis: the global axis least aligned with the normal, projected.
   Vec3 guess = std::abs(w.normal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
   Vec3 u = f.vec3("axis_u", guess, true);
   u -= u.dot(w.normal) * w.normal;
-  if (!(u.norm() > 1e-9)) throw InputError("", f.at("axis_u"), "must not be parallel to the normal");
+  if (!(u.norm() > 1e-9)) throw f.error("axis_u", "must not be parallel to the normal");
   w.axis_u = u.normalized();
   w.half_u = f.number("half_u_m", kInf, 0, kInf, true);
   w.half_v = f.number("half_v_m", kInf, 0, kInf, true);
@@ -153,7 +189,7 @@ engine::Wall read_wall(Fields f, std::size_t index) {
     } else if (r.is_number() && r.get<double>() >= 0.0) {
       w.rolling_friction = r.get<double>();
     } else {
-      throw InputError("", f.at("rolling_friction"), "must be \"particle\" or a number >= 0");
+      throw f.error("rolling_friction", "must be \"particle\" or a number >= 0");
     }
   }
   w.velocity = f.vec3("velocity_m_s", Vec3::Zero());
@@ -180,8 +216,8 @@ engine::Scene scene_from_json(const json& j, const std::string& source, const st
       s.settings.local_damping = n.number("local_damping", 0.0, 0, 0.999999);
       s.settings.density_scaling = n.number("density_scaling", 1.0, 1, 1e12);
       s.settings.skin = n.number("skin_m", 0.0, 0, kInf);
-      s.settings.threads = static_cast<int>(n.number("threads", 1, 0, 1024));
-      s.settings.seed = static_cast<std::uint64_t>(n.number("seed", 1, 0, 9e15));
+      s.settings.threads = static_cast<int>(n.integer("threads", 1, 0, 1024));
+      s.settings.seed = static_cast<std::uint64_t>(n.integer("seed", 1, 0, 9'000'000'000'000'000));
       n.finish();
     } else {
       s.settings.local_damping = 0.0;
@@ -223,6 +259,7 @@ engine::Scene scene_from_json(const json& j, const std::string& source, const st
     }
     if (top.has("particles_csv")) {
       const std::string rel = top.text("particles_csv", "");
+      if (rel.empty()) throw top.error("particles_csv", "must name a CSV file");
       const std::filesystem::path p = std::filesystem::path(rel).is_absolute() ? std::filesystem::path(rel) : std::filesystem::path(base_dir) / rel;
       auto more = engine::io::read_particle_csv(p.string(), defaults);
       s.particles.insert(s.particles.end(), more.begin(), more.end());
@@ -245,6 +282,7 @@ engine::Scene scene_from_json(const json& j, const std::string& source, const st
     }
     top.finish();
     s.spec_text = j.dump();
+    s.source = source;
     return s;
   } catch (const InputError& e) {
     // Messages built deep inside lack the file name: add it once here.

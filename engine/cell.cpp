@@ -15,23 +15,26 @@ void PeriodicCell::reduce_offset() {
 void PeriodicCell::wrap(Vec3& x, Vec3& v) const {
   const Vec3 l = length();
   if (periodic[2]) {
-    const double nz = std::floor((x.z() - lo.z()) / l.z());
-    if (nz != 0.0) {
-      x.z() -= nz * l.z();
-      if (sheared()) {
-        x.x() -= nz * shear_offset;
-        v.x() -= nz * shear_rate * l.z();
-      }
+    double nz = std::floor((x.z() - lo.z()) / l.z());
+    double z = x.z() - nz * l.z();
+    // Rounding can land a coordinate just below lo exactly on hi: it is then at lo, one
+    // image fewer across (and the sheared boundary's shift must follow that count).
+    if (z >= hi.z()) {
+      nz += 1.0;
+      z = lo.z();
+    }
+    x.z() = z;
+    if (nz != 0.0 && sheared()) {
+      x.x() -= nz * shear_offset;
+      v.x() -= nz * shear_rate * l.z();
     }
   }
   for (int a = 0; a < 2; ++a) {
     if (!periodic[a]) continue;
     const double n = std::floor((x[a] - lo[a]) / l[a]);
     x[a] -= n * l[a];
+    if (x[a] >= hi[a]) x[a] = lo[a];  // rounding, as above (no shift along x or y)
   }
-  // Rounding can leave a coordinate exactly at hi; keep the half-open interval.
-  for (int a = 0; a < 3; ++a)
-    if (periodic[a] && x[a] >= hi[a]) x[a] = lo[a];
 }
 
 void PeriodicCell::validate(const std::string& source) const {

@@ -13,6 +13,10 @@ namespace {
 
 inline double sign(double x) { return (x > 0.0) - (x < 0.0); }
 
+// The larger of a and b, NaN once either is: std::max drops a NaN in b, and a step that
+// went non-finite must reach the blow-up check (Simulation::step).
+inline double max_or_nan(double a, double b) { return (b > a || b != b) ? b : a; }
+
 // Local damping of one vector quantity (force or moment) against its rate.
 inline Vec3 local_damping(const Vec3& f, const Vec3& rate, double alpha) {
   return {-alpha * std::abs(f.x()) * sign(rate.x()), -alpha * std::abs(f.y()) * sign(rate.y()),
@@ -85,7 +89,7 @@ void advance_chunks(Particles& p, const WallContactList& walls, const MotionSett
       // 18 % of this loop in perf).
       const Vec3 u = x1 - reference[i];
       const double uyz = u.y() * u.y() + u.z() * u.z();
-      sum.max_d2 = std::max(sum.max_d2, u.x() * u.x() + uyz);
+      sum.max_d2 = max_or_nan(sum.max_d2, u.x() * u.x() + uyz);
       const double wx = u.x() - affine_shear * (reference[i].z() - affine_z0);
       sum.max_w2 = std::max(sum.max_w2, wx * wx + uyz);
       // The step as stored (x1 - x0, not dt v1: the pairs' approach bound must hold for
@@ -129,7 +133,7 @@ MotionIncrement motion_increment(const MotionScratch& scratch, std::size_t n) {
   for (std::size_t c = 0; c < motion_chunks(n); ++c) {
     out.damping_dissipated += scratch.chunks[c].damping;
     out.body_work += scratch.chunks[c].body;
-    max_d2 = std::max(max_d2, scratch.chunks[c].max_d2);
+    max_d2 = max_or_nan(max_d2, scratch.chunks[c].max_d2);
     max_w2 = std::max(max_w2, scratch.chunks[c].max_w2);
     max_e2 = std::max(max_e2, scratch.chunks[c].max_e2);
   }

@@ -13,7 +13,9 @@ namespace shearlab::engine {
 struct MotionSettings {
   double dt = 0.0;             // s
   double local_damping = 0.0;  // alpha in [0, 1): F_d = -alpha |F| sign(v), per component
-  Vec3 gravity = Vec3::Zero(); // m/s^2
+  // m/s^2, acting on the true mass: with density scaling S the scaled mass m carries the
+  // weight m g / S (the scaling slows the motion down; it must not add load).
+  Vec3 gravity = Vec3::Zero();
   // The affine part of the displacement since the last neighbour build, in a sheared
   // cell: x gains affine_shear (z_ref - affine_z0) (affine_shear is the cell's shear
   // strain since that build, as it will stand after this step).

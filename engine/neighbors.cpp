@@ -21,11 +21,18 @@ int axis_cell(double coord, double lo, double inv_size) {
 
 }  // namespace
 
-void NeighborList::build(Particles& p, PeriodicCell& cell, const std::vector<Wall>& walls, double skin) {
+double NeighborList::build(Particles& p, PeriodicCell& cell, const std::vector<Wall>& walls, double skin) {
   const std::size_t n = p.size();
   cell.reduce_offset();
-  if (cell.any_periodic())
-    for (std::size_t i = 0; i < n; ++i) cell.wrap(p.position[i], p.velocity[i]);
+  double remap_work = 0.0;
+  if (cell.any_periodic()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double vx = p.velocity[i].x();
+      cell.wrap(p.position[i], p.velocity[i]);
+      const double vx1 = p.velocity[i].x();
+      if (vx1 != vx && !p.attached(i)) remap_work += 0.5 * p.mass[i] * (vx1 * vx1 - vx * vx);
+    }
+  }
 
   // Threaded runs carry the history in the buffer of the pairs' torques, free between steps.
   const bool borrow = sums_.parts() >= 2;
@@ -63,6 +70,7 @@ void NeighborList::build(Particles& p, PeriodicCell& cell, const std::vector<Wal
   pairs_.reset_screening();
   ++builds_;
   built_ = true;
+  return remap_work;
 }
 
 void NeighborList::stretch(int axis, double lo, double factor, double max_cutoff) {
@@ -163,8 +171,9 @@ void NeighborList::build_pairs(const Particles& p, const PeriodicCell& cell, dou
   for (int a = 0; a < 3; ++a) {
     if (cell.periodic[a]) {
       if (box[a] < 2.0 * cutoff)
-        throw RuntimeError(std::string("periodic box too small along ") + "xyz"[a] +
-                           ": it must be at least twice the largest diameter plus the skin");
+        throw InputError("", "box", std::string("too small along ") + "xyz"[a] + ": its length " +
+                                        std::to_string(box[a]) + " m must be at least 2 (2 R_max + skin) = " +
+                                        std::to_string(2.0 * cutoff) + " m");
       grid_lo[a] = cell.lo[a];
       nc[a] = std::max(1, static_cast<int>(std::floor(box[a] / cutoff)));
       size[a] = box[a] / nc[a];

@@ -17,8 +17,10 @@ class NeighborList {
  public:
   // Wraps positions into the periodic box (remapping velocities across a sheared
   // boundary), then rebuilds pairs and wall candidates with cutoff R_i + R_j + skin,
-  // moving the history of every surviving contact into the new lists.
-  void build(Particles& particles, PeriodicCell& cell, const std::vector<Wall>& walls, double skin);
+  // moving the history of every surviving contact into the new lists. Returns the kinetic
+  // energy the remapped velocities gained (J): the work of the sheared boundary on the
+  // particles that crossed it, which the energy ledger counts as boundary work.
+  double build(Particles& particles, PeriodicCell& cell, const std::vector<Wall>& walls, double skin);
 
   // True when a contact not in the lists could have formed since the last build. Pairs:
   // 2 max|w| + |d gamma| max cutoff > skin, where w is a particle's displacement less the

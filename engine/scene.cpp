@@ -16,6 +16,16 @@ namespace shearlab::engine {
 
 namespace {
 
+// No scene may ask for more steps than this (a run of 1e12 steps is years of machine time,
+// and a count past 2^64 would not even be representable).
+constexpr double kMaxSteps = 1e12;
+
+std::string format_number(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", x);
+  return b;
+}
+
 // Time series kept in memory and written once at the end (a few hundred rows).
 struct Series {
   std::vector<std::string> names{"time_s",
@@ -135,66 +145,137 @@ void write_series_csv(const Series& s, const Simulation& sim, const std::filesys
   std::fclose(f);
 }
 
+// A checkpoint continues the run that wrote it: the scene given now must be that one (its
+// spec, as stored beside the partial results, and its particle count).
+void check_same_scene(const Scene& scene, const Simulation& sim, const std::string& partial,
+                      const std::string& checkpoint) {
+  const io::Hdf5File h5(partial, io::Hdf5File::Mode::read);
+  const std::string stored = h5.attribute_string("/", "spec");
+  if (stored != scene.spec_text || sim.particles().size() != scene.particles.size())
+    throw InputError(checkpoint, "",
+                     "was written by a run of another scene (or of this file before it was edited): remove it "
+                     "(and scene.h5.partial) to start this scene afresh, or run the scene that wrote it");
+}
+
+// What the fields allow one by one can still combine into a run that cannot be done.
+void check_timing(const Scene& scene, const Simulation& sim, double dt) {
+  const std::string& source = scene.source;
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw InputError(source, "numerics.timestep_s",
+                     "the timestep these particles and this contact model give is " + std::to_string(dt) +
+                         " s: check radius_m, density_kg_m3 and the stiffness");
+  const double critical = sim.critical_timestep();
+  if (scene.settings.timestep > critical)
+    throw InputError(source, "numerics.timestep_s",
+                     "must be in (0, " + format_number(critical) +
+                         "] s (sqrt(m / k) of the stiffest particle; 0 = automatic), got " +
+                         format_number(scene.settings.timestep));
+  if (!(scene.duration_s / dt <= kMaxSteps))
+    throw InputError(source, "duration_s",
+                     "needs " + format_number(scene.duration_s / dt) + " steps of " + format_number(dt) +
+                         " s; at most " + format_number(kMaxSteps) + " are allowed");
+}
+
+// Spheres whose centres are closer than half the sum of their radii are not a packing to
+// start from (coincident centres have no contact normal at all).
+void check_overlaps(const Scene& scene, const Simulation& sim) {
+  const Particles& p = sim.particles();
+  sim.for_each_contact([&](const ContactRecord& c) {
+    if (c.with_wall) return;
+    const double rsum = p.radius[c.first] + p.radius[c.second];
+    if (c.branch.norm() < 0.5 * rsum)
+      throw InputError(scene.source, "particles",
+                       "particles " + std::to_string(c.first) + " and " + std::to_string(c.second) +
+                           " overlap by more than half the sum of their radii (centres " +
+                           format_number(c.branch.norm()) + " m apart, radii sum " + format_number(rsum) +
+                           " m): the overlap must be below 50 %");
+  });
+}
+
 }  // namespace
 
 SceneSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir, std::uint64_t stop_after_steps) {
   std::filesystem::create_directories(out_dir);
+  // The run writes scene.h5.partial and renames it scene.h5 when it ends: a run that fails
+  // or is stopped leaves the results of the last complete run as they were.
+  const std::string partial = (out_dir / "scene.h5.partial").string();
   const std::string checkpoint = (out_dir / "checkpoint.h5").string();
   const bool resumed = std::filesystem::exists(checkpoint);
-  if (resumed && !std::filesystem::exists(out_dir / "scene.h5"))
-    throw RuntimeError(checkpoint + " exists but scene.h5 does not: remove the checkpoint to start afresh");
+  if (resumed && !std::filesystem::exists(partial))
+    throw InputError(checkpoint, "",
+                     "continues a run whose scene.h5.partial is missing: remove the checkpoint to start afresh");
   Simulation sim = resumed ? load_checkpoint(checkpoint) : fresh_simulation(scene);
+  if (resumed) check_same_scene(scene, sim, partial, checkpoint);
   const double dt = sim.timestep();
+  check_timing(scene, sim, dt);
+  if (!resumed) {
+    try {
+      sim.evaluate_contacts();  // the first record shows the contacts the scene starts with
+    } catch (const InputError& e) {
+      if (!e.source().empty()) throw;
+      throw InputError(scene.source, e.field(), std::string(e.what()).substr(e.field().size() + 2));
+    }
+    check_overlaps(scene, sim);
+  }
   const auto total = static_cast<std::uint64_t>(std::ceil(scene.duration_s / dt - 1e-9));
   const double interval = scene.output.interval_s > 0.0 ? scene.output.interval_s : scene.duration_s / 100.0;
   // Whole intervals, so that a run of duration D with records every D/10 gives 11 rows.
   const auto intervals = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(scene.duration_s / interval)));
   const std::uint64_t every = std::max<std::uint64_t>(1, (total + intervals - 1) / intervals);
 
-  io::Hdf5File h5((out_dir / "scene.h5").string(), resumed ? io::Hdf5File::Mode::append : io::Hdf5File::Mode::create);
-  h5.set_attribute("/", "name", scene.name);
-  h5.set_attribute("/", "engine_version", std::string(version_string()));
-  h5.set_attribute("/", "spec", scene.spec_text);
-  h5.set_attribute("/", "timestep_s", dt);
-  h5.set_attribute("/", "density_scaling", scene.settings.density_scaling);
-  h5.set_attribute("/", "local_damping", scene.settings.local_damping);
-  {
-    const Particles& p = sim.particles();
-    h5.write("/particles/radius", p.radius);
-    h5.write("/particles/mu_r", p.rolling_friction);
-    h5.write("/particles/id", p.id.data(), p.id.size());
-  }
-
   Series series;
-  const auto start = std::chrono::steady_clock::now();
-  std::size_t records = 0;
-  if (resumed) {
-    const io::Hdf5File cp(checkpoint, io::Hdf5File::Mode::read);
-    series = read_series(cp, sim.wall_count(), "/scene_series");
-    records = series.columns[0].size();
-  } else {
-    record(sim, series, h5, scene.output, records++);
-  }
   SceneSummary out;
   out.resumed = resumed;
-  while (sim.step_count() < total) {
-    const std::uint64_t n = std::min(every, total - sim.step_count());
-    sim.step(n);
-    record(sim, series, h5, scene.output, records++);
-    if (stop_after_steps > 0 && sim.step_count() >= stop_after_steps && sim.step_count() < total) {
-      save_checkpoint(sim, checkpoint);
-      io::Hdf5File cp(checkpoint, io::Hdf5File::Mode::append);
-      write_series(series, sim, cp, "/scene_series");
-      out.interrupted = true;
-      break;
+  std::size_t records = 0;
+  double wall_s = 0.0;
+  {
+    io::Hdf5File h5(partial, resumed ? io::Hdf5File::Mode::append : io::Hdf5File::Mode::create);
+    h5.set_attribute("/", "name", scene.name);
+    h5.set_attribute("/", "engine_version", std::string(version_string()));
+    h5.set_attribute("/", "spec", scene.spec_text);
+    h5.set_attribute("/", "timestep_s", dt);
+    h5.set_attribute("/", "density_scaling", scene.settings.density_scaling);
+    h5.set_attribute("/", "local_damping", scene.settings.local_damping);
+    {
+      const Particles& p = sim.particles();
+      h5.write("/particles/radius", p.radius);
+      h5.write("/particles/mu_r", p.rolling_friction);
+      h5.write("/particles/id", p.id.data(), p.id.size());
     }
+    const auto start = std::chrono::steady_clock::now();
+    if (resumed) {
+      const io::Hdf5File cp(checkpoint, io::Hdf5File::Mode::read);
+      series = read_series(cp, sim.wall_count(), "/scene_series");
+      records = series.columns[0].size();
+    } else {
+      record(sim, series, h5, scene.output, records++);
+    }
+    while (sim.step_count() < total) {
+      const std::uint64_t n = std::min(every, total - sim.step_count());
+      sim.step(n);
+      record(sim, series, h5, scene.output, records++);
+      if (stop_after_steps > 0 && sim.step_count() >= stop_after_steps && sim.step_count() < total) {
+        save_checkpoint(sim, checkpoint);
+        io::Hdf5File cp(checkpoint, io::Hdf5File::Mode::append);
+        write_series(series, sim, cp, "/scene_series");
+        out.interrupted = true;
+        break;
+      }
+    }
+    wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    write_series(series, sim, h5);
   }
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!out.interrupted && resumed) std::filesystem::remove(checkpoint);
-  write_series(series, sim, h5);
-  if (scene.output.csv && !out.interrupted) {
-    write_series_csv(series, sim, out_dir / "series.csv");
-    io::write_particle_csv((out_dir / "final_particles.csv").string(), sim.particles());
+  if (!out.interrupted) {
+    std::filesystem::rename(partial, out_dir / "scene.h5");
+    if (resumed) std::filesystem::remove(checkpoint);
+    // The CSV files of an earlier run in this folder would no longer match scene.h5.
+    if (scene.output.csv) {
+      write_series_csv(series, sim, out_dir / "series.csv");
+      io::write_particle_csv((out_dir / "final_particles.csv").string(), sim.particles());
+    } else {
+      std::filesystem::remove(out_dir / "series.csv");
+      std::filesystem::remove(out_dir / "final_particles.csv");
+    }
   }
   out.steps = sim.step_count();
   out.time_s = sim.time();

@@ -200,6 +200,11 @@ void Simulation::resolve_timestep() const {
   dt_ = stable_timestep(particles_, settings_.contact, !walls_.empty(), settings_.timestep_safety);
 }
 
+double Simulation::critical_timestep() const {
+  if (particles_.empty()) throw RuntimeError("the critical timestep needs at least one particle");
+  return stable_timestep(particles_, settings_.contact, !walls_.empty(), 1.0);
+}
+
 double Simulation::timestep() const {
   resolve_timestep();
   return dt_;
@@ -238,10 +243,10 @@ void Simulation::AdvanceRange::call(void* context, std::size_t begin, std::size_
 void Simulation::step(std::uint64_t n) {
   if (n == 0) return;
   prepare();
-  MotionSettings motion{dt_, settings_.local_damping, settings_.gravity};
+  MotionSettings motion{dt_, settings_.local_damping, settings_.gravity / settings_.density_scaling};
   for (std::uint64_t s = 0; s < n; ++s) {
     if (neighbors_.stale(max_nonaffine_, max_displacement_, cell_, walls_, skin_)) {
-      neighbors_.build(particles_, cell_, walls_, skin_);
+      ledger_.boundary_work += neighbors_.build(particles_, cell_, walls_, skin_);
       max_displacement_ = 0.0;
       max_nonaffine_ = 0.0;
     }
@@ -308,6 +313,19 @@ void Simulation::step(std::uint64_t n) {
   if (!std::isfinite(max_displacement_))
     throw RuntimeError("the simulation blew up (non-finite positions) at step " + std::to_string(steps_) +
                        ": reduce the timestep");
+}
+
+void Simulation::evaluate_contacts() {
+  prepare();
+  if (neighbors_.stale(max_nonaffine_, max_displacement_, cell_, walls_, skin_)) {
+    ledger_.boundary_work += neighbors_.build(particles_, cell_, walls_, skin_);
+    max_displacement_ = 0.0;
+    max_nonaffine_ = 0.0;
+  }
+  if (!walls_.empty())
+    compute_wall_forces(particles_, walls_, settings_.contact, 0.0, neighbors_.wall_contacts(), wall_loads_);
+  compute_pair_forces(particles_, cell_, settings_.contact, 0.0, neighbors_.pairs(), neighbors_.gathered_sums(),
+                      force_chunks_, threads_, /*record_pair_forces=*/true, {}, PairPrefetch::off);
 }
 
 EnergyReport Simulation::energy() const {

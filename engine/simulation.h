@@ -113,7 +113,15 @@ class Simulation {
 
   // --- stepping
   void step(std::uint64_t n = 1);
+  // The contacts at the present positions, for measurements taken before the first step
+  // (their lists are built, and their forces computed, inside step()): builds the lists and
+  // evaluates every contact's force with dt = 0, so that nothing moves, no history grows
+  // and nothing is dissipated. The next step is the one it would have been without this.
+  void evaluate_contacts();
   double timestep() const;  // resolves the automatic timestep when first needed
+  // sqrt(m / k) of the stiffest particle: the automatic timestep with a safety factor of 1,
+  // above which no given timestep can be stable.
+  double critical_timestep() const;
   void set_timestep(double dt);
   double time() const { return time_; }
   std::uint64_t step_count() const { return steps_; }

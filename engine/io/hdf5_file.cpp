@@ -26,9 +26,16 @@ void quiet() {
 Hdf5File::Hdf5File(const std::string& path, Mode mode) : path_(path) {
   quiet();
   switch (mode) {
-    case Mode::create:
-      file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    case Mode::create: {
+      // The 1.8 object headers store a large attribute densely: with the oldest format an
+      // attribute is limited to 64 KiB, less than the spec of a scene with a few hundred
+      // particles listed inline (readers from HDF5 1.8 on open the file).
+      const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+      H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST);
+      file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+      H5Pclose(fapl);
       break;
+    }
     case Mode::read:
       file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
       break;

@@ -14,6 +14,8 @@ shearlab_add_test(NAME test_engine_checkpoint LABELS unit
   SOURCES test_checkpoint.cpp LIBS shearlab::engine)
 shearlab_add_test(NAME test_engine_sim_cli LABELS integration
   SOURCES test_sim_cli.cpp LIBS shearlab::engine)
+shearlab_add_test(NAME test_engine_scene_input LABELS integration
+  SOURCES test_scene_input.cpp LIBS shearlab::engine)
 shearlab_add_test(NAME test_engine_gathered_sums LABELS unit
   SOURCES test_gathered_sums.cpp LIBS shearlab::engine)
 shearlab_add_test(NAME test_engine_attached LABELS unit

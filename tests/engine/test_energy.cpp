@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
+#include "core/errors.h"
 #include "tests/engine/dense_packing.h"
 
 using namespace shearlab::engine;
@@ -81,4 +83,62 @@ TEST(EnergyBalance, closes_with_gravity_local_damping_and_a_moving_wall) {
       << e1.ledger.friction_dissipated - e0.ledger.friction_dissipated << ", roll "
       << e1.ledger.rolling_dissipated - e0.ledger.rolling_dissipated << ", dash "
       << e1.ledger.dashpot_dissipated - e0.ledger.dashpot_dissipated;
+}
+
+// Density scaling slows the motion down (a larger mass to move): the weight stays that of
+// the true density, or the floor under a settled sphere would carry S times its weight.
+TEST(DensityScaling, leaves_the_weight_that_of_the_true_density) {
+  const double r = 1e-3, g = 9.81, rho = 2650.0, scaling = 100.0;
+  SimulationSettings s = test::plain_linear_settings(1e5);
+  s.gravity = Vec3(0, 0, -g);
+  s.density_scaling = scaling;
+  s.local_damping = 0.7;  // settles within the run
+  Simulation sim(s, PeriodicCell{});
+  sim.add_particle({.position = Vec3(0, 0, 1.01 * r), .radius = r, .density = rho});  // falls 10 um
+  Wall floor;
+  floor.normal = Vec3::UnitZ();
+  sim.add_wall(floor);
+  const double true_weight = rho * 4.0 / 3.0 * std::numbers::pi * r * r * r * g;
+  EXPECT_NEAR(sim.particles().mass[0] * g, scaling * true_weight, 1e-12 * true_weight);  // the inertia is scaled
+  sim.step(40000);
+  // Settled: the floor carries the true weight (0.1 %), and gravity's work is that weight
+  // times the sphere's drop.
+  EXPECT_NEAR(-sim.wall_load(0).force.z(), true_weight, 1e-3 * true_weight);
+  const double drop = 1.01 * r - sim.particles().position[0].z();
+  EXPECT_NEAR(sim.energy().ledger.body_work, true_weight * drop, 1e-3 * true_weight * std::abs(drop));
+}
+
+// Measurements before the first step see the contacts the particles start with; and
+// evaluating them changes nothing that follows.
+TEST(EvaluateContacts, shows_the_starting_contacts_and_leaves_the_run_bit_for_bit) {
+  const double r = 1e-3, kn = 1e5, overlap = 1e-5;
+  auto make = [&] {
+    Simulation sim(test::plain_linear_settings(kn), PeriodicCell{});
+    sim.add_particle({.position = Vec3(0, 0, 0), .radius = r, .velocity = Vec3(0.01, 0, 0)});
+    sim.add_particle({.position = Vec3(2 * r - overlap, 0, 0), .radius = r});
+    return sim;
+  };
+  Simulation a = make(), b = make();
+  EXPECT_EQ(a.contact_count(), 0u);  // the lists are built by the first step
+  a.evaluate_contacts();
+  ASSERT_EQ(a.contact_count(), 1u);
+  EXPECT_NEAR(a.energy().elastic, 0.5 * kn * overlap * overlap, 1e-9 * kn * overlap * overlap);
+  EXPECT_EQ(a.energy().ledger.dashpot_dissipated, 0.0);
+  EXPECT_EQ(a.particles().position[0], b.particles().position[0]);  // nothing moved
+  a.step(500);
+  b.step(500);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(a.particles().position[i], b.particles().position[i]) << i;
+    EXPECT_EQ(a.particles().velocity[i], b.particles().velocity[i]) << i;
+  }
+  EXPECT_EQ(a.energy().elastic, b.energy().elastic);
+}
+
+// A step that went non-finite (here two spheres at one point: no contact normal) is a
+// blow-up, not a result.
+TEST(BlowUp, a_non_finite_state_stops_the_run) {
+  Simulation sim(test::plain_linear_settings(1e5), PeriodicCell{});
+  sim.add_particle({.position = Vec3(0, 0, 0), .radius = 1e-3});
+  sim.add_particle({.position = Vec3(0, 0, 0), .radius = 1e-3});
+  EXPECT_THROW(sim.step(10), shearlab::RuntimeError);
 }

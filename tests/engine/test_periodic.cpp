@@ -305,3 +305,40 @@ TEST(NeighborList, rebuilds_of_a_sheared_cell_do_not_grow_with_its_height) {
   EXPECT_GE(builds[0], 2u);
   EXPECT_LE(builds[1], builds[0] + 1) << "one box: " << builds[0];
 }
+
+// Crossing the sheared boundary changes a particle's lab velocity by the shear velocity:
+// that kinetic energy is work of the boundary, and the ledger counts it so.
+TEST(LeesEdwards, the_remap_across_the_sheared_boundary_is_boundary_work) {
+  SimulationSettings s = test::plain_linear_settings(1e5);
+  PeriodicCell c = cube(0.01);
+  c.shear_rate = 50.0;
+  Simulation sim(s, c);
+  sim.add_particle({.position = Vec3(0.005, 0.005, 0.0099), .radius = 1e-3, .velocity = Vec3(0, 0, 1.0)});
+  const EnergyReport e0 = sim.energy();
+  sim.set_timestep(1e-6);
+  sim.step(2000);  // crosses z = hi once (0.1 mm to go at 1 m/s, then on to 2 mm)
+  const EnergyReport e1 = sim.energy();
+  const double gained = e1.kinetic - e0.kinetic;
+  // v_x picks up -shear_rate * Lz = -0.5 m/s: (1/2) m 0.25.
+  const double m = sim.particles().mass[0];
+  EXPECT_NEAR(sim.particles().velocity[0].x(), -0.5, 1e-12);
+  EXPECT_NEAR(gained, 0.5 * m * 0.25, 1e-9 * m);
+  EXPECT_NEAR(e1.ledger.boundary_work - e0.ledger.boundary_work, gained, 1e-12 * gained);
+}
+
+// A coordinate a rounding error below lo is at lo: it has not crossed the sheared boundary,
+// so neither its x nor its velocity takes the boundary's shift.
+TEST(LeesEdwards, a_particle_a_rounding_error_below_the_box_is_not_shifted) {
+  PeriodicCell c = cube(0.01);
+  c.shear_rate = 50.0;
+  c.shear_offset = 0.002;
+  Vec3 x(0.005, 0.005, -1e-20), v = Vec3::Zero();
+  c.wrap(x, v);
+  EXPECT_EQ(x, Vec3(0.005, 0.005, 0.0));
+  EXPECT_EQ(v, Vec3::Zero());
+  Vec3 y(0.005, 0.005, -1e-3), w = Vec3::Zero();  // a real crossing, for contrast
+  c.wrap(y, w);
+  EXPECT_NEAR(y.z(), 0.009, 1e-15);
+  EXPECT_NEAR(y.x(), 0.005 + 0.002, 1e-15);
+  EXPECT_NEAR(w.x(), 50.0 * 0.01, 1e-12);
+}

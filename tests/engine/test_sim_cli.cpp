@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "engine/io/hdf5_file.h"
 #include "tests/support/run_command.h"
@@ -136,12 +137,113 @@ TEST(SimCommand, a_damaged_checkpoint_is_refused_with_exit_code_2_and_kept) {
     mass.pop_back();
     f.write("/particles/mass", mass);
   }
-  const std::string outputs_before = slurp(dir / "split" / "scene.h5");
+  // A stopped run's results so far are in scene.h5.partial (scene.h5 once it ends).
+  EXPECT_FALSE(std::filesystem::exists(dir / "split" / "scene.h5"));
+  const std::string outputs_before = slurp(dir / "split" / "scene.h5.partial");
   ASSERT_FALSE(outputs_before.empty());
   const auto second = run_shearlab("sim '" + scene + "' --out '" + (dir / "split").string() + "'");
   EXPECT_EQ(second.exit_code, 2) << second.output;
   EXPECT_NE(second.output.find("checkpoint.h5"), std::string::npos) << second.output;
   EXPECT_NE(second.output.find("/particles/mass"), std::string::npos) << second.output;
   EXPECT_TRUE(std::filesystem::exists(checkpoint));
-  EXPECT_EQ(slurp(dir / "split" / "scene.h5"), outputs_before);
+  EXPECT_EQ(slurp(dir / "split" / "scene.h5.partial"), outputs_before);
+}
+
+namespace {
+
+// Every file in a folder, by name, with its bytes.
+std::map<std::string, std::string> folder(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) out[e.path().filename().string()] = slurp(e.path());
+  return out;
+}
+
+std::string sim(const std::filesystem::path& scene, const std::filesystem::path& out, const std::string& more = "") {
+  return "sim '" + scene.string() + "' --out '" + out.string() + "'" + more;
+}
+
+}  // namespace
+
+// Bad input that only the run can find (the box against the particles, the timestep
+// against their stiffness, two spheres at one point) is refused with exit code 2 before
+// anything is written: the folder's earlier results stay as they were, byte for byte.
+TEST(SimCommand, a_scene_the_run_finds_impossible_is_refused_and_leaves_earlier_results_whole) {
+  TempDir dir;
+  const std::filesystem::path good = std::string(SHEARLAB_SOURCE_DIR) + "/tests/engine/data/two_spheres_on_a_floor.json";
+  ASSERT_EQ(run_shearlab(sim(good, dir / "out")).exit_code, 0);
+  const auto before = folder(dir / "out");
+  ASSERT_TRUE(before.count("scene.h5") && before.count("summary.json"));
+  const std::string sphere = R"({"position_m": [0.005, 0.005, 0.005], "radius_m": 0.001})";
+  const struct {
+    const char* what;
+    std::string scene;
+    const char* field;
+  } cases[] = {
+      {"box smaller than a diameter",
+       R"({"box": {"lo_m": [0,0,0], "hi_m": [0.001,0.01,0.01], "periodic": [true,true,true]},
+           "particles": [{"position_m": [0.0005, 0.005, 0.005], "radius_m": 0.001}], "duration_s": 0.001})",
+       "box"},
+      {"timestep above the critical one",
+       R"({"numerics": {"timestep_s": 0.001}, "particles": [)" + sphere + R"(], "duration_s": 0.01})",
+       "numerics.timestep_s"},
+      {"two spheres at one point",
+       R"({"particles": [)" + sphere + ", " + sphere + R"(], "duration_s": 0.001})", "particles"},
+  };
+  for (const auto& c : cases) {
+    write(dir / "bad.json", c.scene);
+    const auto r = run_shearlab(sim(dir / "bad.json", dir / "out"));
+    EXPECT_EQ(r.exit_code, 2) << c.what << ": " << r.output;
+    EXPECT_NE(r.output.find("bad.json: " + std::string(c.field) + ":"), std::string::npos) << c.what << ": " << r.output;
+    EXPECT_EQ(folder(dir / "out"), before) << c.what;
+  }
+}
+
+// A checkpoint continues the run that wrote it: the scene given to continue it must be
+// that one, or the results would mix two scenes under one name.
+TEST(SimCommand, a_checkpoint_of_another_scene_is_refused) {
+  TempDir dir;
+  const std::filesystem::path scene = std::string(SHEARLAB_SOURCE_DIR) + "/tests/engine/data/two_spheres_on_a_floor.json";
+  ASSERT_EQ(run_shearlab(sim(scene, dir / "out", " --stop-after-steps 50000")).exit_code, 0);
+  ASSERT_TRUE(std::filesystem::exists(dir / "out" / "checkpoint.h5"));
+  const auto before = folder(dir / "out");
+  std::string other = slurp(scene);
+  const auto at = other.find("\"duration_s\"");
+  ASSERT_NE(at, std::string::npos);
+  other.insert(at, "\"name\": \"edited\", ");
+  write(dir / "other.json", other);
+  const auto r = run_shearlab(sim(dir / "other.json", dir / "out"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("checkpoint.h5: was written by a run of another scene"), std::string::npos) << r.output;
+  EXPECT_EQ(folder(dir / "out"), before);
+  // The scene that wrote it continues, and ends with scene.h5 in place of the partial file.
+  ASSERT_EQ(run_shearlab(sim(scene, dir / "out")).exit_code, 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "scene.h5"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "scene.h5.partial"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "checkpoint.h5"));
+}
+
+// A scene's spec is stored in scene.h5 whole, however many particles it lists inline (an
+// attribute of the oldest HDF5 format holds 64 KiB, about 300 particles); and the first
+// record shows the contacts the particles start with.
+TEST(SimCommand, a_scene_of_many_inline_particles_is_stored_whole_and_its_first_record_has_its_contacts) {
+  TempDir dir;
+  std::string particles;
+  for (int i = 0; i < 1500; ++i) {
+    // Pairs 1.9 mm apart in x (0.1 mm overlap), the pairs 5 mm apart.
+    const double x = 0.005 * (i / 2 % 30) + 0.0019 * (i % 2), y = 0.005 * (i / 60), z = 0.001;
+    particles += std::string(i ? ", " : "") + "{\"position_m\": [" + std::to_string(x) + ", " + std::to_string(y) +
+                 ", " + std::to_string(z) + "], \"radius_m\": 0.001}";
+  }
+  write(dir / "many.json", R"({"particles": [)" + particles + R"(], "duration_s": 1e-4})");
+  const auto r = run_shearlab(sim(dir / "many.json", dir / "out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  shearlab::engine::io::Hdf5File h5((dir / "out" / "scene.h5").string(), shearlab::engine::io::Hdf5File::Mode::read);
+  EXPECT_GT(h5.attribute_string("/", "spec").size(), 65536u);
+  EXPECT_NE(h5.attribute_string("/", "spec").find("\"position_m\""), std::string::npos);
+  std::vector<double> contacts, elastic;
+  h5.read("/series/contacts", contacts);
+  h5.read("/series/elastic_J", elastic);
+  ASSERT_FALSE(contacts.empty());
+  EXPECT_EQ(contacts[0], 750.0);
+  EXPECT_GT(elastic[0], 0.0);
 }
