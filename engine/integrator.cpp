@@ -39,6 +39,7 @@ void advance_chunks(Particles& p, const WallContactList& walls, const MotionSett
   const bool has_gravity = s.gravity.squaredNorm() > 0.0;
   const std::int32_t* driver_wall = p.driver_wall.data();
   const double affine_shear = s.affine_shear, affine_z0 = s.affine_z0, step_shear = s.step_shear;
+  const double shear_rate = s.shear_rate;
   for (std::size_t c = c0; c < c1; ++c) {
     MotionScratch::Chunk sum;
     const std::size_t end = std::min(n, (c + 1) * kMotionChunk);
@@ -70,7 +71,8 @@ void advance_chunks(Particles& p, const WallContactList& walls, const MotionSett
       Vec3 fd = Vec3::Zero();
       Vec3 td = Vec3::Zero();
       if (alpha > 0.0) {
-        fd = local_damping(f, v0, alpha);
+        const Vec3 u(v0.x() - shear_rate * (p.position[i].z() - affine_z0), v0.y(), v0.z());
+        fd = local_damping(f, u, alpha);
         td = local_damping(t, w0, alpha);
       }
       const Vec3 v1 = v0 + (dt * p.inv_mass[i]) * (f + fd);

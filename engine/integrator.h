@@ -22,6 +22,12 @@ struct MotionSettings {
   double affine_shear = 0.0;
   double affine_z0 = 0.0;
   double step_shear = 0.0;  // the cell's shear strain over this step alone (0 unsheared)
+  // The sheared cell's velocity gradient d(v_x)/dz (0 unsheared): local damping acts on
+  // the velocity less the affine flow v_x = shear_rate (z - affine_z0), so that the flow the
+  // boundary imposes is not damped, only the particles' motion about it (as in YADE's
+  // periodic cells). Damped against the lab velocity, a dense packing sheared with
+  // alpha = 0.7 lost 13 % of the boundary work to damping of the flow itself.
+  double shear_rate = 0.0;
   // Threaded steps that prefetch in the pair loop: fetch each particle's lines for writing
   // a few particles ahead (engine/write_prefetch.h; only where the CPU has it). One
   // thread: 0.992 at 5,000 particles, 1.004 at 135,000 (paired), so off there.

@@ -166,6 +166,9 @@ void Simulation::set_shear_rate(double gamma_dot) {
 
 void Simulation::scale_box(int axis, double factor) {
   if (axis < 0 || axis > 2 || !(factor > 0.0)) throw InputError("scale_box", "factor", "must be > 0 on axis 0..2");
+  // Moving the particles with the box strains the contacts: the work of the box on the
+  // specimen, what the elastic energy gains (velocities and histories are left as they are).
+  const double elastic_before = neighbors_.built() ? elastic_energy() : 0.0;
   const double lo = cell_.lo[axis];
   cell_.hi[axis] = lo + (cell_.hi[axis] - lo) * factor;
   for (auto& x : particles_.position) x[axis] = lo + (x[axis] - lo) * factor;
@@ -175,6 +178,7 @@ void Simulation::scale_box(int axis, double factor) {
     for (double r : particles_.radius) rmax = std::max(rmax, r);
     prepare();
     neighbors_.stretch(axis, lo, factor, 2.0 * rmax + skin_);
+    ledger_.boundary_work += elastic_energy() - elastic_before;
   }
 }
 
@@ -255,6 +259,7 @@ void Simulation::step(std::uint64_t n) {
       motion.affine_shear = neighbors_.shear_since_build(cell_, cell_.offset_after(dt_));
       motion.affine_z0 = 0.5 * (cell_.lo.z() + cell_.hi.z());
       motion.step_shear = (cell_.offset_after(dt_) - cell_.shear_offset) / cell_.length().z();
+      motion.shear_rate = cell_.shear_rate;
     }
     // Attached particles take their walls' motion (runs without them skip all three calls).
     if (!attached_.empty()) prescribe_attached_velocities(particles_, attached_, walls_);
@@ -337,6 +342,13 @@ EnergyReport Simulation::energy() const {
     r.kinetic += 0.5 * p.mass[i] * p.velocity[i].squaredNorm() +
                  0.5 / p.inv_inertia[i] * p.angular_velocity[i].squaredNorm();
   }
+  r.elastic = elastic_energy();
+  return r;
+}
+
+double Simulation::elastic_energy() const {
+  double elastic = 0.0;
+  const Particles& p = particles_;
   const ContactModel& m = settings_.contact;
   const PairList& pl = neighbors_.pairs();
   for (std::size_t k = 0; k < pl.size(); ++k) {
@@ -346,7 +358,7 @@ EnergyReport Simulation::energy() const {
     const double overlap = std::max(0.0, p.radius[i] + p.radius[j] - d.norm());
     const contact::Params prm = ball_ball_params(m, p.radius[i], p.radius[j], p.mass[i], p.mass[j],
                                                  p.rolling_friction[i], p.rolling_friction[j]);
-    r.elastic += contact::elastic_energy(prm, overlap, pl.history[k]);
+    elastic += contact::elastic_energy(prm, overlap, pl.history[k]);
   }
   const WallContactList& wl = neighbors_.wall_contacts();
   for (std::size_t k = 0; k < wl.size(); ++k) {
@@ -356,9 +368,9 @@ EnergyReport Simulation::energy() const {
     const double overlap = std::max(0.0, p.radius[i] - wall_gap(w, p.position[i]).gap);
     const contact::Params prm =
         ball_wall_params(m, p.radius[i], p.mass[i], p.rolling_friction[i], w.friction, w.rolling_friction);
-    r.elastic += contact::elastic_energy(prm, overlap, wl.history[k]);
+    elastic += contact::elastic_energy(prm, overlap, wl.history[k]);
   }
-  return r;
+  return elastic;
 }
 
 ContactRecord Simulation::pair_record(std::size_t k) const {

@@ -108,7 +108,8 @@ class Simulation {
   void set_shear_rate(double gamma_dot);  // Lees-Edwards, x along z
   // Rescales the periodic box (and the positions in it) about its lower corner along
   // axis a by `factor` (consolidation of a periodic sample). Small steps keep the
-  // neighbour list (the stretch is counted against the skin).
+  // neighbour list (the stretch is counted against the skin). The elastic energy the
+  // contacts gain is the box's work, counted in the ledger's boundary work.
   void scale_box(int axis, double factor);
 
   // --- stepping
@@ -141,6 +142,7 @@ class Simulation {
 
   // --- measurements
   EnergyReport energy() const;
+  double elastic_energy() const;  // J, stored in the touching contacts' springs
   // Calls f(const ContactRecord&) for each touching contact: pairs in list order, then walls
   // (see ContactRecord for attached particles).
   template <class F>

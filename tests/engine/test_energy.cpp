@@ -142,3 +142,22 @@ TEST(BlowUp, a_non_finite_state_stops_the_run) {
   sim.add_particle({.position = Vec3(0, 0, 0), .radius = 1e-3});
   EXPECT_THROW(sim.step(10), shearlab::RuntimeError);
 }
+
+// Consolidating a periodic specimen rescales its box: the contacts the rescale strains
+// store the box's work, which the ledger counts as boundary work.
+TEST(EnergyBalance, closes_over_a_compression_by_rescaling_the_periodic_box) {
+  Simulation sim = test::dense_periodic_packing(500, 0.62, 1);
+  sim.step(200);
+  const EnergyReport e0 = sim.energy();
+  for (int k = 0; k < 300; ++k) {
+    for (int a = 0; a < 3; ++a) sim.scale_box(a, 1.0 - 2e-5);
+    sim.step(10);
+  }
+  const EnergyReport e1 = sim.energy();
+  const double work = e1.ledger.boundary_work - e0.ledger.boundary_work;
+  ASSERT_GT(work, 0.0);
+  EXPECT_GT(e1.elastic, e0.elastic);
+  EXPECT_LT(std::abs(imbalance(e0, e1)), 0.01)  // 1 %
+      << "kin " << e0.kinetic << " -> " << e1.kinetic << ", el " << e0.elastic << " -> " << e1.elastic
+      << ", bnd " << work << ", dissipated " << e1.dissipated() - e0.dissipated();
+}

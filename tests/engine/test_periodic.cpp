@@ -342,3 +342,26 @@ TEST(LeesEdwards, a_particle_a_rounding_error_below_the_box_is_not_shifted) {
   EXPECT_NEAR(y.x(), 0.005 + 0.002, 1e-15);
   EXPECT_NEAR(w.x(), 50.0 * 0.01, 1e-12);
 }
+
+// Local damping acts on a particle's motion about the sheared cell's affine flow
+// v_x = shear_rate (z - z_mid), not on the flow itself: a particle carried with the flow,
+// pushed along x, takes the whole push in its first step; damped against its lab
+// velocity it would take (1 - alpha) of it.
+TEST(LeesEdwards, local_damping_acts_on_the_motion_about_the_affine_flow) {
+  const double rate = 50.0, side = 0.01, h = 0.003, g = 2.0, dt = 1e-6, alpha = 0.7;
+  SimulationSettings s = test::plain_linear_settings(1e5);
+  s.local_damping = alpha;
+  s.gravity = Vec3(g, 0, 0);
+  PeriodicCell c = cube(side);
+  c.shear_rate = rate;
+  Simulation sim(s, c);
+  const double v_flow = rate * h;  // at h above the cell's middle
+  sim.add_particle({.position = Vec3(0.005, 0.005, 0.5 * side + h), .radius = 1e-3, .velocity = Vec3(v_flow, 0, 0)});
+  // The same lab velocity below the middle, where the flow goes the other way: it moves at
+  // +2 v_flow about the flow, along the push, and is damped (1 - alpha).
+  sim.add_particle({.position = Vec3(0.005, 0.005, 0.5 * side - h), .radius = 1e-3, .velocity = Vec3(v_flow, 0, 0)});
+  sim.set_timestep(dt);
+  sim.step(1);
+  EXPECT_NEAR(sim.particles().velocity[0].x(), v_flow + g * dt, 1e-15);
+  EXPECT_NEAR(sim.particles().velocity[1].x(), v_flow + (1 - alpha) * g * dt, 1e-15);
+}
