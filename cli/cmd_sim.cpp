@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
@@ -35,8 +37,22 @@ nlohmann::json read_json(const std::string& path) {
   if (std::filesystem::is_directory(path, ec)) throw InputError(path, "", "not a file (a folder)");
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "cannot open the file");
+  // A key given twice in one object would silently keep its last value: refused, named.
+  std::vector<std::set<std::string>> keys;
+  std::string duplicate;
+  const nlohmann::json::parser_callback_t no_duplicate_keys = [&](int, nlohmann::json::parse_event_t event,
+                                                                  nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    if (event == E::object_start) keys.emplace_back();
+    if (event == E::object_end && !keys.empty()) keys.pop_back();
+    if (event == E::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second && duplicate.empty())
+      duplicate = parsed.get<std::string>();
+    return true;
+  };
   try {
-    return nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/true);
+    nlohmann::json j = nlohmann::json::parse(in, no_duplicate_keys, true, /*ignore_comments=*/true);
+    if (!duplicate.empty()) throw InputError(path, duplicate, "given twice in one object");
+    return j;
   } catch (const nlohmann::json::exception& e) {
     // parse_error, and out_of_range.406 for a number such as 1e999 that no double holds.
     throw InputError(path, "", std::string("not valid JSON: ") + e.what());

@@ -265,6 +265,21 @@ engine::Scene scene_from_json(const json& j, const std::string& source, const st
       s.particles.insert(s.particles.end(), more.begin(), more.end());
     }
     if (s.particles.empty()) throw InputError(source, "particles", "the scene needs particles (\"particles\" or \"particles_csv\")");
+    // A position on a periodic axis is wrapped into the box; one far outside it is a mistake
+    // (and 1e12 m wrapped into a 1 cm box keeps few of its digits).
+    const std::size_t inline_count = top.has("particles") ? top.raw("particles").size() : 0;
+    for (std::size_t i = 0; i < s.particles.size(); ++i)
+      for (int a = 0; a < 3; ++a) {
+        if (!s.cell.periodic[a]) continue;
+        const double x = s.particles[i].position[a], lo = s.cell.lo[a], hi = s.cell.hi[a], l = hi - lo;
+        if (x >= lo - l && x <= hi + l) continue;
+        const std::string field = i < inline_count ? "particles[" + std::to_string(i) + "].position_m"
+                                                   : "particles_csv (particle " + std::to_string(i - inline_count) + ")";
+        char range[96];
+        std::snprintf(range, sizeof range, "[%g, %g] (the periodic box and one length either side), got %g", lo - l,
+                      hi + l, x);
+        throw InputError(source, field, std::string("its ") + "xyz"[a] + " must be in " + range);
+      }
     if (top.has("walls")) {
       const json& arr = top.raw("walls");
       if (!arr.is_array()) throw InputError(source, "walls", "must be an array of objects");

@@ -19,6 +19,8 @@ namespace {
 // No scene may ask for more steps than this (a run of 1e12 steps is years of machine time,
 // and a count past 2^64 would not even be representable).
 constexpr double kMaxSteps = 1e12;
+// Nor more records than this: the series stays in memory until the end.
+constexpr double kMaxRecords = 1e6;
 
 std::string format_number(double x) {
   char b[32];
@@ -170,6 +172,11 @@ void check_timing(const Scene& scene, const Simulation& sim, double dt) {
                      "must be in (0, " + format_number(critical) +
                          "] s (sqrt(m / k) of the stiffest particle; 0 = automatic), got " +
                          format_number(scene.settings.timestep));
+  const double interval = scene.output.interval_s > 0.0 ? scene.output.interval_s : scene.duration_s / 100.0;
+  if (!(scene.duration_s / interval <= kMaxRecords))
+    throw InputError(source, "output.interval_s",
+                     "gives " + format_number(scene.duration_s / interval) + " records of the run; at most " +
+                         format_number(kMaxRecords) + " are allowed (each may hold every particle's state)");
   if (!(scene.duration_s / dt <= kMaxSteps))
     throw InputError(source, "duration_s",
                      "needs " + format_number(scene.duration_s / dt) + " steps of " + format_number(dt) +

@@ -285,3 +285,35 @@ TEST(SceneInput, stop_after_steps_must_be_a_whole_number_of_steps) {
     EXPECT_FALSE(std::filesystem::exists(dir / "out" / "scene.h5"));
   }
 }
+
+// A key given twice would silently keep its last value.
+TEST(SceneInput, a_key_given_twice_is_refused) {
+  TempDir dir;
+  write(dir / "scene.json", R"({"particles": [{"position_m": [0, 0, 0], "radius_m": 0.001}],
+    "duration_s": 1e-4, "duration_s": 1})");
+  expect_input_error(sim(dir / "scene.json", dir / "out"), {"scene.json", "duration_s", "given twice"});
+}
+
+// A position on a periodic axis is wrapped into the box; one beyond a box length outside
+// it is refused, naming the particle and the range.
+TEST(SceneInput, a_particle_far_outside_a_periodic_box_is_refused) {
+  TempDir dir;
+  write(dir / "scene.json", R"({"box": {"lo_m": [0, 0, 0], "hi_m": [0.01, 0.01, 0.01], "periodic": [true, true, true]},
+    "particles": [{"position_m": [0.005, 0.005, 0.005], "radius_m": 0.001},
+                  {"position_m": [0.005, 0.005, 1e12], "radius_m": 0.001}], "duration_s": 1e-4})");
+  expect_input_error(sim(dir / "scene.json", dir / "out"),
+                     {"scene.json", "particles[1].position_m", "z must be in [-0.01, 0.02]", "got 1e+12"});
+  // Just outside (a generator's rounding, or a particle placed across the boundary) is wrapped.
+  write(dir / "near.json", R"({"box": {"lo_m": [0, 0, 0], "hi_m": [0.01, 0.01, 0.01], "periodic": [true, true, true]},
+    "particles": [{"position_m": [0.005, 0.005, 0.0101], "radius_m": 0.001}], "duration_s": 1e-4})");
+  EXPECT_EQ(sim(dir / "near.json", dir / "near").exit_code, 0);
+}
+
+// The series is kept in memory until the end: a million records at most.
+TEST(SceneInput, more_than_a_million_records_are_refused) {
+  TempDir dir;
+  write(dir / "scene.json", R"({"particles": [{"position_m": [0, 0, 0], "radius_m": 0.001}],
+    "duration_s": 1000, "output": {"interval_s": 1e-4}})");
+  expect_input_error(sim(dir / "scene.json", dir / "out"), {"scene.json", "output.interval_s", "at most 1e+06"});
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "scene.h5.partial"));
+}
