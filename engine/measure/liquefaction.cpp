@@ -17,21 +17,12 @@ bool LiquefactionTracker::any_reached() const {
 }
 
 void LiquefactionTracker::add(double cycles, double gamma, double tau, double sigma_z, double r_u) {
-  // Drop samples older than one period; when the buffer is full the oldest goes anyway
-  // (the window then spans less than a period, which only makes the test stricter).
-  while (window_size_ > 0 && (window_cycles_[window_start_] < cycles - 1.0 || window_size_ == capacity_)) {
-    window_start_ = (window_start_ + 1) % capacity_;
-    --window_size_;
-  }
-  const int slot = (window_start_ + window_size_) % capacity_;
-  window_cycles_[slot] = cycles;
-  window_gamma_[slot] = gamma;
-  ++window_size_;
+  while (!window_.empty() && window_.front().cycles < cycles - 1.0) window_.pop_front();
+  window_.push_back({cycles, gamma});
   double lo = gamma, hi = gamma;
-  for (int k = 0; k < window_size_; ++k) {
-    const double g = window_gamma_[(window_start_ + k) % capacity_];
-    lo = std::min(lo, g);
-    hi = std::max(hi, g);
+  for (const Sample& w : window_) {
+    lo = std::min(lo, w.gamma);
+    hi = std::max(hi, w.gamma);
   }
   if (hi - lo >= thresholds_.gamma_double_amplitude) mark(LiquefactionCriterion::gamma_da_7_5, cycles);
   if (std::abs(gamma) >= thresholds_.gamma_single_amplitude) mark(LiquefactionCriterion::gamma_sa_3_75, cycles);
@@ -41,23 +32,22 @@ void LiquefactionTracker::add(double cycles, double gamma, double tau, double si
 }
 
 LiquefactionTracker::State LiquefactionTracker::state() const {
-  State s{};
+  State s;
   for (std::size_t i = 0; i < 4; ++i)
     s.n_liq[i] = n_liq_[i] ? *n_liq_[i] : std::numeric_limits<double>::quiet_NaN();
-  s.window_cycles = window_cycles_;
-  s.window_gamma = window_gamma_;
-  s.window_size = window_size_;
-  s.window_start = window_start_;
+  for (const Sample& w : window_) {
+    s.window_cycles.push_back(w.cycles);
+    s.window_gamma.push_back(w.gamma);
+  }
   return s;
 }
 
 void LiquefactionTracker::restore(const State& s) {
   for (std::size_t i = 0; i < 4; ++i)
     n_liq_[i] = std::isnan(s.n_liq[i]) ? std::optional<double>{} : std::optional<double>{s.n_liq[i]};
-  window_cycles_ = s.window_cycles;
-  window_gamma_ = s.window_gamma;
-  window_size_ = s.window_size;
-  window_start_ = s.window_start;
+  window_.clear();
+  for (std::size_t k = 0; k < std::min(s.window_cycles.size(), s.window_gamma.size()); ++k)
+    window_.push_back({s.window_cycles[k], s.window_gamma[k]});
 }
 
 }  // namespace shearlab::engine

@@ -1,7 +1,9 @@
 #pragma once
 #include <array>
+#include <deque>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 namespace shearlab::engine {
 
@@ -41,12 +43,10 @@ class LiquefactionTracker {
   bool any_reached() const;
   const LiquefactionThresholds& thresholds() const { return thresholds_; }
 
-  // State for checkpoints: the window and what was reached (plain numbers).
+  // State for checkpoints: what was reached, and the window's samples, oldest first.
   struct State {
-    std::array<double, 4> n_liq;  // NaN where not reached
-    std::array<double, 128> window_cycles, window_gamma;
-    int window_size;
-    int window_start;
+    std::array<double, 4> n_liq{};  // NaN where not reached
+    std::vector<double> window_cycles, window_gamma;
   };
   State state() const;
   void restore(const State& s);
@@ -56,12 +56,15 @@ class LiquefactionTracker {
     auto& slot = n_liq_[static_cast<std::size_t>(c)];
     if (!slot) slot = cycles;
   }
+  struct Sample {
+    double cycles, gamma;
+  };
   LiquefactionThresholds thresholds_;
   std::array<std::optional<double>, 4> n_liq_{};
-  // Ring buffer of (cycles, gamma) over the last period; fixed size, no allocation.
-  static constexpr int capacity_ = 128;
-  std::array<double, capacity_> window_cycles_{}, window_gamma_{};
-  int window_size_ = 0, window_start_ = 0;
+  // The samples of the last period, however many the output density gives (a fixed 128
+  // dropped samples still within the period at more than 127 rows a cycle, and gamma_DA
+  // then spanned less than a cycle). Called once per output row, not per step.
+  std::deque<Sample> window_;
 };
 
 }  // namespace shearlab::engine

@@ -56,3 +56,32 @@ TEST(Liquefaction, names_map_to_criteria) {
   EXPECT_EQ(liquefaction_criterion_from_name("ru_0.95"), LiquefactionCriterion::ru_0_95);
   EXPECT_FALSE(liquefaction_criterion_from_name("ru_0.9").has_value());
 }
+
+// gamma_DA is max - min over a whole cycle however densely the rows come: at 500 rows a
+// cycle, a steady amplitude of 4 % (DA 8 %) is met once the window holds the peak at 0.25
+// and gamma has fallen to -3.5 % (sin = -0.875, N = 0.5 + asin(0.875) / 2 pi). A window
+// of 128 rows (a quarter cycle) never saw more than 5.8 %.
+TEST(Liquefaction, double_amplitude_spans_a_whole_cycle_at_many_rows_a_cycle) {
+  LiquefactionTracker t;
+  const int rows = 500;
+  for (int k = 0; k <= 3 * rows; ++k) {
+    const double n = static_cast<double>(k) / rows;
+    t.add(n, 0.04 * std::sin(2 * std::numbers::pi * n), 0.0, 1.0, 0.0);
+  }
+  const auto n_da = t.cycles_to_liquefaction(LiquefactionCriterion::gamma_da_7_5);
+  ASSERT_TRUE(n_da.has_value());
+  EXPECT_NEAR(*n_da, 0.5 + std::asin(0.875) / (2 * std::numbers::pi), 1.0 / rows);
+  // The state carries the whole window: a tracker restored from it continues the same.
+  LiquefactionTracker a, b;
+  for (int k = 0; k < rows / 2; ++k) a.add(static_cast<double>(k) / rows, 0.04 * std::sin(2 * std::numbers::pi * k / rows), 0, 1, 0);
+  EXPECT_GT(a.state().window_cycles.size(), 128u);
+  b.restore(a.state());
+  for (int k = rows / 2; k <= rows; ++k) {
+    const double n = static_cast<double>(k) / rows, g = 0.04 * std::sin(2 * std::numbers::pi * n);
+    a.add(n, g, 0, 1, 0);
+    b.add(n, g, 0, 1, 0);
+  }
+  ASSERT_TRUE(a.reached(LiquefactionCriterion::gamma_da_7_5));
+  EXPECT_EQ(a.cycles_to_liquefaction(LiquefactionCriterion::gamma_da_7_5),
+            b.cycles_to_liquefaction(LiquefactionCriterion::gamma_da_7_5));
+}
