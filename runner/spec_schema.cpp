@@ -173,7 +173,7 @@ std::vector<SpecField> build_table() {
                    70.0));
   add(with_default(field("specimen.height_mm", T::number, "mm", oc(0, 1e4), "specimen height (z)"),
                    30.0));
-  add(with_default(field("specimen.thickness_dmax", T::number, "d_max", ge(2),
+  add(with_default(field("specimen.thickness_dmax", T::number, "d_max", ge(2.4),
                          "periodic out-of-plane thickness in d_max"),
                    2.5));
   add(required(

@@ -25,9 +25,12 @@ void validate_test_definition(const TestDefinition& t) {
   const std::string& src = t.source;
   validate_grading_curve(t.psd, src, "psd");
   validate_sphericity(t.sphericity, src, "sphericity");
-  if (!(t.specimen.thickness_dmax >= 2.0))
+  // The periodic cell must hold twice the neighbour cutoff, d_max + skin with the skin up
+  // to 0.2 d_max: 2.4 d_max (2.0 and 2.1 passed here and failed at the start of the run).
+  if (!(t.specimen.thickness_dmax >= 2.4))
     throw InputError(src, "specimen.thickness_dmax",
-                     "the periodic thickness must be at least 2 d_max");
+                     "must be at least 2.4 (d_max): the periodic thickness holds twice d_max plus the "
+                     "neighbour skin");
   // No random packing of spheres of this kind of grading gets much denser than
   // random close packing (solid fraction about 0.64-0.66, e about 0.52-0.56).
   if (t.specimen.e0 < 0.5)

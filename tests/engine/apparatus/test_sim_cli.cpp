@@ -54,7 +54,7 @@ TEST(SimTest, bad_input_is_an_error_naming_the_field) {
   spec["psd"]["passing"] = {0.0, 0.5, 0.9};  // does not end at 100 %
   expect_input_error(spec, "psd.passing");
   spec = small_spec();
-  spec["specimen"]["thickness_dmax"] = 1.5;
+  spec["specimen"]["thickness_dmax"] = 2.1;  // under 2.4: no room for the skin
   expect_input_error(spec, "specimen.thickness_dmax");
   spec = small_spec();
   spec["protocol"] = "undrained_cyclic";
