@@ -206,10 +206,10 @@ TEST(SimCommand, a_checkpoint_of_another_scene_is_refused) {
   ASSERT_EQ(run_shearlab(sim(scene, dir / "out", " --stop-after-steps 50000")).exit_code, 0);
   ASSERT_TRUE(std::filesystem::exists(dir / "out" / "checkpoint.h5"));
   const auto before = folder(dir / "out");
-  std::string other = slurp(scene);
-  const auto at = other.find("\"duration_s\"");
+  std::string other = slurp(scene);  // the same scene with its friction edited
+  const auto at = other.find("\"friction\": 0.5");
   ASSERT_NE(at, std::string::npos);
-  other.insert(at, "\"name\": \"edited\", ");
+  other.replace(at, 15, "\"friction\": 0.6");
   write(dir / "other.json", other);
   const auto r = run_shearlab(sim(dir / "other.json", dir / "out"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
