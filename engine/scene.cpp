@@ -160,7 +160,7 @@ void check_same_scene(const Scene& scene, const Simulation& sim, const std::stri
 }
 
 // What the fields allow one by one can still combine into a run that cannot be done.
-void check_timing(const Scene& scene, const Simulation& sim, double dt) {
+void check_timing(const Scene& scene, const Simulation& sim, double dt, double interval) {
   const std::string& source = scene.source;
   if (!(dt > 0.0) || !std::isfinite(dt))
     throw InputError(source, "numerics.timestep_s",
@@ -172,7 +172,6 @@ void check_timing(const Scene& scene, const Simulation& sim, double dt) {
                      "must be in (0, " + format_number(critical) +
                          "] s (sqrt(m / k) of the stiffest particle; 0 = automatic), got " +
                          format_number(scene.settings.timestep));
-  const double interval = scene.output.interval_s > 0.0 ? scene.output.interval_s : scene.duration_s / 100.0;
   if (!(scene.duration_s / interval <= kMaxRecords))
     throw InputError(source, "output.interval_s",
                      "gives " + format_number(scene.duration_s / interval) + " records of the run; at most " +
@@ -214,7 +213,8 @@ SceneSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir,
   Simulation sim = resumed ? load_checkpoint(checkpoint) : fresh_simulation(scene);
   if (resumed) check_same_scene(scene, sim, partial, checkpoint);
   const double dt = sim.timestep();
-  check_timing(scene, sim, dt);
+  const double interval = scene.output.interval_s > 0.0 ? scene.output.interval_s : scene.duration_s / 100.0;
+  check_timing(scene, sim, dt, interval);
   if (!resumed) {
     try {
       sim.evaluate_contacts();  // the first record shows the contacts the scene starts with
@@ -225,7 +225,6 @@ SceneSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir,
     check_overlaps(scene, sim);
   }
   const auto total = static_cast<std::uint64_t>(std::ceil(scene.duration_s / dt - 1e-9));
-  const double interval = scene.output.interval_s > 0.0 ? scene.output.interval_s : scene.duration_s / 100.0;
   // Whole intervals, so that a run of duration D with records every D/10 gives 11 rows.
   const auto intervals = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(scene.duration_s / interval)));
   const std::uint64_t every = std::max<std::uint64_t>(1, (total + intervals - 1) / intervals);

@@ -249,11 +249,7 @@ void Simulation::step(std::uint64_t n) {
   prepare();
   MotionSettings motion{dt_, settings_.local_damping, settings_.gravity / settings_.density_scaling};
   for (std::uint64_t s = 0; s < n; ++s) {
-    if (neighbors_.stale(max_nonaffine_, max_displacement_, cell_, walls_, skin_)) {
-      ledger_.boundary_work += neighbors_.build(particles_, cell_, walls_, skin_);
-      max_displacement_ = 0.0;
-      max_nonaffine_ = 0.0;
-    }
+    rebuild_if_stale();
     if (cell_.sheared()) {
       // Measured against the offset this step's cell_.advance leaves.
       motion.affine_shear = neighbors_.shear_since_build(cell_, cell_.offset_after(dt_));
@@ -320,13 +316,16 @@ void Simulation::step(std::uint64_t n) {
                        ": reduce the timestep");
 }
 
+void Simulation::rebuild_if_stale() {
+  if (!neighbors_.stale(max_nonaffine_, max_displacement_, cell_, walls_, skin_)) return;
+  ledger_.boundary_work += neighbors_.build(particles_, cell_, walls_, skin_);  // the remap's work
+  max_displacement_ = 0.0;
+  max_nonaffine_ = 0.0;
+}
+
 void Simulation::evaluate_contacts() {
   prepare();
-  if (neighbors_.stale(max_nonaffine_, max_displacement_, cell_, walls_, skin_)) {
-    ledger_.boundary_work += neighbors_.build(particles_, cell_, walls_, skin_);
-    max_displacement_ = 0.0;
-    max_nonaffine_ = 0.0;
-  }
+  rebuild_if_stale();
   if (!walls_.empty())
     compute_wall_forces(particles_, walls_, settings_.contact, 0.0, neighbors_.wall_contacts(), wall_loads_);
   compute_pair_forces(particles_, cell_, settings_.contact, 0.0, neighbors_.pairs(), neighbors_.gathered_sums(),

@@ -161,6 +161,7 @@ class Simulation {
 
  private:
   void prepare();
+  void rebuild_if_stale();  // the neighbour lists, when a contact not in them could have formed
   void resolve_timestep() const;
   ContactRecord pair_record(std::size_t k) const;
   ContactRecord wall_record(std::size_t k) const;
