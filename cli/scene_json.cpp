@@ -8,6 +8,7 @@
 #include <set>
 
 #include "core/errors.h"
+#include "core/format.h"
 #include "engine/io/particle_csv.h"
 
 namespace shearlab::cli {
@@ -41,8 +42,8 @@ class Fields {
     const double x = v.get<double>();
     const bool ok = (lo_open ? x > lo : x >= lo) && x <= hi && std::isfinite(x);
     if (!ok)
-      throw InputError(source_, at(key), "must be in " + std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) +
-                                             "], got " + fmt(x));
+      throw InputError(source_, at(key), "must be in " + std::string(lo_open ? "(" : "[") + format_number(lo) + ", " +
+                                             format_number(hi) + "], got " + format_number(x));
     return x;
   }
   // A whole number: 3 or 3.0, not 3.7 (a count or a label must not be truncated silently).
@@ -62,7 +63,7 @@ class Fields {
     }
     const double x = v.get<double>();
     if (!(x == std::floor(x) && x >= static_cast<double>(lo) && x <= static_cast<double>(hi)))
-      throw error(key, "must be an integer in " + range + ", got " + fmt(x));
+      throw error(key, "must be an integer in " + range + ", got " + format_number(x));
     return static_cast<std::int64_t>(x);
   }
   bool boolean(const std::string& key, bool fallback) {
@@ -105,13 +106,6 @@ class Fields {
   }
 
  private:
-  // Shortest form that reads back as x: an offending 0.9999999 is not shown as 1.
-  static std::string fmt(double x) {
-    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-    char b[32];
-    const auto r = std::to_chars(b, b + sizeof b, x);
-    return std::string(b, r.ptr);
-  }
   const json& j_;
   std::string path_;
   const std::string& source_;
@@ -273,12 +267,13 @@ engine::Scene scene_from_json(const json& j, const std::string& source, const st
         if (!s.cell.periodic[a]) continue;
         const double x = s.particles[i].position[a], lo = s.cell.lo[a], hi = s.cell.hi[a], l = hi - lo;
         if (x >= lo - l && x <= hi + l) continue;
-        const std::string field = i < inline_count ? "particles[" + std::to_string(i) + "].position_m"
-                                                   : "particles_csv (particle " + std::to_string(i - inline_count) + ")";
-        char range[96];
-        std::snprintf(range, sizeof range, "[%g, %g] (the periodic box and one length either side), got %g", lo - l,
-                      hi + l, x);
-        throw InputError(source, field, std::string("its ") + "xyz"[a] + " must be in " + range);
+        const std::string field = i < inline_count
+                                      ? "particles[" + std::to_string(i) + "].position_m"
+                                      : "particles_csv (particle " + std::to_string(i - inline_count) + ")";
+        throw InputError(source, field,
+                         std::string("its ") + "xyz"[a] + " must be in [" + format_number(lo - l) + ", " +
+                             format_number(hi + l) + "] (the periodic box and one length either side), got " +
+                             format_number(x));
       }
     if (top.has("walls")) {
       const json& arr = top.raw("walls");
@@ -300,11 +295,7 @@ engine::Scene scene_from_json(const json& j, const std::string& source, const st
     s.source = source;
     return s;
   } catch (const InputError& e) {
-    // Messages built deep inside lack the file name: add it once here.
-    if (!e.source().empty()) throw;
-    const std::string what = e.what();
-    const std::string message = e.field().empty() ? what : what.substr(e.field().size() + 2);
-    throw InputError(source, e.field(), message);
+    throw e.in(source);  // messages built deep inside lack the file name
   }
 }
 

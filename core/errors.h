@@ -12,10 +12,17 @@ class InputError : public std::runtime_error {
   InputError(std::string source, std::string field, const std::string& message)
       : std::runtime_error(compose(source, field, message)),
         source_(std::move(source)),
-        field_(std::move(field)) {}
+        field_(std::move(field)),
+        message_(message) {}
 
   const std::string& source() const { return source_; }
   const std::string& field() const { return field_; }
+  const std::string& message() const { return message_; }
+  // The same error located in `source`, for one thrown where the file is not known (deep in
+  // a parser, or in the engine); an error that names its file already keeps it.
+  InputError in(const std::string& source) const {
+    return source_.empty() ? InputError(source, field_, message_) : *this;
+  }
 
  private:
   static std::string compose(const std::string& source, const std::string& field,
@@ -26,6 +33,7 @@ class InputError : public std::runtime_error {
   }
   std::string source_;
   std::string field_;
+  std::string message_;
 };
 
 // A failure while doing valid work (I/O error, simulation blow-up): exit code 1.

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "core/errors.h"
+#include "core/format.h"
 #include "core/version.h"
 #include "engine/io/checkpoint.h"
 #include "engine/io/hdf5_file.h"
@@ -21,12 +22,6 @@ namespace {
 constexpr double kMaxSteps = 1e12;
 // Nor more records than this: the series stays in memory until the end.
 constexpr double kMaxRecords = 1e6;
-
-std::string format_number(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", x);
-  return b;
-}
 
 // Time series kept in memory and written once at the end (a few hundred rows).
 struct Series {
@@ -219,8 +214,7 @@ SceneSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir,
     try {
       sim.evaluate_contacts();  // the first record shows the contacts the scene starts with
     } catch (const InputError& e) {
-      if (!e.source().empty()) throw;
-      throw InputError(scene.source, e.field(), std::string(e.what()).substr(e.field().size() + 2));
+      throw e.in(scene.source);  // the engine does not know the file
     }
     check_overlaps(scene, sim);
   }

@@ -166,10 +166,12 @@ void Simulation::set_shear_rate(double gamma_dot) {
 
 void Simulation::scale_box(int axis, double factor) {
   if (axis < 0 || axis > 2 || !(factor > 0.0)) throw InputError("scale_box", "factor", "must be > 0 on axis 0..2");
-  // Moving the particles with the box strains the contacts: the work of the box on the
-  // specimen, what the elastic energy gains (velocities and histories are left as they are).
-  const double elastic_before = neighbors_.built() ? elastic_energy() : 0.0;
   const double lo = cell_.lo[axis];
+  // Moving the particles with the box strains the contacts: the work of the box on the
+  // specimen, what the elastic energy gains (velocities and histories are left as they
+  // are). One pass, before the move, gives both energies.
+  const Stretch stretch{axis, lo, factor};
+  const std::array<double, 2> elastic = neighbors_.built() ? elastic_energies(&stretch) : std::array<double, 2>{};
   cell_.hi[axis] = lo + (cell_.hi[axis] - lo) * factor;
   for (auto& x : particles_.position) x[axis] = lo + (x[axis] - lo) * factor;
   if (axis == 0) cell_.shear_offset *= factor;
@@ -178,7 +180,7 @@ void Simulation::scale_box(int axis, double factor) {
     for (double r : particles_.radius) rmax = std::max(rmax, r);
     prepare();
     neighbors_.stretch(axis, lo, factor, 2.0 * rmax + skin_);
-    ledger_.boundary_work += elastic_energy() - elastic_before;
+    ledger_.boundary_work += elastic[1] - elastic[0];
   }
 }
 
@@ -345,31 +347,46 @@ EnergyReport Simulation::energy() const {
   return r;
 }
 
-double Simulation::elastic_energy() const {
-  double elastic = 0.0;
+double Simulation::elastic_energy() const { return elastic_energies(nullptr)[0]; }
+
+std::array<double, 2> Simulation::elastic_energies(const Stretch* stretch) const {
+  std::array<double, 2> e{0.0, 0.0};
   const Particles& p = particles_;
   const ContactModel& m = settings_.contact;
+  // The overlaps' energies now and, with a stretch, at the stretched positions (the
+  // histories are the same in both, so only the normal springs differ).
+  auto add = [&](const contact::Params& prm, double reach, const Vec3& d, const contact::History& h, auto overlap_at) {
+    e[0] += contact::elastic_energy(prm, std::max(0.0, reach - overlap_at(d)), h);
+    if (!stretch) return;
+    Vec3 ds = d;
+    ds[stretch->axis] *= stretch->factor;
+    e[1] += contact::elastic_energy(prm, std::max(0.0, reach - overlap_at(ds)), h);
+  };
   const PairList& pl = neighbors_.pairs();
   for (std::size_t k = 0; k < pl.size(); ++k) {
     if (!(pl.state[k] & kTouching)) continue;
     const std::uint32_t i = pl.first[k], j = pl.second[k];
+    // Branch vector: the stretch scales its component along the axis (positions and the
+    // image's shift alike).
     const Vec3 d = p.position[j] + cell_.image_shift(pl.image[k]) - p.position[i];
-    const double overlap = std::max(0.0, p.radius[i] + p.radius[j] - d.norm());
-    const contact::Params prm = ball_ball_params(m, p.radius[i], p.radius[j], p.mass[i], p.mass[j],
-                                                 p.rolling_friction[i], p.rolling_friction[j]);
-    elastic += contact::elastic_energy(prm, overlap, pl.history[k]);
+    add(ball_ball_params(m, p.radius[i], p.radius[j], p.mass[i], p.mass[j], p.rolling_friction[i],
+                         p.rolling_friction[j]),
+        p.radius[i] + p.radius[j], d, pl.history[k], [](const Vec3& b) { return b.norm(); });
   }
   const WallContactList& wl = neighbors_.wall_contacts();
   for (std::size_t k = 0; k < wl.size(); ++k) {
     if (!(wl.state[k] & kTouching)) continue;
     const std::uint32_t i = wl.particle[k];
     const Wall& w = walls_[wl.wall[k]];
-    const double overlap = std::max(0.0, p.radius[i] - wall_gap(w, p.position[i]).gap);
-    const contact::Params prm =
-        ball_wall_params(m, p.radius[i], p.mass[i], p.rolling_friction[i], w.friction, w.rolling_friction);
-    elastic += contact::elastic_energy(prm, overlap, wl.history[k]);
+    // The particle's offset from the stretch's origin: the stretch scales it, not the wall.
+    Vec3 origin = p.position[i];
+    if (stretch) origin[stretch->axis] = stretch->lo;
+    add(ball_wall_params(m, p.radius[i], p.mass[i], p.rolling_friction[i], w.friction, w.rolling_friction),
+        p.radius[i], p.position[i] - origin, wl.history[k],
+        [&](const Vec3& u) { return wall_gap(w, origin + u).gap; });
   }
-  return elastic;
+  if (!stretch) e[1] = e[0];
+  return e;
 }
 
 ContactRecord Simulation::pair_record(std::size_t k) const {

@@ -1,4 +1,5 @@
 #pragma once
+#include <array>
 // One DEM run: owns the state (particles, walls, cell, contact lists) and steps it. The
 // physics lives elsewhere: contact/ (law), forces (loop), neighbors (detection),
 // integrator (motion), walls, cell. This class only sequences them.
@@ -162,6 +163,14 @@ class Simulation {
  private:
   void prepare();
   void rebuild_if_stale();  // the neighbour lists, when a contact not in them could have formed
+  // Positions scaled along `axis` about `lo` by `factor` (scale_box).
+  struct Stretch {
+    int axis;
+    double lo, factor;
+  };
+  // The touching contacts' elastic energy, and what it would be after `stretch` (the
+  // same without one).
+  std::array<double, 2> elastic_energies(const Stretch* stretch) const;
   void resolve_timestep() const;
   ContactRecord pair_record(std::size_t k) const;
   ContactRecord wall_record(std::size_t k) const;

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "core/errors.h"
+#include "core/format.h"
 
 namespace shearlab::engine::io {
 
@@ -46,12 +47,6 @@ std::string known_columns() {
   std::string s;
   for (const Column& c : kColumns) s += (s.empty() ? "" : ",") + std::string(c.name);
   return s + " (x,y,z,radius required)";
-}
-
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
 }
 
 std::string where(std::size_t line, const std::string& column = "") {
@@ -110,8 +105,8 @@ double checked(const std::string& s, Col c, const std::string& path, std::size_t
     throw InputError(path, where(line, k.name), "must be finite, got '" + s + "'");
   if (!((k.lo_open ? v > k.lo : v >= k.lo) && v <= k.hi))
     throw InputError(path, where(line, k.name),
-                     "must be in " + std::string(k.lo_open ? "(" : "[") + fmt(k.lo) + ", " +
-                         fmt(k.hi) + "], got '" + s + "'");
+                     "must be in " + std::string(k.lo_open ? "(" : "[") + format_number(k.lo) + ", " +
+                         format_number(k.hi) + "], got '" + s + "'");
   return v;
 }
 
