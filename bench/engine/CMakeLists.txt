@@ -9,3 +9,8 @@ shearlab_target_defaults(bench_contact_law)
 add_executable(core_probe core_probe.cpp)
 target_link_libraries(core_probe PRIVATE Threads::Threads)
 shearlab_target_defaults(core_probe)
+
+# One rescaling of the periodic box against one step (periodic consolidation's cost).
+add_executable(bench_scale_box bench_scale_box.cpp)
+target_link_libraries(bench_scale_box PRIVATE shearlab::engine)
+shearlab_target_defaults(bench_scale_box)
