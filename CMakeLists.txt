@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(shearlab VERSION 0.3.1 LANGUAGES C CXX)
+project(shearlab VERSION 0.4.0 LANGUAGES C CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

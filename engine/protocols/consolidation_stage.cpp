@@ -1,10 +1,11 @@
 // K0 consolidation to sigma_z0: side walls fixed and vertical with the top servo, or a periodic
-// cell shortened along z only.
+// cell shortened along z only; either way the specimen ends it free of shear stress.
 #include "engine/protocols/test_run.h"
 
 #include <cmath>
 #include "core/errors.h"
 #include "engine/apparatus/wall_servo.h"
+#include "engine/measure/love_weber.h"
 #include "engine/measure/void_ratio.h"
 #include "engine/protocols/loading_rate.h"
 #include "engine/protocols/specimen_generation.h"
@@ -21,7 +22,12 @@ double TestRun::consolidation_speed_cap() const {
 void TestRun::consolidate() {
   const double target = t_.sigma_z0;
   const int chunk = 200;
-  for (int k = 0; k < chunk; ++k) control_vertical_stress(target, consolidation_speed_cap());
+  for (int k = 0; k < chunk; ++k) {
+    if (is_periodic(t_.protocol))
+      consolidate_cell_step(target, consolidation_speed_cap());
+    else
+      consolidate_box_step(target, consolidation_speed_cap());
+  }
   s_.stage_steps += chunk;
   const double sigma = vertical_stress();
   const double h = current_height();
@@ -32,8 +38,7 @@ void TestRun::consolidate() {
     s_.height_half = h;
   }
   const double ratio = unbalanced_force_ratio(*sim_);
-  const bool shear_free =
-      is_periodic(t_.protocol) || std::abs(plate_stresses(*sim_, box_).tau_top) < 0.02 * target;
+  const bool shear_free = shear_stress_left() < 0.02 * target;
   const bool close = std::abs(sigma / target - 1.0) < 0.01 && ratio < 5e-3 && shear_free;
   s_.converged_checks = close ? s_.converged_checks + 1 : 0;
   check_stability();
@@ -59,6 +64,31 @@ void TestRun::consolidate() {
   }
 }
 
+// The largest shear stress consolidation has still to release [Pa]: the plates' (the
+// specimen's own average follows them to within the side walls' share), or the cell's.
+double TestRun::shear_stress_left() const {
+  if (is_periodic(t_.protocol))
+    return std::abs(simple_shear_tau(love_weber_stress(*sim_, sim_->cell().volume())));
+  const PlateStresses p = plate_stresses(*sim_, box_);
+  return std::max(std::abs(p.tau_top), std::abs(p.tau_bottom));
+}
+
+// One step of the periodic cell's consolidation. Every 10 steps the cell's height is
+// adjusted in proportion to the sigma_zz error and its shear rate set in proportion to the
+// shear stress, with the same gain: a cell compressed along z alone keeps the shear stress
+// its generation left (4 % of sigma_z0 in the demo's cell), which would bias the start of
+// shear. One Love-Weber pass serves both.
+void TestRun::consolidate_cell_step(double target, double speed_cap) {
+  if (sim_->step_count() % 10 == 0) {
+    const Eigen::Matrix3d sigma = love_weber_stress(*sim_, sim_->cell().volume());
+    const double rate = speed_cap / t_.specimen.height;
+    const double error = std::clamp((target - sigma(2, 2)) / target, -1.0, 1.0);
+    sim_->scale_box(2, 1.0 - error * rate * 10 * sim_->timestep());
+    sim_->set_shear_rate(-std::clamp(simple_shear_tau(sigma) / target, -1.0, 1.0) * rate);
+  }
+  sim_->step(1);
+}
+
 double TestRun::current_height() const {
   return is_periodic(t_.protocol) ? sim_->cell().length().z() : box_.height(*sim_);
 }
@@ -73,25 +103,34 @@ double TestRun::vertical_stress() const {
   return plate_stresses(*sim_, box_).sigma_top;
 }
 
-// One step under a vertical stress target (servo), the top not moving in x.
+// One step of the periodic cell under a sigma_zz target (drained periodic shear): every
+// 10 steps the cell's height is adjusted in proportion to the stress error.
 void TestRun::control_vertical_stress(double target, double speed_cap) {
-  if (is_periodic(t_.protocol)) {
-    // Every 10 steps the cell's height is adjusted in proportion to the stress error.
-    if (sim_->step_count() % 10 == 0) {
-      const double error = std::clamp((target - vertical_stress()) / target, -1.0, 1.0);
-      const double rate = speed_cap / t_.specimen.height;
-      sim_->scale_box(2, 1.0 - error * rate * 10 * sim_->timestep());
-    }
-    sim_->step(1);
-    return;
+  if (sim_->step_count() % 10 == 0) {
+    const double error = std::clamp((target - vertical_stress()) / target, -1.0, 1.0);
+    const double rate = speed_cap / t_.specimen.height;
+    sim_->scale_box(2, 1.0 - error * rate * 10 * sim_->timestep());
   }
-  // The top plate is also free of shear: a horizontal servo to tau = 0 releases the
-  // shear stress that consolidation between rough plates locks in (tens of kPa at
-  // 200 kPa), which would otherwise load the specimen at the start of shear.
-  const double applied = -sim_->wall_load(box_.top).force.x();
-  const double ks = wall_contact_stiffness(*sim_, box_.top, d_.r50) / t_.material.kratio;
-  const double vx = WallServo{0.5, speed_cap}.velocity(-applied, ks, sim_->timestep());
-  drive_top_plate(*sim_, box_, vx, vertical_servo_velocity(target, speed_cap));
+  sim_->step(1);
+}
+
+// One step of the box's consolidation: the top plate's vertical servo to sigma_z0, and
+// both plates free of shear. Horizontal servos to tau = 0 release the shear stress that
+// consolidation between rough plates locks in (tens of kPa at 200 kPa), which would
+// otherwise load the specimen at the start of shear. The top's alone left the bottom
+// plate 14 kPa in the demo's loose specimen (the side walls carried the difference) and
+// the specimen's average 4 kPa. The bottom plate, an unbounded plane, only slides under
+// the grains: the geometry is unchanged, and it is fixed again when shear starts.
+void TestRun::consolidate_box_step(double target, double speed_cap) {
+  const WallServo servo{0.5, speed_cap};
+  const double dt = sim_->timestep();
+  const double ks_top = wall_contact_stiffness(*sim_, box_.top, d_.r50) / t_.material.kratio;
+  const double ks_bottom = wall_contact_stiffness(*sim_, box_.bottom, d_.r50) / t_.material.kratio;
+  // Each plate moves the way the grains push it.
+  const double vx_top = servo.velocity(sim_->wall_load(box_.top).force.x(), ks_top, dt);
+  const double vx_bottom = servo.velocity(sim_->wall_load(box_.bottom).force.x(), ks_bottom, dt);
+  sim_->set_wall_velocity(box_.bottom, {vx_bottom, 0.0, 0.0});
+  drive_top_plate(*sim_, box_, vx_top, vertical_servo_velocity(target, speed_cap));
   sim_->step(1);
 }
 

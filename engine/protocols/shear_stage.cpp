@@ -10,7 +10,10 @@ namespace shearlab::engine::detail {
 
 void TestRun::start_shear() {
   s_.shear_t0 = sim_->time();
-  if (!is_periodic(t_.protocol)) s_.u0 = box_.top_displacement(*sim_);
+  if (is_periodic(t_.protocol))
+    s_.gamma0 = sim_->cell().shear_strain;
+  else
+    s_.u0 = box_.top_displacement(*sim_);
   const bool undrained = !is_drained(t_.protocol);
   if (is_cyclic(t_.protocol)) {
     const double g0 = shear_modulus_from_constrained(s_.constrained_modulus);
@@ -29,7 +32,10 @@ void TestRun::start_shear() {
                                                  t_.sigma_z0, undrained);
   }
   if (is_periodic(t_.protocol)) sim_->set_shear_rate(s_.strain_rate);
-  if (!is_periodic(t_.protocol)) drive_top_plate(*sim_, box_, 0.0, 0.0);
+  if (!is_periodic(t_.protocol)) {
+    sim_->set_wall_velocity(box_.bottom, Vec3::Zero());  // fixed again after consolidation
+    drive_top_plate(*sim_, box_, 0.0, 0.0);
+  }
   enter(Stage::shear);
   s_.next_output = 0;
   s_.next_snapshot = 0;
@@ -37,7 +43,7 @@ void TestRun::start_shear() {
 }
 
 double TestRun::gamma() const {
-  return is_periodic(t_.protocol) ? sim_->cell().shear_strain
+  return is_periodic(t_.protocol) ? sim_->cell().shear_strain - s_.gamma0
                                   : (box_.top_displacement(*sim_) - s_.u0) / box_.height(*sim_);
 }
 

@@ -102,6 +102,7 @@ class TestRun {
     int half_cycle = 0;
     double shear_t0 = 0, top_x0 = 0;
     double u0 = 0;  // top displacement at the start of shear (gamma counts from there)
+    double gamma0 = 0;  // the periodic cell's shear strain then (consolidation shears it)
     double next_output = 0;
     int next_snapshot = 0;
     double max_inertial = 0;
@@ -129,6 +130,9 @@ class TestRun {
   double volume() const;
   double vertical_stress() const;
   void control_vertical_stress(double target, double speed_cap);
+  void consolidate_cell_step(double target, double speed_cap);
+  void consolidate_box_step(double target, double speed_cap);
+  double shear_stress_left() const;
   double vertical_servo_velocity(double target, double speed_cap) const;
 
   // ---- shear (shear_stage.cpp, cyclic_loading.cpp)
