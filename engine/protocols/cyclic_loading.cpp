@@ -48,9 +48,9 @@ void TestRun::advance_phase() {
   s_.half_cycle_max_rate = 0;
 }
 
-// tau = CSR sigma_z0 sin(2 pi t / T), followed by a servo on the plate's velocity.
+// tau = CSR sigma'_z0 sin(2 pi t / T), followed by a servo on the plate's velocity.
 double TestRun::cyclic_servo_velocity() const {
-  const double tau = t_.shear.csr * t_.sigma_z0 * std::sin(s_.phase);
+  const double tau = t_.shear.csr * sigma_z0_reached() * std::sin(s_.phase);
   const double applied = -sim_->wall_load(box_.top).force.x();
   const double ks = wall_contact_stiffness(*sim_, box_.top, d_.r50) / t_.material.kratio;
   return WallServo{0.5, cyclic_speed_cap()}.velocity(tau * box_.area() - applied, ks,

@@ -88,7 +88,7 @@ SeriesRow TestRun::measure() const {
     r.sigma_z_bottom_kPa = p.sigma_bottom * kPa;
   }
   r.e = void_ratio(v, d_.solids);
-  r.r_u = 1.0 - r.sigma_z_top_kPa / (t_.sigma_z0 * kPa);
+  r.r_u = 1.0 - r.sigma_z_top_kPa / (sigma_z0_reached() * kPa);
   std::size_t pairs = 0, walls = 0, sliding = 0, rolling = 0;
   sim_->for_each_contact([&](const ContactRecord& c) {
     (c.with_wall ? walls : pairs) += 1;

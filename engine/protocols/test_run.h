@@ -139,6 +139,9 @@ class TestRun {
   void start_shear();
   double shortest_period() const;
   double shear_time() const { return sim_->time() - s_.shear_t0; }
+  // sigma'_z0 as the specimen reached it (the servo stops within 1 % of the target): the
+  // reference of r_u and of the cyclic stress, as summary.json's sigma_z0_kPa.
+  double sigma_z0_reached() const { return s_.sigma_consolidated > 0 ? s_.sigma_consolidated : t_.sigma_z0; }
   double gamma() const;
   double cycles() const;
   double cyclic_speed_cap() const;

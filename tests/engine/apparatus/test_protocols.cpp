@@ -326,6 +326,9 @@ TEST(K0Consolidation, leaves_both_plates_free_of_shear) {
   EXPECT_EQ(rows.front().gamma, 0.0);
   EXPECT_LT(std::abs(rows.front().tau_top_kPa), 0.02 * 200.0);
   EXPECT_LT(std::abs(rows.front().tau_bottom_kPa), 0.02 * 200.0);
+  // r_u counts from the sigma'_z0 the specimen reached, as summary.json reports it (it used
+  // to count from the target, which the servo meets to 1 %).
+  EXPECT_EQ(rows.front().r_u, 0.0);
   // The bottom plate is fixed again in shear: the strain is the top's displacement alone.
   EXPECT_NEAR(rows.back().gamma, 1e-3, 1e-4);
 }
