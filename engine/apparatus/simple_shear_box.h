@@ -5,10 +5,11 @@
 
 namespace shearlab::engine {
 
-// The simple shear box of the paper (Fig. 6): a bottom plate (fixed), a top plate
-// (servo-controlled vertically, driven or servo-controlled horizontally) and two side
-// walls hinged at the bottom corners that turn with the top's displacement, in a cell
-// periodic along y. All four walls are unbounded planes parallel to y.
+// The simple shear box of the paper (Fig. 6): a bottom plate (fixed in shear; consolidation
+// lets it slide to release its shear stress), a top plate (servo-controlled vertically,
+// driven or servo-controlled horizontally) and two side walls hinged at the bottom corners
+// that turn with the top's displacement, in a cell periodic along y. All four walls are
+// unbounded planes parallel to y.
 struct ShearBoxGeometry {
   double length = 0.070;     // x [m]
   double height = 0.030;     // z [m], initial

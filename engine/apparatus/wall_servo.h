@@ -12,8 +12,11 @@ struct WallServo {
   double max_speed = 0.0;  // [m/s], > 0
 
   // Velocity along the servo's axis. `force_error` = F_target - F_measured [N];
-  // with no contacts (K_c = 0) the wall moves at the capped speed toward its target.
+  // with no contacts (K_c = 0) the wall moves at the capped speed toward its target, and
+  // stays where it is when there is no error (a shear servo to zero force on a plate that
+  // touches nothing: copysign would send it along +x at the cap, tilting the side walls).
   double velocity(double force_error, double contact_stiffness, double dt) const {
+    if (force_error == 0.0) return 0.0;
     const double v = contact_stiffness > 0 ? alpha * force_error / (contact_stiffness * dt)
                                            : std::copysign(max_speed, force_error);
     return std::clamp(v, -max_speed, max_speed);

@@ -18,6 +18,11 @@ TEST(WallServo, closes_alpha_of_the_force_error_per_step_and_respects_the_cap) {
   EXPECT_DOUBLE_EQ(servo.velocity(1e9, 1e6, 1e-6), 10.0);
   EXPECT_DOUBLE_EQ(servo.velocity(-1e9, 1e6, 1e-6), -10.0);
   EXPECT_DOUBLE_EQ(servo.velocity(5.0, 0.0, 1e-6), 10.0);  // no contact: approach at the cap
+  EXPECT_DOUBLE_EQ(servo.velocity(-5.0, 0.0, 1e-6), -10.0);
+  // No contact and nothing to do (a plate's shear servo to zero force, the plate clear of
+  // the grains): the wall stays.
+  EXPECT_EQ(servo.velocity(0.0, 0.0, 1e-6), 0.0);
+  EXPECT_EQ(servo.velocity(-0.0, 0.0, 1e-6), 0.0);
 }
 
 TEST(ShearBox, side_walls_stay_on_their_hinges_at_the_angle_of_the_top_displacement) {

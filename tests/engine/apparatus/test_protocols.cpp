@@ -276,13 +276,14 @@ TEST(UndrainedCyclic, effective_stress_falls_cycle_by_cycle_until_liquefaction) 
   test::TempDir dir;
   // Loose: e0 0.93 (the grown skeleton is far less contractive than an unjammed one). In
   // this 250-grain specimen N_liq varies widely from one realisation to the next (gamma_DA,
-  // seeds 1 / 2 / 3 / 4: 8.7 / 3.75 / none in 15 cycles / none at e0 0.93; 7.2 / 1.35 /
-  // none / 12.8 at 0.95; none at 0.90): the test checks the pattern, in seed 1. (Before
-  // consolidation released the bottom plate's shear, seed 2 started with 45 kPa on the
-  // bottom plate and 18 on the specimen, a static bias near the cyclic amplitude of 24:
-  // its strain crept one way at a double amplitude of 0.25 % until the run-away.)
+  // seeds 1 / 2 / 3 / 4: 14.8 / 5.15 / 3.7 / 4.8 at e0 0.93; none in 15 cycles / 3.25 /
+  // none / 6.3 at 0.95; none / 14.85 / none / none at 0.90): the test checks the pattern,
+  // in seed 2. (Before consolidation released the bottom plate's shear, seed 2 started
+  // with 45 kPa on the bottom plate and 18 on the specimen, a static bias near the cyclic
+  // amplitude of 24: its strain crept one way at a double amplitude of 0.25 % until the
+  // run-away, at 6.15 cycles.)
   auto t = test::small_specimen(Protocol::undrained_cyclic, 0.93);
-  t.seed = 1;
+  t.seed = 2;
   t.shear.csr = 0.12;
   t.shear.n_cycles_max = 15;
   const auto summary = run_simple_shear_test(t, options(dir));
