@@ -49,7 +49,7 @@ void TestRun::consolidate() {
     s_.e_consolidated = void_ratio(volume(), d_.solids);
     s_.sigma_consolidated = sigma;
     if (generate_again()) return;
-    if (std::abs(s_.e_consolidated - t_.specimen.e0) > 0.05)
+    if (std::abs(s_.e_consolidated - t_.specimen.e0) > o_.growth.e0_acceptance)
       throw InputError(
           t_.source, "specimen.e0",
           "unreachable: the specimen consolidates to e = " + std::to_string(s_.e_consolidated) +

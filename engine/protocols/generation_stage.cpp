@@ -210,6 +210,7 @@ void TestRun::grow_under_pressure() {
   if (s_.friction_scale == 0.0) {
     s_.e_densest = e;
     s_.densest_is_bound = s_.radius_factor >= cap;  // the radii could not grow further
+    if (redo_previous_pass()) return;
     throw_unreachable_e0();
   }
   // Lower the friction. Near the end, aim the next level's growth at half the remaining
@@ -269,6 +270,28 @@ void TestRun::settle() {
 // After consolidation: if e missed e0 by more than the tolerance, start generation again
 // with radii sampled for a corrected target (K0 consolidation compresses a loose packing
 // by a few hundredths, a dense one by less). Returns false when this pass is kept.
+// A later pass aimed out of the grains' reach (the correction overshot: a loose target
+// whose specimens consolidate by more than the reachable margin) while the pass before it
+// consolidated to within e0_acceptance of e0: that specimen is the answer. It is generated
+// again (the same target gives the same bits) as the last pass, instead of failing a test
+// the previous pass had met. CSL-PDSS-50-e1 (e0 1.00 at 50 kPa) failed so, its second pass
+// at 0.970.
+bool TestRun::redo_previous_pass() {
+  const GrowthSettings& g = o_.growth;
+  if (s_.generation_pass < 2 || std::abs(s_.e_consolidated_before - t_.specimen.e0) > g.e0_acceptance)
+    return false;
+  State fresh;
+  fresh.generation_pass = g.max_generation_passes;  // no pass after this one
+  fresh.e0_generation = s_.e0_generation_before;
+  fresh.e0_generation_before = s_.e0_generation_before;
+  fresh.e_consolidated_before = s_.e_consolidated_before;
+  fresh.earlier_pass_steps = s_.earlier_pass_steps + static_cast<std::int64_t>(sim_->step_count());
+  s_ = fresh;
+  d_ = derive(t_, s_.e0_generation);
+  build();
+  return true;
+}
+
 bool TestRun::generate_again() {
   const GrowthSettings& g = o_.growth;
   const double miss = s_.e_consolidated - t_.specimen.e0;

@@ -39,6 +39,9 @@ struct GrowthSettings {
   // this from it is generated again, aimed looser (or denser) by the miss.
   double e0_tolerance = 0.005;
   int max_generation_passes = 3;
+  // A consolidated e0 within this of the target is accepted when no further pass can do
+  // better (the last pass done, or the next one's target out of the grains' reach).
+  double e0_acceptance = 0.05;
 };
 
 // The generation target of the next pass, from the passes so far (aimed, reached after

@@ -121,6 +121,7 @@ class TestRun {
   std::size_t specimen_count() const { return d_.radii.size(); }
   [[noreturn]] void throw_unreachable_e0() const;
   bool generate_again();
+  bool redo_previous_pass();
   void settle();
 
   // ---- K0 consolidation (consolidation_stage.cpp)

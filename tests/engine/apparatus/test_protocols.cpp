@@ -417,6 +417,31 @@ TEST(SpecimenGeneration, a_loose_target_is_generated_again_until_consolidation_e
   EXPECT_NEAR(s.sigma_z0_kPa, 200.0, 2.0);
 }
 
+TEST(SpecimenGeneration, a_pass_aimed_out_of_reach_gives_way_to_the_pass_before_it_when_that_met_e0) {
+  // Loose at 50 kPa: pass 1 consolidates to 0.96, pass 2 (aimed 1.09) to 1.019, within the
+  // 0.05 acceptance; pass 3's correction aims at 1.126, looser than these grains pack
+  // (1.064). That used to fail the test as bad input; pass 2's specimen is generated again
+  // instead (the same target, the same bits) and the test runs from it.
+  test::TempDir dir;
+  auto t = test::small_specimen(Protocol::periodic_drained_simple_shear, 1.04);
+  t.sigma_z0 = 50e3;
+  t.shear.gamma_max = 1e-3;
+  const auto s = run_simple_shear_test(t, options(dir));
+  EXPECT_EQ(s.generation_passes, 3);
+  EXPECT_NEAR(s.e0, 1.04, 0.05);
+  EXPECT_LT(s.generation_e0, 1.10);  // the second pass's target, not the third's 1.126
+  // A miss beyond the acceptance still fails, naming e0 and the previous pass.
+  test::TempDir dir2;
+  t.specimen.e0 = 1.02;  // pass 1 consolidates to 0.943, pass 2 aims out of reach
+  try {
+    run_simple_shear_test(t, options(dir2));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "specimen.e0");
+    EXPECT_NE(std::string(e.what()).find("the previous pass consolidated to 0.943"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SpecimenGeneration, a_void_ratio_denser_than_frictionless_grains_pack_names_e0_and_the_range) {
   test::TempDir dir;
   auto t = test::small_specimen(Protocol::drained_monotonic, 0.55);  // above the 0.5 pre-check
