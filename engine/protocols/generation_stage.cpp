@@ -267,9 +267,20 @@ void TestRun::settle() {
   }
   report("generation", 0.06);
 }
-// After consolidation: if e missed e0 by more than the tolerance, start generation again
-// with radii sampled for a corrected target (K0 consolidation compresses a loose packing
-// by a few hundredths, a dense one by less). Returns false when this pass is kept.
+// Starts generation pass `pass` from scratch, aimed at `target` (the same grains, a box
+// sized for it), remembering the pass before it for the next correction.
+void TestRun::start_pass(int pass, double target, double target_before, double reached_before) {
+  State fresh;
+  fresh.generation_pass = pass;
+  fresh.e0_generation = target;
+  fresh.e0_generation_before = target_before;
+  fresh.e_consolidated_before = reached_before;
+  fresh.earlier_pass_steps = s_.earlier_pass_steps + static_cast<std::int64_t>(sim_->step_count());
+  s_ = fresh;
+  d_ = derive(t_, s_.e0_generation);
+  build();
+}
+
 // A later pass aimed out of the grains' reach (the correction overshot: a loose target
 // whose specimens consolidate by more than the reachable margin) while the pass before it
 // consolidated to within e0_acceptance of e0: that specimen is the answer. It is generated
@@ -280,18 +291,14 @@ bool TestRun::redo_previous_pass() {
   const GrowthSettings& g = o_.growth;
   if (s_.generation_pass < 2 || std::abs(s_.e_consolidated_before - t_.specimen.e0) > g.e0_acceptance)
     return false;
-  State fresh;
-  fresh.generation_pass = g.max_generation_passes;  // no pass after this one
-  fresh.e0_generation = s_.e0_generation_before;
-  fresh.e0_generation_before = s_.e0_generation_before;
-  fresh.e_consolidated_before = s_.e_consolidated_before;
-  fresh.earlier_pass_steps = s_.earlier_pass_steps + static_cast<std::int64_t>(sim_->step_count());
-  s_ = fresh;
-  d_ = derive(t_, s_.e0_generation);
-  build();
+  start_pass(g.max_generation_passes, s_.e0_generation_before, s_.e0_generation_before,
+             s_.e_consolidated_before);  // no pass after this one
   return true;
 }
 
+// After consolidation: if e missed e0 by more than the tolerance, start generation again
+// with radii sampled for a corrected target (K0 consolidation compresses a loose packing
+// by a few hundredths, a dense one by less). Returns false when this pass is kept.
 bool TestRun::generate_again() {
   const GrowthSettings& g = o_.growth;
   const double miss = s_.e_consolidated - t_.specimen.e0;
@@ -300,15 +307,7 @@ bool TestRun::generate_again() {
   const double next =
       next_generation_target(t_.specimen.e0, s_.e0_generation, s_.e_consolidated,
                              s_.e0_generation_before, s_.e_consolidated_before, s_.generation_pass);
-  State fresh;
-  fresh.generation_pass = s_.generation_pass + 1;
-  fresh.e0_generation = next;
-  fresh.e0_generation_before = s_.e0_generation;
-  fresh.e_consolidated_before = s_.e_consolidated;
-  fresh.earlier_pass_steps = s_.earlier_pass_steps + static_cast<std::int64_t>(sim_->step_count());
-  s_ = fresh;
-  d_ = derive(t_, s_.e0_generation);
-  build();
+  start_pass(s_.generation_pass + 1, next, s_.e0_generation, s_.e_consolidated);
   return true;
 }
 }  // namespace shearlab::engine::detail

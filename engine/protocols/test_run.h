@@ -122,6 +122,7 @@ class TestRun {
   [[noreturn]] void throw_unreachable_e0() const;
   bool generate_again();
   bool redo_previous_pass();
+  void start_pass(int pass, double target, double target_before, double reached_before);
   void settle();
 
   // ---- K0 consolidation (consolidation_stage.cpp)

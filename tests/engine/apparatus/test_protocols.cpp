@@ -312,26 +312,39 @@ TEST(UndrainedCyclic, effective_stress_falls_cycle_by_cycle_until_liquefaction) 
   EXPECT_GE(last_hi - last_lo, 0.075);
 }
 
+namespace {
+// A small specimen consolidated to 200 kPa and sheared to gamma 1e-3: its series, which
+// starts at gamma 0 exactly and reaches the strain asked for.
+std::vector<SeriesRow> consolidated_then_barely_sheared(Protocol protocol, double e0, std::uint64_t seed,
+                                                        const test::TempDir& dir) {
+  auto t = test::small_specimen(protocol, e0);
+  t.seed = seed;
+  t.shear.gamma_max = 1e-3;
+  run_simple_shear_test(t, options(dir));
+  auto rows = series_of(dir.path());
+  EXPECT_GE(rows.size(), 2u);
+  if (rows.size() >= 2) {
+    EXPECT_EQ(rows.front().gamma, 0.0);
+    EXPECT_NEAR(rows.back().gamma, 1e-3, 1e-4);
+  }
+  return rows;
+}
+}  // namespace
+
 TEST(K0Consolidation, leaves_both_plates_free_of_shear) {
   // Consolidation used to servo only the top plate's shear to zero; this specimen (seed 2,
   // e0 0.93) then started shear with 45 kPa on the bottom plate, the side walls carrying
   // the difference. Both plates are now released: the run stops when both are under 2 % of
-  // sigma_z0, the bar asserted here.
+  // sigma_z0, the bar asserted here. The bottom plate is fixed again in shear (the strain
+  // reached is the top's displacement alone).
   test::TempDir dir;
-  auto t = test::small_specimen(Protocol::undrained_monotonic, 0.93);
-  t.seed = 2;
-  t.shear.gamma_max = 1e-3;
-  run_simple_shear_test(t, options(dir));
-  const auto rows = series_of(dir.path());
-  ASSERT_GE(rows.size(), 2u);
-  EXPECT_EQ(rows.front().gamma, 0.0);
+  const auto rows = consolidated_then_barely_sheared(Protocol::undrained_monotonic, 0.93, 2, dir);
+  ASSERT_FALSE(rows.empty());
   EXPECT_LT(std::abs(rows.front().tau_top_kPa), 0.02 * 200.0);
   EXPECT_LT(std::abs(rows.front().tau_bottom_kPa), 0.02 * 200.0);
   // r_u counts from the sigma'_z0 the specimen reached, as summary.json reports it (it used
   // to count from the target, which the servo meets to 1 %).
   EXPECT_EQ(rows.front().r_u, 0.0);
-  // The bottom plate is fixed again in shear: the strain is the top's displacement alone.
-  EXPECT_NEAR(rows.back().gamma, 1e-3, 1e-4);
 }
 
 TEST(K0Consolidation, leaves_the_periodic_cell_free_of_shear_and_the_strain_counts_from_there) {
@@ -339,16 +352,10 @@ TEST(K0Consolidation, leaves_the_periodic_cell_free_of_shear_and_the_strain_coun
   // (seed 2, e0 0.75) started shear at -17 kPa, 9 % of sigma_z0. Consolidation now also
   // shears the cell in proportion to its shear stress; gamma counts from the end of it.
   test::TempDir dir;
-  auto t = test::small_specimen(Protocol::periodic_simple_shear, 0.75);
-  t.seed = 2;
-  t.shear.gamma_max = 1e-3;
-  run_simple_shear_test(t, options(dir));
-  const auto rows = series_of(dir.path());
-  ASSERT_GE(rows.size(), 2u);
-  EXPECT_EQ(rows.front().gamma, 0.0);
+  const auto rows = consolidated_then_barely_sheared(Protocol::periodic_simple_shear, 0.75, 2, dir);
+  ASSERT_FALSE(rows.empty());
   EXPECT_LT(std::abs(rows.front().tau_specimen_kPa), 0.02 * 200.0);
   EXPECT_NEAR(rows.front().sigma_z_specimen_kPa, 200.0, 0.01 * 200.0);
-  EXPECT_NEAR(rows.back().gamma, 1e-3, 1e-4);
 }
 
 TEST(PeriodicSimpleShear, the_same_specimen_without_walls_shears_at_constant_volume) {
