@@ -267,6 +267,7 @@ void TestRun::settle() {
   }
   report("generation", 0.06);
 }
+
 // Starts generation pass `pass` from scratch, aimed at `target` (the same grains, a box
 // sized for it), remembering the pass before it for the next correction.
 void TestRun::start_pass(int pass, double target, double target_before, double reached_before) {
