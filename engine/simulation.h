@@ -1,8 +1,8 @@
 #pragma once
-#include <array>
 // One DEM run: owns the state (particles, walls, cell, contact lists) and steps it. The
 // physics lives elsewhere: contact/ (law), forces (loop), neighbors (detection),
 // integrator (motion), walls, cell. This class only sequences them.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <random>

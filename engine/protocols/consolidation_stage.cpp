@@ -29,7 +29,8 @@ void TestRun::consolidate() {
       consolidate_box_step(target, consolidation_speed_cap());
   }
   s_.stage_steps += chunk;
-  const double sigma = vertical_stress();
+  const ConsolidationStresses now = consolidation_stresses();
+  const double sigma = now.sigma_z;
   const double h = current_height();
   // The constrained modulus over the last fifth of the loading (a gas-like start would
   // make an earlier secant far too soft); it sets the first cyclic period.
@@ -38,7 +39,7 @@ void TestRun::consolidate() {
     s_.height_half = h;
   }
   const double ratio = unbalanced_force_ratio(*sim_);
-  const bool shear_free = shear_stress_left() < 0.02 * target;
+  const bool shear_free = now.shear_left < 0.02 * target;
   const bool close = std::abs(sigma / target - 1.0) < 0.01 && ratio < 5e-3 && shear_free;
   s_.converged_checks = close ? s_.converged_checks + 1 : 0;
   check_stability();
@@ -64,13 +65,24 @@ void TestRun::consolidate() {
   }
 }
 
-// The largest shear stress consolidation has still to release [Pa]: the plates' (the
-// specimen's own average follows them to within the side walls' share), or the cell's.
-double TestRun::shear_stress_left() const {
-  if (is_periodic(t_.protocol))
-    return std::abs(simple_shear_tau(love_weber_stress(*sim_, sim_->cell().volume())));
+// sigma_z as vertical_stress() reads it, and the largest shear stress consolidation has
+// still to release: the plates' (the specimen's own average follows them to within the
+// side walls' share), or the cell's, from the same Love-Weber pass [Pa].
+TestRun::ConsolidationStresses TestRun::consolidation_stresses() const {
+  if (is_periodic(t_.protocol)) {
+    const Eigen::Matrix3d sigma = love_weber_stress(*sim_, sim_->cell().volume());
+    return {sigma(2, 2), std::abs(simple_shear_tau(sigma))};
+  }
   const PlateStresses p = plate_stresses(*sim_, box_);
-  return std::max(std::abs(p.tau_top), std::abs(p.tau_bottom));
+  return {p.sigma_top, std::max(std::abs(p.tau_top), std::abs(p.tau_bottom))};
+}
+
+// Shortens (or lengthens) the periodic cell along z in proportion to the sigma_zz error,
+// for the next 10 steps, at most at speed_cap.
+void TestRun::adjust_cell_height(double sigma_zz, double target, double speed_cap) {
+  const double error = std::clamp((target - sigma_zz) / target, -1.0, 1.0);
+  const double rate = speed_cap / t_.specimen.height;
+  sim_->scale_box(2, 1.0 - error * rate * 10 * sim_->timestep());
 }
 
 // One step of the periodic cell's consolidation. Every 10 steps the cell's height is
@@ -81,9 +93,8 @@ double TestRun::shear_stress_left() const {
 void TestRun::consolidate_cell_step(double target, double speed_cap) {
   if (sim_->step_count() % 10 == 0) {
     const Eigen::Matrix3d sigma = love_weber_stress(*sim_, sim_->cell().volume());
+    adjust_cell_height(sigma(2, 2), target, speed_cap);
     const double rate = speed_cap / t_.specimen.height;
-    const double error = std::clamp((target - sigma(2, 2)) / target, -1.0, 1.0);
-    sim_->scale_box(2, 1.0 - error * rate * 10 * sim_->timestep());
     sim_->set_shear_rate(-std::clamp(simple_shear_tau(sigma) / target, -1.0, 1.0) * rate);
   }
   sim_->step(1);
@@ -106,11 +117,7 @@ double TestRun::vertical_stress() const {
 // One step of the periodic cell under a sigma_zz target (drained periodic shear): every
 // 10 steps the cell's height is adjusted in proportion to the stress error.
 void TestRun::control_vertical_stress(double target, double speed_cap) {
-  if (sim_->step_count() % 10 == 0) {
-    const double error = std::clamp((target - vertical_stress()) / target, -1.0, 1.0);
-    const double rate = speed_cap / t_.specimen.height;
-    sim_->scale_box(2, 1.0 - error * rate * 10 * sim_->timestep());
-  }
+  if (sim_->step_count() % 10 == 0) adjust_cell_height(vertical_stress(), target, speed_cap);
   sim_->step(1);
 }
 
@@ -122,16 +129,20 @@ void TestRun::control_vertical_stress(double target, double speed_cap) {
 // the specimen's average 4 kPa. The bottom plate, an unbounded plane, only slides under
 // the grains: the geometry is unchanged, and it is fixed again when shear starts.
 void TestRun::consolidate_box_step(double target, double speed_cap) {
-  const WallServo servo{0.5, speed_cap};
-  const double dt = sim_->timestep();
-  const double ks_top = wall_contact_stiffness(*sim_, box_.top, d_.r50) / t_.material.kratio;
-  const double ks_bottom = wall_contact_stiffness(*sim_, box_.bottom, d_.r50) / t_.material.kratio;
   // Each plate moves the way the grains push it.
-  const double vx_top = servo.velocity(sim_->wall_load(box_.top).force.x(), ks_top, dt);
-  const double vx_bottom = servo.velocity(sim_->wall_load(box_.bottom).force.x(), ks_bottom, dt);
+  const double vx_top = horizontal_servo_velocity(box_.top, sim_->wall_load(box_.top).force.x(), speed_cap);
+  const double vx_bottom =
+      horizontal_servo_velocity(box_.bottom, sim_->wall_load(box_.bottom).force.x(), speed_cap);
   sim_->set_wall_velocity(box_.bottom, {vx_bottom, 0.0, 0.0});
   drive_top_plate(*sim_, box_, vx_top, vertical_servo_velocity(target, speed_cap));
   sim_->step(1);
+}
+
+// A plate's velocity along x that closes `force_error` (target less the grains' push
+// along +x, N) by the servo law, with the contacts' shear stiffness (K_c / kratio).
+double TestRun::horizontal_servo_velocity(std::size_t wall, double force_error, double speed_cap) const {
+  const double ks = wall_contact_stiffness(*sim_, wall, d_.r50) / t_.material.kratio;
+  return WallServo{0.5, speed_cap}.velocity(force_error, ks, sim_->timestep());
 }
 
 double TestRun::vertical_servo_velocity(double target, double speed_cap) const {

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include "engine/apparatus/wall_servo.h"
 #include "engine/protocols/loading_rate.h"
 
 namespace shearlab::engine::detail {
@@ -52,9 +51,7 @@ void TestRun::advance_phase() {
 double TestRun::cyclic_servo_velocity() const {
   const double tau = t_.shear.csr * sigma_z0_reached() * std::sin(s_.phase);
   const double applied = -sim_->wall_load(box_.top).force.x();
-  const double ks = wall_contact_stiffness(*sim_, box_.top, d_.r50) / t_.material.kratio;
-  return WallServo{0.5, cyclic_speed_cap()}.velocity(tau * box_.area() - applied, ks,
-                                                     sim_->timestep());
+  return horizontal_servo_velocity(box_.top, tau * box_.area() - applied, cyclic_speed_cap());
 }
 
 }  // namespace shearlab::engine::detail

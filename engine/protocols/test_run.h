@@ -134,8 +134,13 @@ class TestRun {
   void control_vertical_stress(double target, double speed_cap);
   void consolidate_cell_step(double target, double speed_cap);
   void consolidate_box_step(double target, double speed_cap);
-  double shear_stress_left() const;
+  void adjust_cell_height(double sigma_zz, double target, double speed_cap);
+  struct ConsolidationStresses {
+    double sigma_z, shear_left;  // Pa
+  };
+  ConsolidationStresses consolidation_stresses() const;
   double vertical_servo_velocity(double target, double speed_cap) const;
+  double horizontal_servo_velocity(std::size_t wall, double force_error, double speed_cap) const;
 
   // ---- shear (shear_stage.cpp, cyclic_loading.cpp)
   void start_shear();
