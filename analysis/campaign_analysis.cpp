@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 
 #include "analysis/measurement.h"
 #include "analysis/state_parameter.h"
@@ -18,18 +17,11 @@ EndState end_state_of(const TestRecord& r, const SteadyStateCriteria& c) {
     const Series& s = *r.series;
     return detect_end_state(s["gamma"], s[kTauColumn], s[kSigmaColumn], s["e"], c);
   }
-  // no series: fall back on the engine's own verdict in summary.json
+  // summary.json's critical state is the engine's own verdict on the whole specimen's
+  // stress (Love-Weber) over the last 5 % of strain: other stresses and another window
+  // than every fit here reads, so it does not stand in for the top plate's series.
   EndState e;
-  const auto& crit = r.summary.value("critical", nlohmann::json::object());
-  if (crit.value("reached", false) && crit["e"].is_number() && crit["sigma_z_kPa"].is_number()) {
-    e.reached = true;
-    e.e = crit["e"].get<double>();
-    e.sigma_z_kPa = crit["sigma_z_kPa"].get<double>();
-    e.stress_ratio = crit["stress_ratio"].is_number() ? crit["stress_ratio"].get<double>() : kNaN;
-    e.tau_kPa = e.stress_ratio * e.sigma_z_kPa;
-  } else {
-    e.reason = "no test.h5 series and summary.json says the critical state was not reached";
-  }
+  e.reason = "no test.h5 series (the end state is judged on the top plate's series)";
   return e;
 }
 
@@ -78,12 +70,25 @@ void fit_critical_states(SourceAnalysis& a, const AnalysisOptions& o,
     a.phi_error = "no peak or critical stress point (no monotonic test with a series)";
 }
 
+// Tests consolidated to the same stress share a CSR-N curve. Their nominal stresses are
+// equal where a spec gives them; lab records carry the stress measured, so a test joins
+// the first group within kCsrGroupTolerance of its stress (relative), else starts one.
+constexpr double kCsrGroupTolerance = 0.05;
+
+CsrGroup& csr_group(std::vector<CsrGroup>& groups, double sigma_z0_kPa) {
+  for (auto& g : groups)
+    if (std::abs(sigma_z0_kPa - g.sigma_z0_kPa) <= kCsrGroupTolerance * g.sigma_z0_kPa) return g;
+  groups.push_back({});
+  groups.back().sigma_z0_kPa = sigma_z0_kPa;
+  return groups.back();
+}
+
 void liquefaction(SourceAnalysis& a, const AnalysisOptions& o,
                   const std::vector<const TestRecord*>& cyc) {
   LiquefactionOptions lo;
   lo.tan_phi = a.phi_all ? a.phi_all->tan_phi : 0.0;
   lo.failure_line_fraction = o.failure_line_fraction;
-  std::map<long long, CsrGroup> groups;
+  std::vector<CsrGroup> groups;
   for (const TestRecord* r : cyc) {
     LiquefactionRow row;
     row.test = r;
@@ -104,14 +109,15 @@ void liquefaction(SourceAnalysis& a, const AnalysisOptions& o,
       const auto& n = r->summary.value("n_liq", nlohmann::json::object());
       for (size_t k = 0; k < kLiquefactionCriteria.size(); ++k) {
         const std::string key(kLiquefactionCriteria[k].name);
-        if (n.contains(key) && n[key].is_number())
+        if (kLiquefactionCriteria[k].criterion == LiquefactionCriterion::failure_line)
+          row.note[k] = "no series (the engine's count takes its assumed tan phi, not the fitted line)";
+        else if (n.contains(key) && n[key].is_number())
           row.n_liq[k] = n[key].get<double>();
         else
           row.note[k] = "no series";
       }
     }
-    auto& g = groups[std::llround(r->sigma_z0_kPa())];
-    g.sigma_z0_kPa = r->sigma_z0_kPa();
+    CsrGroup& g = csr_group(groups, r->nominal_sigma_z0_kPa());
     const size_t k = static_cast<size_t>(o.criterion);
     if (row.n_liq[k] && *row.n_liq[k] > 0)
       g.points.push_back({r->test_id, *row.n_liq[k], r->csr()});
@@ -119,7 +125,9 @@ void liquefaction(SourceAnalysis& a, const AnalysisOptions& o,
       g.not_liquefied.push_back(r->test_id);
     a.liquefaction.push_back(row);
   }
-  for (auto& [key, g] : groups) {
+  std::sort(groups.begin(), groups.end(),
+            [](const CsrGroup& x, const CsrGroup& y) { return x.sigma_z0_kPa < y.sigma_z0_kPa; });
+  for (auto& g : groups) {
     try {
       g.fit = fit_csr_n(g.points);
     } catch (const std::exception& e) {

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <set>
 #include <sstream>
 
 #include "analysis/least_squares.h"
@@ -34,10 +33,24 @@ double mean(const std::vector<double>& v) {
 
 double normalised_stress(double sigma_z_kPa) { return sigma_z_kPa / 100.0; }
 
+// End states are window means, never exactly equal: two stresses count as one unless they
+// differ by more than kDistinctStress of the lower (a line through 199.9 and 200.1 kPa
+// would be all round-off).
+constexpr double kDistinctStress = 0.05;
+
 int distinct_stresses(std::span<const CslPoint> points) {
-  std::set<long long> s;
-  for (const auto& p : points) s.insert(std::llround(p.sigma_z_kPa * 1e6));
-  return static_cast<int>(s.size());
+  std::vector<double> s;
+  for (const auto& p : points) s.push_back(p.sigma_z_kPa);
+  std::sort(s.begin(), s.end());
+  int n = 0;
+  double from = 0;
+  for (double x : s) {
+    if (n == 0 || x > from * (1 + kDistinctStress)) {
+      ++n;
+      from = x;
+    }
+  }
+  return n;
 }
 
 void check_points(std::span<const CslPoint> points, int min_distinct, const char* what) {
@@ -49,7 +62,7 @@ void check_points(std::span<const CslPoint> points, int min_distinct, const char
   }
   if (distinct_stresses(points) < min_distinct) {
     throw RuntimeError(std::string(what) + ": needs end states at " + std::to_string(min_distinct) +
-                       " or more distinct sigma'_z, got " +
+                       " or more distinct sigma'_z (more than 5 % apart), got " +
                        std::to_string(distinct_stresses(points)));
   }
 }
@@ -68,9 +81,17 @@ EndState detect_end_state(std::span<const double> gamma, std::span<const double>
     s.reason = "series empty or of unequal length";
     return s;
   }
-  const double g_end = std::abs(gamma[n - 1]);
+  // The window ends at the last sample with a strain: a series may end on a gap (NaN).
+  size_t last = n;
+  while (last > 0 && !std::isfinite(gamma[last - 1])) --last;
+  if (last == 0) {
+    s.reason = "no finite shear strain in the series";
+    return s;
+  }
+  const double g_end = std::abs(gamma[last - 1]);
   double g_max = 0;
-  for (double g : gamma) g_max = std::max(g_max, std::abs(g));
+  for (double g : gamma)
+    if (std::isfinite(g)) g_max = std::max(g_max, std::abs(g));
   if (g_max < c.window_gamma) {
     std::ostringstream m;
     m << "sheared only to gamma = " << g_max << ", less than the window " << c.window_gamma;
@@ -78,8 +99,8 @@ EndState detect_end_state(std::span<const double> gamma, std::span<const double>
     return s;
   }
   std::vector<double> g, ratio, ez, sz, tz;
-  for (size_t i = 0; i < n; ++i) {
-    if (std::abs(gamma[i]) >= g_end - c.window_gamma) {
+  for (size_t i = 0; i < last; ++i) {
+    if (std::abs(gamma[i]) >= g_end - c.window_gamma) {  // false for a NaN strain
       g.push_back(std::abs(gamma[i]));
       ratio.push_back(sigma_z_kPa[i] > 0 ? std::abs(tau_kPa[i]) / sigma_z_kPa[i] : kNaN);
       ez.push_back(e[i]);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <limits>
 
 #include "core/errors.h"
 
@@ -46,14 +47,18 @@ std::vector<double> double_amplitude_strain(std::span<const double> cycle,
   std::deque<size_t> hi, lo;
   size_t start = 0;
   for (size_t i = 0; i < n; ++i) {
-    while (!hi.empty() && gamma[hi.back()] <= gamma[i]) hi.pop_back();
-    while (!lo.empty() && gamma[lo.back()] >= gamma[i]) lo.pop_back();
-    hi.push_back(i);
-    lo.push_back(i);
+    // A gap (NaN) in the strain stays out of the deques: compared with it nothing pops,
+    // and the deques would no longer hold the window's extremes.
+    if (std::isfinite(gamma[i])) {
+      while (!hi.empty() && gamma[hi.back()] <= gamma[i]) hi.pop_back();
+      while (!lo.empty() && gamma[lo.back()] >= gamma[i]) lo.pop_back();
+      hi.push_back(i);
+      lo.push_back(i);
+    }
     while (cycle[i] - cycle[start] > 1.0) ++start;
-    while (hi.front() < start) hi.pop_front();
-    while (lo.front() < start) lo.pop_front();
-    da[i] = gamma[hi.front()] - gamma[lo.front()];
+    while (!hi.empty() && hi.front() < start) hi.pop_front();
+    while (!lo.empty() && lo.front() < start) lo.pop_front();
+    da[i] = hi.empty() ? std::numeric_limits<double>::quiet_NaN() : gamma[hi.front()] - gamma[lo.front()];
   }
   return da;
 }

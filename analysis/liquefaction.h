@@ -39,7 +39,7 @@ LiquefactionCriterion parse_criterion(std::string_view name, const std::string& 
                                       const std::string& field);
 
 // A cyclic test's history. `cycle` is the continuous number of loading cycles since the
-// cyclic stage began (t / T); every span has the same length.
+// cyclic stage began (the phase of the cyclic stress over 2 pi); every span has the same length.
 struct CyclicHistory {
   std::span<const double> cycle;
   std::span<const double> gamma;

@@ -21,9 +21,12 @@ struct RotationField {
 };
 RotationField rotation_field(const Snapshot& s);
 
-// Coordination number Z = 2 N_c / N_p over particle-particle contacts.
+// Coordination number Z = 2 N_c / N_p over particle-particle contacts: a snapshot holds
+// those only. The series' `coordination` also counts the wall contacts (docs/apparatus.md),
+// so it reads higher in a box (demo SS-D-200 at gamma 0: 5.13 against 4.83).
 double coordination_number(const Snapshot& s);
-// Fraction of contacts (all of them) flagged sliding.
+// Fraction of the snapshot's particle-particle contacts flagged sliding (the series'
+// `sliding_fraction` counts the wall contacts too).
 double sliding_fraction(const Snapshot& s);
 
 // For each target, the index of the snapshot whose `key` value (gamma, or cycle when

@@ -42,6 +42,15 @@ double TestRecord::number(const char* key) const {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+double TestRecord::nominal_sigma_z0_kPa() const {
+  if (spec.is_object() && spec.contains("consolidation") && spec["consolidation"].is_object()) {
+    const auto& c = spec["consolidation"];
+    if (c.contains("sigma_z0_kPa") && c["sigma_z0_kPa"].is_number())
+      return c["sigma_z0_kPa"].get<double>();
+  }
+  return sigma_z0_kPa();
+}
+
 TestRecord load_test_record(const std::filesystem::path& job_dir) {
   const auto summary_path = job_dir / "summary.json";
   std::ifstream in(summary_path);

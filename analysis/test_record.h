@@ -45,6 +45,10 @@ struct TestRecord {
   double e0() const { return number("e0"); }
   double sigma_z0_kPa() const { return number("sigma_z0_kPa"); }
   double csr() const { return number("csr"); }
+  // The stress the test was consolidated to by its spec (consolidation.sigma_z0_kPa), which
+  // names its series of tests; the summary's sigma_z0_kPa is the stress reached (within the
+  // servo's tolerance) or, for lab data without a spec, the one measured.
+  double nominal_sigma_z0_kPa() const;
   Snapshot load_snapshot(const SnapshotInfo& which) const { return read_snapshot(h5, which); }
 };
 

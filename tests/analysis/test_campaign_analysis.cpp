@@ -145,6 +145,32 @@ TEST(CampaignAnalysis, csr_n_uses_the_campaign_criterion_and_lists_tests_that_di
   EXPECT_FALSE(strain.sources[0].csr_n[0].fit);
 }
 
+TEST(CampaignAnalysis, csr_n_groups_tests_by_the_stress_they_were_consolidated_to) {
+  // Consolidation meets its target to 1 %, so the stresses reached straddle 199.5 kPa: the
+  // three tests consolidated to 200 kPa form one curve, the 100 kPa one its own.
+  std::vector<TestRecord> recs;
+  const std::vector<std::pair<double, double>> tests{{199.45, 0.10}, {199.55, 0.12}, {200.2, 0.14}};
+  for (const auto& [reached, csr] : tests) {
+    recs.push_back(cyclic("C-" + std::to_string(csr), reached, csr, std::pow(csr / 0.3, -2.5) / 0.95));
+    recs.back().spec = {{"consolidation", {{"sigma_z0_kPa", 200.0}}}};
+  }
+  recs.push_back(cyclic("C-100", 100.4, 0.12, 10));
+  recs.back().spec = {{"consolidation", {{"sigma_z0_kPa", 100.0}}}};
+  // a lab record has no spec: its measured stress joins the group within 5 % of it
+  recs.push_back(cyclic("L-1", 203.0, 0.11, 20));
+  recs.back().source = "DEM";
+  AnalysisOptions o;
+  o.criterion = LiquefactionCriterion::ru_0_95;
+  const auto an = analyse_campaign(recs, o);
+  const auto& a = an.sources[0];
+  ASSERT_EQ(a.csr_n.size(), 2u);
+  EXPECT_DOUBLE_EQ(a.csr_n[0].sigma_z0_kPa, 100.0);
+  EXPECT_DOUBLE_EQ(a.csr_n[1].sigma_z0_kPa, 200.0);
+  EXPECT_EQ(a.csr_n[0].points.size(), 1u);
+  EXPECT_EQ(a.csr_n[1].points.size(), 4u);
+  EXPECT_TRUE(a.csr_n[1].fit) << a.csr_n[1].error;
+}
+
 TEST(CampaignAnalysis, laboratory_records_are_fitted_apart_and_get_their_own_figures) {
   const std::vector<TestRecord> recs{drained("DEM-SS-D-100", 100), drained("DEM-SS-D-200", 200),
                                      drained("Exp-SS-D-100", 100), drained("Exp-SS-D-200", 200)};

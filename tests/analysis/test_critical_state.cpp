@@ -145,3 +145,21 @@ TEST(EndState, test_shorter_than_the_window_is_not_critical) {
   EXPECT_FALSE(s.reached);
   EXPECT_NE(s.reason.find("window"), std::string::npos) << s.reason;
 }
+
+TEST(CriticalStateLine, stresses_a_round_off_apart_are_not_distinct) {
+  // window means at 199.9 and 200.1 kPa would give a line of pure noise
+  const std::vector<CslPoint> pts{{"a", 199.9, 0.80}, {"b", 200.1, 0.79}};
+  EXPECT_THROW(fit_critical_state_line(pts), shearlab::RuntimeError);
+}
+
+TEST(EndState, a_series_ending_on_a_gap_is_judged_up_to_its_last_strain) {
+  auto p = drained_path(0.25);
+  const auto whole = detect_end_state(p.gamma, p.tau, p.sigma, p.e);
+  for (auto* v : {&p.gamma, &p.tau, &p.sigma, &p.e}) v->push_back(std::nan(""));
+  const auto s = detect_end_state(p.gamma, p.tau, p.sigma, p.e);
+  EXPECT_TRUE(s.reached) << s.reason;
+  EXPECT_DOUBLE_EQ(s.e, whole.e);
+  EXPECT_DOUBLE_EQ(s.gamma_to, whole.gamma_to);
+  std::vector<double> gaps(5, std::nan(""));
+  EXPECT_FALSE(detect_end_state(gaps, gaps, gaps, gaps).reached);
+}

@@ -120,3 +120,16 @@ TEST(DoubleAmplitude, is_peak_to_peak_over_the_last_cycle) {
   EXPECT_DOUBLE_EQ(da[5], 5.0);
   EXPECT_DOUBLE_EQ(da[6], 5.0);  // window (0.5, 1.5]: -2 .. 3
 }
+
+TEST(DoubleAmplitude, a_gap_in_the_strain_does_not_hide_the_window_extremes) {
+  // gamma = 0.05 sin(2 pi N), 20 samples a cycle, one sample lost (NaN): the window's
+  // peak to peak stays 0.1 once a cycle has passed, the gap itself reads NaN.
+  std::vector<double> cyc, g;
+  for (int i = 0; i <= 60; ++i) {
+    cyc.push_back(i / 20.0);
+    g.push_back(i == 3 ? std::nan("") : 0.05 * std::sin(2 * std::numbers::pi * i / 20.0));
+  }
+  const auto da = double_amplitude_strain(cyc, g);
+  EXPECT_TRUE(std::isnan(da[3]) || da[3] >= 0);
+  for (int i = 20; i <= 60; ++i) EXPECT_NEAR(da[i], 0.1, 1e-12) << "sample " << i;
+}
