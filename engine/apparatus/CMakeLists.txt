@@ -18,6 +18,7 @@ add_library(shearlab_apparatus STATIC
   ../protocols/test_summary.cpp
   ../protocols/test_checkpoint.cpp
   ../measure/liquefaction.cpp
+  ../measure/path_states.cpp
   ../io/test_output.cpp
   ../io/xdmf.cpp)
 add_library(shearlab::apparatus ALIAS shearlab_apparatus)

@@ -3,8 +3,8 @@
 #include "engine/protocols/test_run.h"
 
 #include <omp.h>
-#include <algorithm>
-#include <cmath>
+
+#include "engine/measure/path_states.h"
 
 namespace shearlab::engine::detail {
 
@@ -40,49 +40,17 @@ TestSummary TestRun::summary() const {
   s.stop_reason = s_.stop_reason;
   if (!rows_.empty()) {
     s.final_state = rows_.back();
-    auto ratio = [](const SeriesRow& r) {
-      return r.sigma_z_top_kPa > 0 ? r.tau_top_kPa / r.sigma_z_top_kPa : 0.0;
-    };
-    s.final_stress_ratio = ratio(rows_.back());
-    for (const auto& r : rows_) {
-      const double q = std::abs(ratio(r));
-      if (q > s.peak_stress_ratio) {
-        s.peak_stress_ratio = q;
-        s.peak_gamma = r.gamma;
-      }
-    }
+    const SeriesRow& last = rows_.back();
+    s.final_stress_ratio = last.sigma_z_top_kPa > 0 ? last.tau_top_kPa / last.sigma_z_top_kPa : 0.0;
+    const PeakState peak = peak_state(rows_);
+    s.peak_stress_ratio = peak.stress_ratio;
+    s.peak_gamma = peak.gamma;
     if (!is_cyclic(t_.protocol)) {
-      // Critical state: stress ratio and void ratio flat over the last 5 % of strain. It is
-      // a state of the material, judged on the whole specimen's stress (Love-Weber, as in
-      // the periodic cell): in the box the top plate's ratio keeps falling as the hinged
-      // side walls tilt and carry a growing share of the load (docs/apparatus.md).
-      auto specimen_ratio = [](const SeriesRow& r) {
-        return r.sigma_z_specimen_kPa > 0 ? r.tau_specimen_kPa / r.sigma_z_specimen_kPa : 0.0;
-      };
-      const double from = rows_.back().gamma - 0.05;
-      double q_lo = INFINITY, q_hi = -INFINITY, e_lo = INFINITY, e_hi = -INFINITY, q_sum = 0,
-             e_sum = 0, s_sum = 0;
-      int n = 0;
-      for (const auto& r : rows_) {
-        if (r.gamma < from) continue;
-        const double q = specimen_ratio(r);
-        q_lo = std::min(q_lo, q);
-        q_hi = std::max(q_hi, q);
-        e_lo = std::min(e_lo, r.e);
-        e_hi = std::max(e_hi, r.e);
-        q_sum += q;
-        e_sum += r.e;
-        s_sum += r.sigma_z_specimen_kPa;
-        ++n;
-      }
-      if (n >= 3 && from > 0) {
-        const double q_mean = q_sum / n;
-        s.critical_reached = (q_hi - q_lo) < 0.1 * std::abs(q_mean) && (e_hi - e_lo) < 0.01;
-        if (s.critical_reached) {
-          s.critical_stress_ratio = q_mean;
-          s.critical_e = e_sum / n;
-          s.critical_sigma_z_kPa = s_sum / n;
-        }
+      if (const auto c = critical_state(rows_)) {
+        s.critical_reached = true;
+        s.critical_stress_ratio = c->stress_ratio;
+        s.critical_e = c->e;
+        s.critical_sigma_z_kPa = c->sigma_z_kPa;
       }
     }
   }

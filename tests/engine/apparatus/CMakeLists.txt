@@ -2,7 +2,7 @@
 shearlab_add_test(NAME test_apparatus_unit LABELS unit
   SOURCES test_grading_curve.cpp test_sphericity.cpp test_loading_rate.cpp
           test_love_weber.cpp test_liquefaction.cpp test_test_output.cpp
-          test_box_pieces.cpp
+          test_box_pieces.cpp test_path_states.cpp
   LIBS shearlab::apparatus hdf5::hdf5_cpp)
 shearlab_add_test(NAME test_apparatus_protocols LABELS integration
   SOURCES test_protocols.cpp
