@@ -336,7 +336,10 @@ void NeighborList::build_wall_candidates(const Particles& p, const std::vector<W
       const Vec3 rel = p.position[i] - wall.point;
       const double h = rel.dot(wall.normal);
       const double reach = p.radius[i] + skin;
-      if (h >= reach || h <= 0.0) continue;  // one-sided: centres behind the plane never touch
+      // One-sided: a centre behind the plane does not touch. But one up to a skin behind it
+      // (beside a finite wall's edge) may come in front before the next build, where the
+      // law meets it: it is a candidate too.
+      if (h >= reach || h <= -skin) continue;
       if (std::abs(rel.dot(wall.axis_u)) > wall.half_u + reach) continue;
       if (std::abs(rel.dot(wall.axis_v())) > wall.half_v + reach) continue;
       out.particle.push_back(static_cast<std::uint32_t>(i));

@@ -186,6 +186,9 @@ void Simulation::scale_box(int axis, double factor) {
 
 void Simulation::set_timestep(double dt) {
   if (!(dt > 0.0) || !std::isfinite(dt)) throw InputError("set_timestep", "dt", "must be > 0");
+  // A given timestep holds: later changes of sizes, walls or contact model no longer put
+  // the automatic one back (they did, silently, when only dt_ was set).
+  settings_.timestep = dt;
   dt_ = dt;
 }
 

@@ -121,8 +121,11 @@ class Simulation {
   // and nothing is dissipated. The next step is the one it would have been without this.
   void evaluate_contacts();
   double timestep() const;  // resolves the automatic timestep when first needed
-  // sqrt(m / k) of the stiffest particle: the automatic timestep with a safety factor of 1,
-  // above which no given timestep can be stable.
+  // sqrt(m / k) of the stiffest particle, k one contact's translational and rotational
+  // stiffness max(kn, 2.5 ks) + ks: the automatic timestep with a safety factor of 1. An
+  // estimate, not the exact bound: one linear contact stays stable to about twice it
+  // without rolling resistance, 1.6 times with it (kr = ks R^2 adds to the rotation) and
+  // 1.2-1.4 times with local damping 0.7 as well; a given timestep may not exceed it.
   double critical_timestep() const;
   void set_timestep(double dt);
   double time() const { return time_; }

@@ -25,7 +25,7 @@ struct LiquefactionThresholds {
 };
 
 // Follows a cyclic test sample by sample and records, for each criterion, the number of
-// cycles (t / T, fractional) at which it was first met.
+// cycles (fractional: the phase of the cyclic stress over 2 pi) at which it was first met.
 //  - gamma_da: max - min of gamma over the last full period (a sliding window of one cycle),
 //  - gamma_sa: |gamma|,
 //  - ru:       r_u = 1 - sigma'_z / sigma'_z0,

@@ -1,6 +1,7 @@
 // Specimen generation: the grains placed at random, then radius expansion to e0.
 #include "engine/protocols/test_run.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include "core/errors.h"
@@ -165,9 +166,15 @@ void TestRun::grow_under_pressure() {
   const GrowthSettings& g = o_.growth;
   const double target = g.pressure_fraction * t_.sigma_z0;
   // Radii stop at their sampled sizes, unless e0 was found out of reach: then the range is
-  // measured, the radii growing beyond (while the largest still fits the periodic
-  // thickness twice over, with room for the neighbour skin).
-  const double cap = s_.range_only ? std::max(1.0, 0.45 * t_.specimen.thickness_dmax) : 1.0;
+  // measured, the radii growing beyond while the periodic thickness still holds the
+  // neighbour build's 2 (2 R_max + skin), the automatic skin 0.4 R_min growing with them
+  // (a narrow grading reaches that bound before 0.45 thickness_dmax).
+  double cap = 1.0;
+  if (s_.range_only) {
+    const auto [r_min, r_max] = std::minmax_element(d_.radii.begin(), d_.radii.end());
+    const double fits = 0.999 * d_.geometry.thickness / (2.0 * (2.0 * *r_max + 0.4 * *r_min));
+    cap = std::max(1.0, std::min(0.45 * t_.specimen.thickness_dmax, fits));
+  }
   constexpr int kUpdates = 10;
   for (int k = 0; k < kUpdates; ++k) {
     const GrowthResponse r = growth_response(*sim_, volume());

@@ -247,3 +247,42 @@ TEST(NormalImpact, sphere_hitting_the_edge_of_a_finite_wall_rebounds_along_the_l
   EXPECT_NEAR(v.norm(), v0, 0.005 * v0);
   EXPECT_NEAR(v.normalized().dot(dir), 1.0, 1e-6);
 }
+
+TEST(FiniteWall, a_sphere_coming_up_from_level_with_the_plane_beside_an_edge_touches_it_at_once) {
+  // A plate z = 0 ending at x = 5 R; the sphere's centre is 0.5 R beyond the edge and
+  // 0.05 R behind the plane, rising at v. One-sided walls take the sphere once its centre
+  // is in front (t = 0.05 R / v), and it is then 0.5 R from the edge: it touches at once.
+  // (Wall candidates were taken from centres in front only, so the list missed it until
+  // the next build, at half a skin of travel: 4 times later.)
+  const double r = 1e-3, rho = 2650, v = 0.01, kn = 1e5;
+  SimulationSettings s = impact_settings(kn, kn / 2, 0.5);
+  s.timestep = 1e-6;
+  Simulation sim(s);
+  sim.add_particle({.position = Vec3(5.5 * r, 0, -0.05 * r), .radius = r, .density = rho,
+                    .velocity = Vec3(0, 0, v)});
+  Wall w;
+  w.normal = Vec3::UnitZ();
+  w.half_u = 5 * r;
+  sim.add_wall(w);
+  const double t_front = 0.05 * r / v;
+  double t_touch = 0;
+  while (t_touch == 0 && sim.time() < 5 * t_front) {
+    sim.step();
+    if (sim.wall_load(0).contacts > 0) t_touch = sim.time();
+  }
+  ASSERT_GT(t_touch, 0) << "the edge was never touched";
+  EXPECT_NEAR(t_touch, t_front, 2 * s.timestep);
+}
+
+TEST(Timestep, a_given_timestep_holds_through_later_changes_of_sizes_walls_and_model) {
+  SimulationSettings s = impact_settings(1e5, 5e4, 0.5);
+  Simulation sim(s);
+  sim.add_particle({.position = Vec3(0, 0, 0.01), .radius = 1e-3, .density = 2650});
+  const double given = sim.timestep() / 10;
+  sim.set_timestep(given);
+  sim.set_contact_model(s.contact);
+  sim.add_particle({.position = Vec3(0, 0, 0.02), .radius = 2e-3, .density = 2650});
+  sim.set_radius(0, 0.5e-3);
+  sim.add_wall(Wall{});
+  EXPECT_EQ(sim.timestep(), given);
+}

@@ -461,6 +461,23 @@ TEST(SpecimenGeneration, a_void_ratio_denser_than_frictionless_grains_pack_names
   }
 }
 
+TEST(SpecimenGeneration, a_narrow_grading_out_of_reach_names_e0_not_the_box) {
+  // Measuring the reachable range grows the radii past their sizes while the periodic
+  // thickness holds the neighbour build's 2 (2 R_max + skin). With 1.4-2.0 mm grains the
+  // old cap (0.45 thickness_dmax) outgrew it, and the test died on a "box" it has no field
+  // for.
+  test::TempDir dir;
+  auto t = test::small_specimen(Protocol::periodic_simple_shear, 1.9);
+  t.psd = engine::GradingCurve::uniform_by_mass(1.4e-3, 2e-3);
+  try {
+    run_simple_shear_test(t, options(dir));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "specimen.e0") << e.what();
+    EXPECT_NE(std::string(e.what()).find("asked for e0 = 1.900"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SpecimenGeneration, a_void_ratio_looser_than_the_material_holds_names_e0_and_the_range) {
   // The loosest packing the material's friction holds at p_gen is about e 1.2 (S = 0.9).
   test::TempDir dir;
