@@ -9,10 +9,15 @@ namespace {
 
 using nlohmann::json;
 
+// Six significant digits, unless that would name another number (2^53 - 1, the largest seed).
 std::string num(double v) {
   std::ostringstream s;
   s << v;
-  return s.str();
+  if (std::stod(s.str()) == v) return s.str();
+  std::ostringstream exact;
+  exact.precision(17);
+  exact << v;
+  return exact.str();
 }
 
 // Interval builders: o = open end, c = closed end.
@@ -70,7 +75,9 @@ std::vector<SpecField> build_table() {
       field("protocol", T::choice, "-", any(), "loading protocol"),
       {"drained_monotonic", "undrained_monotonic", "undrained_cyclic", "periodic_simple_shear",
        "periodic_drained_simple_shear"})));
-  add(with_default(field("seed", T::integer, "-", ge(0), "random seed of specimen generation"), 1));
+  // Integers are exact in a double only up to 2^53 - 1 (JSON readers in other languages too).
+  add(with_default(field("seed", T::integer, "-", cc(0, 9007199254740991.0), "random seed of specimen generation"),
+                   1));
 
   // material: the `paper` set = Table 2
   add(with_default(choices(field("material.set", T::choice, "-", any(),
@@ -177,7 +184,8 @@ std::vector<SpecField> build_table() {
                          "periodic out-of-plane thickness in d_max"),
                    2.5));
   add(required(
-      field("specimen.e0", T::number, "-", oo(0.3, 2), "target void ratio after consolidation")));
+      field("specimen.e0", T::number, "-", co(0.5, 2),
+            "target void ratio after consolidation (spheres pack no denser than e = 0.5)")));
   add(with_default(field("specimen.generation_friction", T::number_or_null, "-", cc(0, 10),
                          "friction while the radii grow (null = automatic: lowered until the grown "
                          "packing holds e0)"),
@@ -192,7 +200,7 @@ std::vector<SpecField> build_table() {
   add(when(required(field("shear.csr", T::number, "-", oo(0, 1),
                           "cyclic stress ratio tau_cyc / sigma_z0")),
            "protocol", {"undrained_cyclic"}));
-  add(with_default(field("shear.n_cycles_max", T::integer, "-", ge(1), "cyclic cap on cycles"),
+  add(with_default(field("shear.n_cycles_max", T::integer, "-", cc(1, 1e5), "cyclic cap on cycles"),
                    50));
   add(with_default(field("shear.inertial_number_max", T::number, "-", oo(0, 1),
                          "inertial number limit; picks the strain rate / period"),
@@ -222,12 +230,12 @@ std::vector<SpecField> build_table() {
   add(with_default(
       field("numerics.density_scaling", T::number, "-", ge(1), "density scaling factor"), 1.0));
   add(with_default(
-      field("numerics.output_points", T::integer, "-", ge(10), "time-series rows per test"), 400));
+      field("numerics.output_points", T::integer, "-", cc(10, 1e6), "time-series rows per test"), 400));
   add(with_default(
       field("numerics.snapshot_gammas", T::number_array, "-", ge(0), "monotonic snapshot strains"),
       json::array({0.0, 0.1, 0.2})));
   add(with_default(
-      field("numerics.snapshot_cycles", T::integer_array, "-", ge(0), "cyclic snapshot cycles"),
+      field("numerics.snapshot_cycles", T::integer_array, "-", cc(0, 1e5), "cyclic snapshot cycles"),
       json::array({0, 1, 5})));
   add(with_default(field("numerics.checkpoint_interval_s", T::number, "s", gt(0),
                          "wall-clock seconds between checkpoints"),

@@ -1,6 +1,8 @@
 #include "runner/test_spec.h"
 
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <regex>
 #include <set>
 
@@ -133,7 +135,10 @@ class Resolver {
     return true;
   }
 
+  // Compared as integers, not through a double: 2^53 + 1 would round to 2^53, and a double
+  // of 2^63 or more has no int64 to convert to. Beyond 2^53 - 1 no field's range reaches.
   bool check_integer(const SpecField& f, const json& v, const std::string& path, json& value) {
+    constexpr std::int64_t kExact = (std::int64_t{1} << 53) - 1;
     const bool integral =
         v.is_number_integer() || (v.is_number_float() && std::isfinite(v.get<double>()) &&
                                   std::floor(v.get<double>()) == v.get<double>());
@@ -141,12 +146,20 @@ class Resolver {
       issue(path, "expected an integer, got " + v.dump());
       return false;
     }
-    const double x = v.get<double>();
-    if (!f.range.contains(x)) {
+    std::optional<std::int64_t> n;
+    if (v.is_number_unsigned()) {
+      if (v.get<std::uint64_t>() <= static_cast<std::uint64_t>(kExact)) n = v.get<std::int64_t>();
+    } else if (v.is_number_integer()) {
+      const std::int64_t i = v.get<std::int64_t>();
+      if (i >= -kExact && i <= kExact) n = i;
+    } else if (std::abs(v.get<double>()) <= static_cast<double>(kExact)) {
+      n = static_cast<std::int64_t>(v.get<double>());
+    }
+    if (!n || !f.range.contains(static_cast<double>(*n))) {
       issue(path, v.dump() + " is outside " + f.range.text());
       return false;
     }
-    value = static_cast<std::int64_t>(x);
+    value = *n;
     return true;
   }
 

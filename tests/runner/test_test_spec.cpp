@@ -186,3 +186,40 @@ TEST(TestSpec, plate_roughness_is_optional_and_names_its_choices_when_wrong) {
   EXPECT_NE(issues[0].message.find("flat"), std::string::npos) << issues[0].message;
   EXPECT_NE(issues[0].message.find("glued_grains"), std::string::npos) << issues[0].message;
 }
+
+// Integers are compared as integers: through a double, 2^53 + 1 became 2^53 and 2^63 or more
+// became INT64_MIN (a cast out of range); every integer field has an upper bound.
+TEST(TestSpec, integers_are_kept_exactly_or_refused_naming_path_and_range) {
+  auto partial = minimal_cyclic();
+  partial["seed"] = 9007199254740991ll;  // 2^53 - 1, the largest seed
+  std::vector<SpecIssue> issues;
+  const json resolved = resolve_test_spec(partial, ResolveOptions{}, issues);
+  ASSERT_TRUE(issues.empty()) << issues[0].message;
+  EXPECT_EQ(resolved["seed"].get<std::int64_t>(), 9007199254740991ll);
+  for (const json& seed : {json(9007199254740993ll), json(9223372036854775807ll), json(18446744073709551615ull),
+                           json(1e20), json(-1)}) {
+    partial["seed"] = seed;
+    const auto found = issues_of(partial);
+    ASSERT_EQ(found.size(), 1u) << seed.dump();
+    EXPECT_EQ(found[0].path, "seed");
+    EXPECT_EQ(found[0].message, seed.dump() + " is outside [0, 9007199254740991]");
+  }
+  const struct {
+    const char* pointer;
+    json value;
+    const char* path;
+    const char* range;
+  } too_large[] = {
+      {"/numerics/output_points", 2147483648ll, "numerics.output_points", "[10, 1e+06]"},
+      {"/shear/n_cycles_max", 3000000000ll, "shear.n_cycles_max", "[1, 100000]"},
+      {"/numerics/snapshot_cycles", json::array({0, 3000000000ll}), "numerics.snapshot_cycles[1]", "[0, 100000]"},
+  };
+  for (const auto& c : too_large) {
+    auto p = minimal_cyclic();
+    p[json::json_pointer(c.pointer)] = c.value;
+    const auto found = issues_of(p);
+    ASSERT_EQ(found.size(), 1u) << c.path;
+    EXPECT_EQ(found[0].path, c.path);
+    EXPECT_NE(found[0].message.find(std::string("is outside ") + c.range), std::string::npos) << found[0].message;
+  }
+}
