@@ -6,6 +6,7 @@ add_executable(shearlab
   cmd_campaign.cpp
   cmd_queue.cpp
   cmd_sim.cpp
+  out_dir.cpp
   scene_json.cpp
   sim_test.cpp
   cmd_bench.cpp

@@ -11,10 +11,12 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/out_dir.h"
 #include "cli/scene_json.h"
 #include "cli/sim_test.h"
 #include "core/errors.h"
 #include "core/version.h"
+#include "engine/io/output_file.h"
 #include "engine/scene.h"
 
 namespace shearlab::cli {
@@ -37,16 +39,38 @@ nlohmann::json read_json(const std::string& path) {
   if (std::filesystem::is_directory(path, ec)) throw InputError(path, "", "not a file (a folder)");
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "cannot open the file");
-  // A key given twice in one object would silently keep its last value: refused, named.
-  std::vector<std::set<std::string>> keys;
+  // A key given twice in one object would silently keep its last value: refused, named by its
+  // JSON path (walls[1].friction). The parser reports events only, so the path is kept here.
+  struct Level {
+    bool object = true;
+    std::set<std::string> keys;
+    std::string key;        // in an object: the member being read
+    std::size_t index = 0;  // in an array: the element being read
+  };
+  std::vector<Level> levels;
   std::string duplicate;
+  auto path_to = [&] {
+    std::string p;
+    for (const Level& l : levels)
+      p += l.object ? (p.empty() ? "" : ".") + l.key : "[" + std::to_string(l.index) + "]";
+    return p;
+  };
+  auto element_read = [&] {
+    if (!levels.empty() && !levels.back().object) ++levels.back().index;
+  };
   const nlohmann::json::parser_callback_t no_duplicate_keys = [&](int, nlohmann::json::parse_event_t event,
                                                                   nlohmann::json& parsed) {
     using E = nlohmann::json::parse_event_t;
-    if (event == E::object_start) keys.emplace_back();
-    if (event == E::object_end && !keys.empty()) keys.pop_back();
-    if (event == E::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second && duplicate.empty())
-      duplicate = parsed.get<std::string>();
+    if (event == E::object_start || event == E::array_start) levels.push_back({event == E::object_start, {}, {}, 0});
+    if (event == E::object_end || event == E::array_end) {
+      if (!levels.empty()) levels.pop_back();
+      element_read();
+    }
+    if (event == E::value) element_read();
+    if (event == E::key && !levels.empty()) {
+      levels.back().key = parsed.get<std::string>();
+      if (!levels.back().keys.insert(levels.back().key).second && duplicate.empty()) duplicate = path_to();
+    }
     return true;
   };
   try {
@@ -57,18 +81,6 @@ nlohmann::json read_json(const std::string& path) {
     // parse_error, and out_of_range.406 for a number such as 1e999 that no double holds.
     throw InputError(path, "", std::string("not valid JSON: ") + e.what());
   }
-}
-
-// DIR must be a folder or be creatable as one: checked before anything is read or written,
-// so that a file given by mistake is named, and left as it was.
-void check_out_dir(const std::string& out) {
-  std::error_code ec;
-  std::filesystem::path p = out;
-  while (!p.empty() && !std::filesystem::exists(p, ec)) p = p.parent_path();
-  if (!p.empty() && !std::filesystem::is_directory(p, ec))
-    throw InputError("command line", "--out",
-                     "'" + out + "' must be a folder or a new path, but " +
-                         (p == std::filesystem::path(out) ? "it is a file" : "'" + p.string() + "' is a file"));
 }
 
 // Steps are counted in uint64; CLI11 would wrap -1 (strtoull) or saturate an overflow, so
@@ -85,6 +97,7 @@ std::string whole_number_of_steps(std::string& text) {
 void run_scene_file(const nlohmann::json& j, const SimOptions& o) {
   const std::string base = std::filesystem::path(o.spec).parent_path().string();
   const engine::Scene scene = scene_from_json(j, o.spec, base.empty() ? "." : base);
+  create_out_dir(o.out);
   const engine::SceneSummary r = engine::run_scene(scene, o.out, o.stop_after_steps);
   if (r.interrupted) {
     std::cout << "shearlab sim: " << scene.name << ": stopped at step " << r.steps << "; "
@@ -115,7 +128,9 @@ void run_scene_file(const nlohmann::json& j, const SimOptions& o) {
         {"damping_dissipated", r.energy.ledger.damping_dissipated},
         {"boundary_work", r.energy.ledger.boundary_work},
         {"body_work", r.energy.ledger.body_work}}}};
-  std::ofstream(std::filesystem::path(o.out) / "summary.json") << summary.dump(2) << '\n';
+  engine::io::OutputFile file(std::filesystem::path(o.out) / "summary.json");
+  file.write(summary.dump(2) + "\n");
+  file.commit();
   std::cout << "shearlab sim: " << scene.name << ": " << r.steps << " steps of " << r.timestep_s << " s, "
             << scene.particles.size() << " particles, " << r.wall_time_s << " s wall time -> "
             << (std::filesystem::path(o.out) / "scene.h5").string() << '\n';
@@ -138,6 +153,10 @@ void register_sim(CLI::App& app, Context&) {
       ->check(CLI::Validator(whole_number_of_steps, "UINT"));
   cmd->callback([opts] {
     check_out_dir(opts->out);
+    // Read for test specs only, but checked for both: a bad option is refused wherever it is given.
+    if (opts->threads < 0 || opts->threads > 1024)
+      throw InputError("command line", "--threads",
+                       "must be an integer in [0, 1024] (0 = the OpenMP default), got " + std::to_string(opts->threads));
     const nlohmann::json j = read_json(opts->spec);
     if (j.is_object() && j.contains("protocol")) {
       // A test checkpoints itself every numerics.checkpoint_interval_s of wall time and

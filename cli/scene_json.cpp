@@ -20,16 +20,24 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// A value as the file gives it, cut short (an error must not quote a whole particle list).
+std::string shown(const json& v) {
+  std::string s = v.dump();
+  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
+}
+
 // One object being read: knows its JSON path and rejects unknown keys.
 class Fields {
  public:
   Fields(const json& j, std::string path, const std::string& source) : j_(j), path_(std::move(path)), source_(source) {
-    if (!j_.is_object()) throw InputError(source_, path_.empty() ? "(top level)" : path_, "must be an object");
+    if (!j_.is_object())
+      throw InputError(source_, path_.empty() ? "(top level)" : path_, "must be an object, got " + shown(j_));
   }
   std::string at(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  // A field given as null is given: it is refused by its type, never read as its default.
   bool has(const std::string& key) {
     seen_.insert(key);
-    return j_.contains(key) && !j_.at(key).is_null();
+    return j_.contains(key);
   }
   const json& raw(const std::string& key) {
     seen_.insert(key);
@@ -38,22 +46,21 @@ class Fields {
   double number(const std::string& key, double fallback, double lo, double hi, bool lo_open = false) {
     if (!has(key)) return fallback;
     const json& v = j_.at(key);
-    if (!v.is_number()) throw InputError(source_, at(key), "must be a number");
+    const std::string range = std::string(lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) + "]";
+    if (!v.is_number()) throw InputError(source_, at(key), "must be a number in " + range + ", got " + shown(v));
     const double x = v.get<double>();
     const bool ok = (lo_open ? x > lo : x >= lo) && x <= hi && std::isfinite(x);
-    if (!ok)
-      throw InputError(source_, at(key), "must be in " + std::string(lo_open ? "(" : "[") + format_number(lo) + ", " +
-                                             format_number(hi) + "], got " + format_number(x));
+    if (!ok) throw InputError(source_, at(key), "must be in " + range + ", got " + format_number(x));
     return x;
   }
   // A whole number: 3 or 3.0, not 3.7 (a count or a label must not be truncated silently).
   std::int64_t integer(const std::string& key, std::int64_t fallback, std::int64_t lo, std::int64_t hi) {
     if (!has(key)) return fallback;
     const json& v = j_.at(key);
-    if (!v.is_number()) throw error(key, "must be an integer");
     // Appended piece by piece: "[" + std::string&& trips GCC 12's -Wrestrict (a false positive).
     std::string range = "[";
     range.append(std::to_string(lo)).append(", ").append(std::to_string(hi)).append("]");
+    if (!v.is_number()) throw error(key, "must be an integer in " + range + ", got " + shown(v));
     if (v.is_number_unsigned() || v.is_number_integer()) {
       // Compared as unsigned first: a uint64 above INT64_MAX must not wrap to a negative.
       const bool fits = v.is_number_unsigned() ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(hi)
@@ -68,12 +75,12 @@ class Fields {
   }
   bool boolean(const std::string& key, bool fallback) {
     if (!has(key)) return fallback;
-    if (!j_.at(key).is_boolean()) throw InputError(source_, at(key), "must be true or false");
+    if (!j_.at(key).is_boolean()) throw InputError(source_, at(key), "must be true or false, got " + shown(j_.at(key)));
     return j_.at(key).get<bool>();
   }
   std::string text(const std::string& key, const std::string& fallback, const std::set<std::string>& allowed = {}) {
     if (!has(key)) return fallback;
-    if (!j_.at(key).is_string()) throw InputError(source_, at(key), "must be a string");
+    if (!j_.at(key).is_string()) throw InputError(source_, at(key), "must be a string, got " + shown(j_.at(key)));
     const std::string s = j_.at(key).get<std::string>();
     if (!allowed.empty() && !allowed.count(s)) {
       std::string list;
@@ -86,7 +93,7 @@ class Fields {
     if (!has(key)) return fallback;
     const json& v = j_.at(key);
     if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
-      throw InputError(source_, at(key), "must be an array of three numbers");
+      throw InputError(source_, at(key), "must be an array of three numbers, got " + shown(v));
     Vec3 x(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
     if (!x.allFinite()) throw InputError(source_, at(key), "must be finite");
     if (unit) {
@@ -183,7 +190,7 @@ engine::Wall read_wall(Fields f, std::size_t index) {
     } else if (r.is_number() && r.get<double>() >= 0.0) {
       w.rolling_friction = r.get<double>();
     } else {
-      throw f.error("rolling_friction", "must be \"particle\" or a number >= 0");
+      throw f.error("rolling_friction", "must be \"particle\" or a number >= 0, got " + shown(r));
     }
   }
   w.velocity = f.vec3("velocity_m_s", Vec3::Zero());
@@ -251,10 +258,13 @@ engine::Scene scene_from_json(const json& j, const std::string& source, const st
       for (std::size_t i = 0; i < arr.size(); ++i)
         s.particles.push_back(read_particle(Fields(arr[i], "particles[" + std::to_string(i) + "]", source), defaults));
     }
+    s.inputs.push_back(source);
     if (top.has("particles_csv")) {
       const std::string rel = top.text("particles_csv", "");
       if (rel.empty()) throw top.error("particles_csv", "must name a CSV file");
       const std::filesystem::path p = std::filesystem::path(rel).is_absolute() ? std::filesystem::path(rel) : std::filesystem::path(base_dir) / rel;
+      s.particles_csv = p.string();
+      s.inputs.push_back(p);
       auto more = engine::io::read_particle_csv(p.string(), defaults);
       s.particles.insert(s.particles.end(), more.begin(), more.end());
     }

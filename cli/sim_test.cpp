@@ -6,8 +6,10 @@
 #include <fstream>
 #include <iostream>
 
+#include "cli/out_dir.h"
 #include "core/errors.h"
 #include "core/version.h"
+#include "engine/io/output_file.h"
 #include "engine/protocols/simple_shear_test.h"
 #include "runner/test_spec.h"
 
@@ -179,17 +181,13 @@ TestSummary run_test_spec(const json& spec, const std::string& source, const std
   if (t.psd_is_assumed_default && !options.quiet)
     std::cerr << "note: psd is the assumed decogravel grading (uniform by mass, 1-2 mm); the paper gives it only "
                  "in a figure\n";
+  create_out_dir(out_dir);
   const TestSummary summary = run_simple_shear_test(t, run);
   json out = summary_to_json(summary);
   out["psd_assumed"] = t.psd_is_assumed_default;
-  const auto path = out_dir / "summary.json";
-  const auto partial = std::filesystem::path(path.string() + ".partial");
-  {
-    std::ofstream f(partial);
-    if (!f) throw RuntimeError("cannot write " + path.string());
-    f << out.dump(2) << "\n";
-  }
-  std::filesystem::rename(partial, path);
+  engine::io::OutputFile file(out_dir / "summary.json");
+  file.write(out.dump(2) + "\n");
+  file.commit();
   return summary;
 }
 

@@ -15,6 +15,10 @@ add_library(shearlab_engine STATIC
   io/hdf5_file.cpp
   io/checkpoint.cpp
   io/particle_csv.cpp
+  io/output_file.cpp
+  io/output_folder.cpp
+  io/xdmf.cpp
+  particle_digest.cpp
   scene.cpp)
 add_library(shearlab::engine ALIAS shearlab_engine)
 target_include_directories(shearlab_engine PUBLIC ${CMAKE_SOURCE_DIR})

@@ -11,7 +11,11 @@
 #include "core/version.h"
 #include "engine/io/checkpoint.h"
 #include "engine/io/hdf5_file.h"
+#include "engine/io/output_file.h"
+#include "engine/io/output_folder.h"
 #include "engine/io/particle_csv.h"
+#include "engine/io/xdmf.h"
+#include "engine/particle_digest.h"
 
 namespace shearlab::engine {
 
@@ -127,8 +131,8 @@ Simulation fresh_simulation(const Scene& scene) {
 }
 
 void write_series_csv(const Series& s, const Simulation& sim, const std::filesystem::path& path) {
-  std::FILE* f = std::fopen(path.string().c_str(), "w");
-  if (!f) throw RuntimeError("cannot write " + path.string());
+  io::OutputFile file(path);
+  std::FILE* f = file.stream();
   for (std::size_t k = 0; k < s.names.size(); ++k) std::fprintf(f, "%s%s", k ? "," : "", s.names[k].c_str());
   for (std::size_t w = 0; w < sim.wall_count(); ++w)
     std::fprintf(f, ",wall%zu_fx_N,wall%zu_fy_N,wall%zu_fz_N", w, w, w);
@@ -139,11 +143,36 @@ void write_series_csv(const Series& s, const Simulation& sim, const std::filesys
       for (int a = 0; a < 3; ++a) std::fprintf(f, ",%.10g", s.wall_force[w][3 * r + a]);
     std::fprintf(f, "\n");
   }
-  std::fclose(f);
+  file.commit();
+}
+
+// scene.xmf: the frames of scene.h5 (one per record), for ParaView.
+void write_scene_xdmf(const Series& s, const Simulation& sim, const std::filesystem::path& path) {
+  const std::size_t n = sim.particles().size();
+  std::vector<XdmfFrame> frames;
+  for (std::size_t i = 0; i < s.columns[0].size(); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%04zu", i);
+    const std::string group = std::string("/frames/") + name + "/";
+    XdmfFrame f;
+    f.name = std::string("frame_") + name;
+    f.time_s = s.columns[0][i];
+    f.particles = n;
+    f.position = group + "position";
+    f.attributes = {{"velocity", group + "velocity", 3},
+                    {"angular_velocity", group + "angular_velocity", 3},
+                    {"rotation", group + "rotation", 3},
+                    {"radius", "/particles/radius", 1},
+                    {"mu_r", "/particles/mu_r", 1},
+                    {"id", "/particles/id", 1, true}};
+    frames.push_back(std::move(f));
+  }
+  write_xdmf(path, "scene.h5", "frames", frames);
 }
 
 // A checkpoint continues the run that wrote it: the scene given now must be that one (its
-// spec, as stored beside the partial results, and its particle count).
+// spec, as stored beside the partial results, its particle count, and the particles read,
+// which a particle file holds outside the spec).
 void check_same_scene(const Scene& scene, const Simulation& sim, const std::string& partial,
                       const std::string& checkpoint) {
   const io::Hdf5File h5(partial, io::Hdf5File::Mode::read);
@@ -152,6 +181,19 @@ void check_same_scene(const Scene& scene, const Simulation& sim, const std::stri
     throw InputError(checkpoint, "",
                      "was written by a run of another scene (or of this file before it was edited): remove it "
                      "(and scene.h5.partial) to start this scene afresh, or run the scene that wrote it");
+  // Partial results written before the digest was kept cannot show their particles unchanged.
+  std::string digest;
+  try {
+    digest = h5.attribute_string("/", "particles_digest");
+  } catch (const RuntimeError&) {
+  }
+  if (digest != particle_digest(scene.particles))
+    throw InputError(checkpoint, "",
+                     "the particles changed since the checkpoint was written" +
+                         (scene.particles_csv.empty() ? std::string()
+                                                      : " (the particle file " + scene.particles_csv + ")") +
+                         ": remove it (and scene.h5.partial) to start this scene afresh, or restore the particles "
+                         "it was written for");
 }
 
 // What the fields allow one by one can still combine into a run that cannot be done.
@@ -161,12 +203,21 @@ void check_timing(const Scene& scene, const Simulation& sim, double dt, double i
     throw InputError(source, "numerics.timestep_s",
                      "the timestep these particles and this contact model give is " + std::to_string(dt) +
                          " s: check radius_m, density_kg_m3 and the stiffness");
+  if (scene.duration_s < dt)
+    throw InputError(source, "duration_s",
+                     "must be at least one timestep, " + format_number(dt) +
+                         " s (the timestep these particles, this contact model and numerics give), got " +
+                         format_number(scene.duration_s));
   const double critical = sim.critical_timestep();
   if (scene.settings.timestep > critical)
     throw InputError(source, "numerics.timestep_s",
                      "must be in (0, " + format_number(critical) +
                          "] s (sqrt(m / k) of the stiffest particle; 0 = automatic), got " +
                          format_number(scene.settings.timestep));
+  if (scene.output.interval_s > scene.duration_s)
+    throw InputError(source, "output.interval_s",
+                     "must be in [0, " + format_number(scene.duration_s) + "] (0 = duration_s / 100; at most "
+                         "duration_s), got " + format_number(scene.output.interval_s));
   if (!(scene.duration_s / interval <= kMaxRecords))
     throw InputError(source, "output.interval_s",
                      "gives " + format_number(scene.duration_s / interval) + " records of the run; at most " +
@@ -197,6 +248,10 @@ void check_overlaps(const Scene& scene, const Simulation& sim) {
 
 SceneSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir, std::uint64_t stop_after_steps) {
   std::filesystem::create_directories(out_dir);
+  io::check_output_folder(out_dir, io::RunKind::scene,
+                          {"scene.h5", "scene.h5.partial", "scene.xmf", "checkpoint.h5", "summary.json", "series.csv",
+                           "final_particles.csv"},
+                          scene.inputs);
   // The run writes scene.h5.partial and renames it scene.h5 when it ends: a run that fails
   // or is stopped leaves the results of the last complete run as they were.
   const std::string partial = (out_dir / "scene.h5.partial").string();
@@ -233,6 +288,7 @@ SceneSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir,
     h5.set_attribute("/", "name", scene.name);
     h5.set_attribute("/", "engine_version", std::string(version_string()));
     h5.set_attribute("/", "spec", scene.spec_text);
+    h5.set_attribute("/", "particles_digest", particle_digest(scene.particles));
     h5.set_attribute("/", "timestep_s", dt);
     h5.set_attribute("/", "density_scaling", scene.settings.density_scaling);
     h5.set_attribute("/", "local_damping", scene.settings.local_damping);
@@ -266,9 +322,12 @@ SceneSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir,
     write_series(series, sim, h5);
   }
   if (!out.interrupted) {
-    std::filesystem::rename(partial, out_dir / "scene.h5");
-    if (resumed) std::filesystem::remove(checkpoint);
-    // The CSV files of an earlier run in this folder would no longer match scene.h5.
+    // The sidecar and CSV files of an earlier run in this folder would no longer match scene.h5.
+    if (scene.output.snapshots) {
+      write_scene_xdmf(series, sim, out_dir / "scene.xmf");
+    } else {
+      std::filesystem::remove(out_dir / "scene.xmf");
+    }
     if (scene.output.csv) {
       write_series_csv(series, sim, out_dir / "series.csv");
       io::write_particle_csv((out_dir / "final_particles.csv").string(), sim.particles());
@@ -276,6 +335,8 @@ SceneSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir,
       std::filesystem::remove(out_dir / "series.csv");
       std::filesystem::remove(out_dir / "final_particles.csv");
     }
+    std::filesystem::rename(partial, out_dir / "scene.h5");
+    if (resumed) std::filesystem::remove(checkpoint);
   }
   out.steps = sim.step_count();
   out.time_s = sim.time();

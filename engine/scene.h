@@ -24,8 +24,10 @@ struct Scene {
   std::vector<Wall> walls;
   double duration_s = 0.0;
   SceneOutput output;
-  std::string spec_text;  // the scene file as given, stored with the results
-  std::string source;     // the scene file's path, for errors that only the run can find
+  std::string spec_text;     // the scene file as given, stored with the results
+  std::string source;        // the scene file's path, for errors that only the run can find
+  std::string particles_csv;  // the particle file's path ("" = none), for errors
+  std::vector<std::filesystem::path> inputs;  // the files read: the run never replaces one
 };
 
 struct SceneSummary {
@@ -41,15 +43,18 @@ struct SceneSummary {
   bool resumed = false;      // continued from out_dir/checkpoint.h5
 };
 
-// Runs the scene and writes out_dir/scene.h5 (and CSV files on request). Until the run
+// Runs the scene and writes out_dir/scene.h5, scene.xmf (with snapshots) and CSV files on
+// request; a failed write is a RuntimeError naming the file. Until the run
 // ends it writes out_dir/scene.h5.partial, renamed scene.h5 at the end: a run that fails
 // leaves the folder's earlier results whole. If out_dir/checkpoint.h5 exists the run
 // continues from it (bit for bit as if it had never stopped); the scene must be the one
-// that wrote it. With stop_after_steps > 0 it stops at the first record at or after that
+// that wrote it, its particles included. With stop_after_steps > 0 it stops at the first record at or after that
 // step, leaving checkpoint.h5 and scene.h5.partial (a scheduler's time limit, or a restart
 // test). Throws InputError for a scene whose fields combine into a run that cannot be done
-// (no finite timestep, a given timestep above the critical one, more than 1e12 steps,
-// spheres overlapping by half their radii) before it writes anything.
+// (no finite timestep, a given timestep above the critical one or above the duration, more
+// than 1e12 steps, records further apart than the duration, spheres overlapping by half their
+// radii), for an out_dir holding a test's outputs, and for one holding an input of the scene
+// under an output's name, before it writes anything.
 SceneSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir, std::uint64_t stop_after_steps = 0);
 
 }  // namespace shearlab::engine

@@ -1,5 +1,5 @@
 # The simple shear apparatus, its protocols, measurements and test output, built on the
-# engine core. One target for engine/{apparatus,protocols,measure} and engine/io/test_output,xdmf.
+# engine core. One target for engine/{apparatus,protocols,measure} and engine/io/test_output,test_xdmf.
 add_library(shearlab_apparatus STATIC
   csv_columns.cpp
   grading_curve.cpp
@@ -19,7 +19,7 @@ add_library(shearlab_apparatus STATIC
   ../protocols/test_checkpoint.cpp
   ../measure/liquefaction.cpp
   ../io/test_output.cpp
-  ../io/xdmf.cpp)
+  ../io/test_xdmf.cpp)
 add_library(shearlab::apparatus ALIAS shearlab_apparatus)
 target_include_directories(shearlab_apparatus PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(shearlab_apparatus PUBLIC shearlab::engine shearlab::core Eigen3::Eigen)

@@ -10,6 +10,7 @@
 
 #include "core/errors.h"
 #include "core/format.h"
+#include "engine/io/output_file.h"
 
 namespace shearlab::engine::io {
 
@@ -201,8 +202,8 @@ std::vector<ParticleSpec> read_particle_csv(const std::string& path, const Parti
 }
 
 void write_particle_csv(const std::string& path, const Particles& p) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw RuntimeError("cannot write " + path);
+  OutputFile file(path);
+  std::FILE* f = file.stream();
   std::fprintf(f, "id,x,y,z,radius,density,mu_r,sphericity,vx,vy,vz,wx,wy,wz\n");
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec3& x = p.position[i];
@@ -212,7 +213,7 @@ void write_particle_csv(const std::string& path, const Particles& p) {
                  static_cast<long long>(p.id[i]), x.x(), x.y(), x.z(), p.radius[i], p.density[i],
                  p.rolling_friction[i], p.sphericity[i], v.x(), v.y(), v.z(), w.x(), w.y(), w.z());
   }
-  std::fclose(f);
+  file.commit();
 }
 
 }  // namespace shearlab::engine::io

@@ -56,8 +56,10 @@ void TestRun::output_if_due() {
     while (s_.next_snapshot < static_cast<int>(list.size()) && gamma() >= list[s_.next_snapshot])
       take_snapshot();
   }
+  // The final state, unless a listed snapshot was just taken of it (a listed strain or cycle
+  // equal to the end one): two snapshots of one step would share their time.
   if (end) {
-    take_snapshot(false);
+    if (snapshots_.empty() || snapshots_.back().time_s != shear_time()) take_snapshot(false);
     enter(Stage::done);
   }
 }

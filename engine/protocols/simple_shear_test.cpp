@@ -1,6 +1,8 @@
 #include "engine/protocols/simple_shear_test.h"
 
 #include "core/errors.h"
+#include "core/format.h"
+#include "engine/io/output_folder.h"
 #include "engine/protocols/test_run.h"
 
 namespace shearlab::engine {
@@ -33,9 +35,10 @@ void validate_test_definition(const TestDefinition& t) {
                      "neighbour skin");
   // No random packing of spheres of this kind of grading gets much denser than
   // random close packing (solid fraction about 0.64-0.66, e about 0.52-0.56).
-  if (t.specimen.e0 < 0.5)
+  if (!(t.specimen.e0 >= 0.5 && t.specimen.e0 < 2.0))
     throw InputError(src, "specimen.e0",
-                     "unreachable: spheres do not pack denser than e = 0.5 (random close packing)");
+                     "must be in [0.5, 2): spheres do not pack denser than e = 0.5 (random close packing), got " +
+                         format_number(t.specimen.e0));
   if (!(t.sigma_z0 > 0)) throw InputError(src, "consolidation.sigma_z0_kPa", "must be > 0");
   if (t.protocol == Protocol::undrained_cyclic && !(t.shear.csr > 0))
     throw InputError(src, "shear.csr", "must be > 0 for a cyclic test");
@@ -50,6 +53,9 @@ void validate_test_definition(const TestDefinition& t) {
 TestSummary run_simple_shear_test(const TestDefinition& test, const RunOptions& options) {
   validate_test_definition(test);
   std::filesystem::create_directories(options.out_dir);
+  io::check_output_folder(options.out_dir, io::RunKind::test,
+                          {"test.h5", "test.xmf", "checkpoint.h5", "progress.json", "summary.json"},
+                          {test.source});
   detail::TestRun run(test, options);
   return run.run();
 }

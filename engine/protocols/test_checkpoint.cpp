@@ -6,11 +6,12 @@
 #include "engine/io/test_output.h"
 
 #include "engine/io/checkpoint.h"
+#include "engine/io/output_folder.h"
 
 namespace shearlab::engine {
 
 namespace {
-const std::string kGroup = "/test_run";
+const std::string kGroup = io::kTestRunGroup;
 }  // namespace
 
 void write_run_checkpoint(const std::filesystem::path& path, const RunCheckpointView& c) {

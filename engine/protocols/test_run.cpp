@@ -5,7 +5,7 @@
 #include <filesystem>
 #include "core/errors.h"
 #include "engine/io/test_output.h"
-#include "engine/io/xdmf.h"
+#include "engine/io/test_xdmf.h"
 #include "engine/protocols/blow_up.h"
 #include "engine/protocols/test_checkpoint.h"
 

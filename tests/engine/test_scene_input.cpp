@@ -317,3 +317,71 @@ TEST(SceneInput, more_than_a_million_records_are_refused) {
   expect_input_error(sim(dir / "scene.json", dir / "out"), {"scene.json", "output.interval_s", "at most 1e+06"});
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "scene.h5.partial"));
 }
+
+// null is not a default: a field given as null is refused by its type, with its range.
+TEST(SceneInput, null_is_refused_for_every_field_not_read_as_its_default) {
+  TempDir dir;
+  expect_input_error(sim_contact(dir, R"({"friction": null})"),
+                     {"scene.json", "contact.friction", "must be a number in [0, 10], got null"});
+  write(dir / "scene.json", R"({"particles": [{"position_m": [0, 0, 0], "radius_m": null}], "duration_s": 1e-4})");
+  expect_input_error(sim(dir / "scene.json", dir / "out"), {"particles[0].radius_m", "got null"});
+  write(dir / "scene.json", R"({"numerics": null, "particles": [{"position_m": [0, 0, 0], "radius_m": 0.001}],
+                                "duration_s": 1e-4})");
+  expect_input_error(sim(dir / "scene.json", dir / "out"), {"numerics", "must be an object, got null"});
+  write(dir / "scene.json", R"({"particles": [{"position_m": [0, 0, 0], "radius_m": 0.001}], "duration_s": 1e-4,
+                                "output": {"csv": null}})");
+  expect_input_error(sim(dir / "scene.json", dir / "out"), {"output.csv", "must be true or false, got null"});
+}
+
+// A timestep longer than the whole run would give one step past the end, or none at all.
+TEST(SceneInput, a_duration_shorter_than_one_timestep_is_refused_naming_both) {
+  TempDir dir;
+  const std::string sphere = R"("particles": [{"position_m": [0, 0, 0], "radius_m": 0.001}])";
+  write(dir / "scene.json", "{\"numerics\": {\"density_scaling\": 1e12}, " + sphere + ", \"duration_s\": 0.001}");
+  expect_input_error(sim(dir / "scene.json", dir / "out"), {"scene.json: duration_s:", "must be at least one timestep", "got 0.001"});
+  write(dir / "scene.json", "{\"contact\": {\"e_star_Pa\": 1e-300}, " + sphere + ", \"duration_s\": 0.001}");
+  expect_input_error(sim(dir / "scene.json", dir / "out"), {"scene.json: duration_s:", "must be at least one timestep"});
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "scene.h5"));
+}
+
+// Records further apart than the run is long would give only the first and the last.
+TEST(SceneInput, an_output_interval_longer_than_the_duration_is_refused) {
+  TempDir dir;
+  write(dir / "scene.json", R"({"particles": [{"position_m": [0, 0, 0], "radius_m": 0.001}], "duration_s": 0.001,
+                                "output": {"interval_s": 0.002}})");
+  expect_input_error(sim(dir / "scene.json", dir / "out"), {"scene.json: output.interval_s:", "[0, 0.001]", "got 0.002"});
+}
+
+// The path of a key given twice, not its name alone (friction is in many objects).
+TEST(SceneInput, a_key_given_twice_is_named_by_its_json_path) {
+  TempDir dir;
+  write(dir / "scene.json", R"({"particles": [{"position_m": [0, 0, 0], "radius_m": 0.001}],
+    "walls": [{"point_m": [0, 0, -1], "normal": [0, 0, 1]},
+              {"point_m": [0, 0, -1], "normal": [0, 0, 1], "friction": 0.2, "friction": 0.3}],
+    "duration_s": 1e-4})");
+  expect_input_error(sim(dir / "scene.json", dir / "out"), {"scene.json: walls[1].friction: given twice"});
+}
+
+TEST(SceneInput, an_out_folder_that_cannot_be_created_is_bad_input_naming_out) {
+  TempDir dir;
+  write(dir / "scene.json", R"({"particles": [{"position_m": [0, 0, 0], "radius_m": 0.001}], "duration_s": 1e-4})");
+  expect_input_error(sim(dir / "scene.json", "/proc/shearlab-no-such-folder"),
+                     {"command line: --out: cannot create the folder '/proc/shearlab-no-such-folder'"});
+}
+
+TEST(SceneInput, a_checkpoint_that_is_not_one_is_refused_with_advice) {
+  TempDir dir;
+  write(dir / "scene.json", R"({"particles": [{"position_m": [0, 0, 0], "radius_m": 0.001}], "duration_s": 1e-4})");
+  std::filesystem::create_directories(dir / "out");
+  write(dir / "out" / "checkpoint.h5", "not an HDF5 file\n");
+  write(dir / "out" / "scene.h5.partial", "");
+  expect_input_error(sim(dir / "scene.json", dir / "out"),
+                     {"checkpoint.h5: is not a readable checkpoint", "remove it to start the run afresh"});
+}
+
+TEST(SceneInput, a_wall_rolling_friction_error_shows_the_value_given) {
+  TempDir dir;
+  write(dir / "scene.json", R"({"particles": [{"position_m": [0, 0, 0.001], "radius_m": 0.001}],
+    "walls": [{"point_m": [0, 0, 0], "normal": [0, 0, 1], "rolling_friction": -2}], "duration_s": 1e-4})");
+  expect_input_error(sim(dir / "scene.json", dir / "out"), {"walls[0].rolling_friction", "got -2"});
+}

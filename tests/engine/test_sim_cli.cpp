@@ -1,9 +1,12 @@
 // `shearlab sim SCENE.json`: runs a scene, writes its files; bad input names the field.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "engine/io/hdf5_file.h"
 #include "tests/support/run_command.h"
@@ -246,4 +249,214 @@ TEST(SimCommand, a_scene_of_many_inline_particles_is_stored_whole_and_its_first_
   ASSERT_FALSE(contacts.empty());
   EXPECT_EQ(contacts[0], 750.0);
   EXPECT_GT(elastic[0], 0.0);
+}
+
+// Particles read from a CSV file are not in the scene's JSON text: a checkpoint must also
+// refuse to continue once the file has been edited, or the run would finish with the old
+// particles under the new file's name.
+TEST(SimCommand, a_checkpoint_is_refused_once_its_particle_file_was_edited) {
+  TempDir dir;
+  write(dir / "scene.json", kScene);
+  write(dir / "spheres.csv", "x,y,z,radius\n0,0,0.00101,0.001\n0.003,0,0.00102,0.001\n");
+  ASSERT_EQ(run_shearlab(sim(dir / "scene.json", dir / "out", " --stop-after-steps 5000")).exit_code, 0);
+  ASSERT_TRUE(std::filesystem::exists(dir / "out" / "checkpoint.h5"));
+  write(dir / "spheres.csv", "x,y,z,radius\n0,0,0.00101,0.001\n0.003,0,0.00102,0.0011\n");
+  const auto before = folder(dir / "out");
+  const auto r = run_shearlab(sim(dir / "scene.json", dir / "out"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("checkpoint.h5: the particles changed since the checkpoint was written"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("spheres.csv"), std::string::npos) << r.output;
+  EXPECT_EQ(folder(dir / "out"), before);
+  // With the file as it was, the run continues.
+  write(dir / "spheres.csv", "x,y,z,radius\n0,0,0.00101,0.001\n0.003,0,0.00102,0.001\n");
+  EXPECT_EQ(run_shearlab(sim(dir / "scene.json", dir / "out")).exit_code, 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "scene.h5"));
+}
+
+// A run's end state fed back as the next run's particles_csv, with --out the same folder:
+// the run would overwrite (or, without "csv", remove) the file it reads.
+TEST(SimCommand, a_run_never_replaces_its_own_particle_file) {
+  TempDir dir;
+  write(dir / "scene.json", kScene);
+  write(dir / "spheres.csv", "x,y,z,radius\n0,0,0.00101,0.001\n");
+  ASSERT_EQ(run_shearlab(sim(dir / "scene.json", dir / "out")).exit_code, 0);
+  std::string again = kScene;
+  again.replace(again.find("\"spheres.csv\""), 13, "\"out/final_particles.csv\"");
+  for (const char* csv : {"true", "false"}) {
+    std::string scene = again;
+    scene.replace(scene.find("\"csv\": true"), 11, std::string("\"csv\": ") + csv);
+    write(dir / "again.json", scene);
+    const auto before = folder(dir / "out");
+    const auto r = run_shearlab(sim(dir / "again.json", dir / "out"));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("holds final_particles.csv, which is this run's input"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("--out"), std::string::npos) << r.output;
+    EXPECT_EQ(folder(dir / "out"), before) << "csv " << csv;
+  }
+  // Into another folder it reads back as the particles of the next run.
+  EXPECT_EQ(run_shearlab(sim(dir / "again.json", dir / "next")).exit_code, 0);
+}
+
+// A write that fails (here onto a full device) is a runtime failure naming the file, and
+// the partial file is not renamed onto the final name.
+TEST(SimCommand, a_failed_write_of_an_output_is_exit_code_1_naming_the_file) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no full device to write to";
+  for (const char* name : {"summary.json", "series.csv", "final_particles.csv", "scene.xmf"}) {
+    TempDir dir;
+    write(dir / "scene.json", kScene);
+    write(dir / "spheres.csv", "x,y,z,radius\n0,0,0.00101,0.001\n");
+    std::filesystem::create_directories(dir / "out");
+    const auto partial = dir / "out" / (std::string(name) + ".partial");
+    std::filesystem::create_symlink("/dev/full", partial);
+    const auto r = run_shearlab(sim(dir / "scene.json", dir / "out"));
+    EXPECT_EQ(r.exit_code, 1) << name << ": " << r.output;
+    EXPECT_NE(r.output.find("cannot write " + (dir / "out" / name).string()), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out" / name)) << name;
+    EXPECT_FALSE(std::filesystem::is_symlink(partial)) << name;
+  }
+}
+
+namespace {
+
+// The times of the frames an XDMF sidecar lists, as written.
+std::vector<std::string> xdmf_times(const std::filesystem::path& xmf) {
+  const std::string text = slurp(xmf);
+  std::vector<std::string> out;
+  const std::string tag = "<Time Value=\"";
+  for (auto at = text.find(tag); at != std::string::npos; at = text.find(tag, at + 1)) {
+    const auto from = at + tag.size();
+    out.push_back(text.substr(from, text.find('"', from) - from));
+  }
+  return out;
+}
+
+// A periodic specimen of a few dozen grains, sheared to 2 % in about a second.
+const char* kSmallTest = R"({"test_id": "SMALL-PSS", "protocol": "periodic_simple_shear",
+  "specimen": {"length_mm": 8, "height_mm": 8, "thickness_dmax": 2.4, "e0": 0.75},
+  "consolidation": {"sigma_z0_kPa": 200},
+  "shear": {"inertial_number_max": 1e-2, "gamma_max": 0.02},
+  "numerics": {"output_points": 10, "snapshot_gammas": [0.0, 0.01, 0.02]}})";
+
+}  // namespace
+
+// scene.h5 opens in ParaView through scene.xmf: every frame, its time as stored (every digit).
+TEST(SimCommand, a_scene_run_writes_an_xdmf_sidecar_of_its_frames) {
+  TempDir dir;
+  write(dir / "scene.json", kScene);
+  write(dir / "spheres.csv", "x,y,z,radius\n0,0,0.00101,0.001\n0.003,0,0.00102,0.001\n");
+  ASSERT_EQ(run_shearlab(sim(dir / "scene.json", dir / "out")).exit_code, 0);
+  const std::string xml = slurp(dir / "out" / "scene.xmf");
+  for (const char* item : {"scene.h5:/frames/0010/position", "scene.h5:/frames/0010/velocity",
+                           "scene.h5:/frames/0000/angular_velocity", "scene.h5:/particles/radius",
+                           "scene.h5:/particles/mu_r", "CollectionType=\"Temporal\"", "TopologyType=\"Polyvertex\"",
+                           "Dimensions=\"2 3\"", "</Xdmf>"})
+    EXPECT_NE(xml.find(item), std::string::npos) << item;
+  const auto times = xdmf_times(dir / "out" / "scene.xmf");
+  ASSERT_EQ(times.size(), 11u);
+  shearlab::engine::io::Hdf5File h5((dir / "out" / "scene.h5").string(), shearlab::engine::io::Hdf5File::Mode::read);
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    char group[32];
+    std::snprintf(group, sizeof group, "/frames/%04zu", i);
+    EXPECT_EQ(std::stod(times[i]), h5.attribute_double(group, "time_s")) << group;
+  }
+  // Without snapshots there are no frames, and no sidecar of an earlier run is left behind.
+  std::string plain = kScene;
+  plain.replace(plain.find("\"csv\": true"), 11, "\"csv\": true, \"snapshots\": false");
+  write(dir / "scene.json", plain);
+  ASSERT_EQ(run_shearlab(sim(dir / "scene.json", dir / "out")).exit_code, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "scene.xmf"));
+}
+
+// A scene and a test both keep summary.json and checkpoint.h5 in their folder: neither may
+// run into the other's folder, nor continue the other's checkpoint.
+TEST(SimCommand, scenes_and_tests_refuse_each_others_output_folders) {
+  TempDir dir;
+  write(dir / "scene.json", kScene);
+  write(dir / "spheres.csv", "x,y,z,radius\n0,0,0.00101,0.001\n");
+  write(dir / "test.json", kSmallTest);
+  // A test's results (only their names matter here).
+  std::filesystem::create_directories(dir / "test_out");
+  write(dir / "test_out" / "test.h5", "");
+  write(dir / "test_out" / "summary.json", "{\"test_id\": \"SMALL-PSS\"}\n");
+  auto before = folder(dir / "test_out");
+  auto r = run_shearlab(sim(dir / "scene.json", dir / "test_out"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("holds the outputs of a test (a test spec) (test.h5)"), std::string::npos) << r.output;
+  EXPECT_EQ(folder(dir / "test_out"), before);
+  // A test's checkpoint, told apart by its /test_run group.
+  std::filesystem::create_directories(dir / "test_cp");
+  {
+    shearlab::engine::io::Hdf5File cp((dir / "test_cp" / "checkpoint.h5").string(),
+                                      shearlab::engine::io::Hdf5File::Mode::create);
+    cp.ensure_group("/test_run");
+  }
+  before = folder(dir / "test_cp");
+  r = run_shearlab(sim(dir / "scene.json", dir / "test_cp"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("holds the outputs of a test (a test spec) (checkpoint.h5)"), std::string::npos) << r.output;
+  EXPECT_EQ(folder(dir / "test_cp"), before);
+  // A scene's checkpoint and partial results, then a test spec.
+  ASSERT_EQ(run_shearlab(sim(dir / "scene.json", dir / "scene_out", " --stop-after-steps 5000")).exit_code, 0);
+  before = folder(dir / "scene_out");
+  r = run_shearlab(sim(dir / "test.json", dir / "scene_out", " --quiet"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("holds the outputs of a scene run (scene.h5.partial, checkpoint.h5)"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(folder(dir / "scene_out"), before);
+}
+
+// A listed strain equal to gamma_max is the final state's: one snapshot of it, not two with
+// one time; and test.xmf gives each snapshot's time with every digit of its HDF5 attribute.
+TEST(SimCommand, a_test_snapshots_its_final_state_once_and_its_sidecar_keeps_every_digit) {
+  TempDir dir;
+  write(dir / "test.json", kSmallTest);
+  const auto r = run_shearlab(sim(dir / "test.json", dir / "out", " --quiet"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto times = xdmf_times(dir / "out" / "test.xmf");
+  ASSERT_EQ(times.size(), 3u);  // gamma 0, 0.01 and 0.02 = gamma_max
+  shearlab::engine::io::Hdf5File h5((dir / "out" / "test.h5").string(), shearlab::engine::io::Hdf5File::Mode::read);
+  EXPECT_FALSE(h5.exists("/snapshots/0003"));
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    char group[32];
+    std::snprintf(group, sizeof group, "/snapshots/%04zu", i);
+    EXPECT_EQ(std::stod(times[i]), h5.attribute_double(group, "time_s")) << group;
+  }
+  EXPECT_NE(times[1], times[2]);
+}
+
+// --threads is an option of the command line, and named so when it is out of range.
+TEST(SimCommand, threads_out_of_range_is_named_as_a_command_line_option) {
+  TempDir dir;
+  write(dir / "test.json", kSmallTest);
+  const auto r = run_shearlab(sim(dir / "test.json", dir / "out", " --threads -3 --quiet"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("command line: --threads: must be an integer in [0, 1024]"), std::string::npos) << r.output;
+}
+
+// A test's summary.json and test.xmf are written whole or not at all, like a scene's outputs.
+TEST(SimCommand, a_failed_write_of_a_tests_output_is_exit_code_1_naming_the_file) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no full device to write to";
+  for (const char* name : {"summary.json", "test.xmf"}) {
+    TempDir dir;
+    write(dir / "test.json", kSmallTest);
+    std::filesystem::create_directories(dir / "out");
+    const auto partial = dir / "out" / (std::string(name) + ".partial");
+    std::filesystem::create_symlink("/dev/full", partial);
+    const auto r = run_shearlab(sim(dir / "test.json", dir / "out", " --quiet"));
+    EXPECT_EQ(r.exit_code, 1) << name << ": " << r.output;
+    EXPECT_NE(r.output.find("cannot write " + (dir / "out" / name).string()), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out" / name)) << name;
+  }
+}
+
+// The schema, the docs and the apparatus give specimen.e0 one range.
+TEST(SimCommand, a_test_specs_e0_below_random_close_packing_is_refused_with_the_range) {
+  TempDir dir;
+  std::string spec = kSmallTest;
+  spec.replace(spec.find("\"e0\": 0.75"), 10, "\"e0\": 0.4");
+  write(dir / "test.json", spec);
+  const auto r = run_shearlab(sim(dir / "test.json", dir / "out", " --quiet"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("specimen.e0: 0.4 is outside [0.5, 2)"), std::string::npos) << r.output;
 }

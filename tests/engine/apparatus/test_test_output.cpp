@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "engine/io/test_output.h"
-#include "engine/io/xdmf.h"
+#include "engine/io/test_xdmf.h"
 #include "tests/support/temp_dir.h"
 
 using namespace shearlab;
