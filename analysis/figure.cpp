@@ -47,16 +47,25 @@ bool Panel::has_data() const {
 }
 
 std::string gp_quote(const std::string& s) {
-  std::string q = "\"";
+  // Single quotes: gnuplot substitutes `command` inside double quotes, never inside single
+  // ones, and a single-quoted string has no escapes but '' for '. A line break would end
+  // the command, so it becomes a space.
+  std::string q = "'";
   for (char c : s) {
-    if (c == '"' || c == '\\') q += '\\';
-    if (c == '\n') {
-      q += "\\n";
-      continue;
-    }
-    q += c;
+    if (c == '\'') q += "''";
+    else if (c == '\n' || c == '\r') q += ' ';
+    else q += c;
   }
-  return q + "\"";
+  return q + "'";
+}
+
+std::string gp_comment(const std::string& s) {
+  // a line break would start a command; a trailing backslash would continue the comment
+  // over the next line and hide it
+  std::string c;
+  for (char ch : s) c += ch == '\n' || ch == '\r' ? ' ' : ch;
+  while (!c.empty() && (c.back() == '\\' || c.back() == ' ')) c.pop_back();
+  return "# " + c;
 }
 
 std::string figure_csv(const Figure& f) {
@@ -163,6 +172,24 @@ std::string find_gnuplot() {
   return {};
 }
 
+void remove_figure_files_except(const std::filesystem::path& dir,
+                                const std::vector<std::string>& keep) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return;
+  std::vector<std::filesystem::path> stale;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const auto& p = e.path();
+    const std::string stem = p.stem().string(), ext = p.extension().string();
+    const bool figure_file =
+        e.is_regular_file(ec) && !stem.empty() &&
+        std::all_of(stem.begin(), stem.end(),
+                    [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'; }) &&
+        (ext == ".png" || ext == ".svg" || ext == ".csv" || ext == ".gp" || ext == ".log");
+    if (figure_file && std::find(keep.begin(), keep.end(), stem) == keep.end()) stale.push_back(p);
+  }
+  for (const auto& p : stale) std::filesystem::remove(p, ec);
+}
+
 RenderedFigure render_figure(const Figure& f, const std::filesystem::path& dir,
                              const std::string& gnuplot) {
   RenderedFigure r;
@@ -172,11 +199,15 @@ RenderedFigure render_figure(const Figure& f, const std::filesystem::path& dir,
   r.png = dir / (f.id + ".png");
   const auto svg_path = dir / (f.id + ".svg");
   const auto log_path = dir / (f.id + ".log");
+  // an image left by an earlier run must not pass for this one
+  std::error_code ec;
+  std::filesystem::remove(svg_path, ec);
+  std::filesystem::remove(r.png, ec);
   std::ofstream(r.csv) << figure_csv(f);
   const std::string body = gnuplot_body(f);
   {
     std::ofstream gp(r.script);
-    gp << "# " << f.title << "\n";
+    gp << gp_comment(f.title) << "\n";
     gp << "set terminal svg size " << f.width << ',' << f.height
        << " dynamic enhanced font 'Arial,12' background rgb 'white'\nset output '"
        << svg_path.filename().string() << "'\n"
@@ -191,7 +222,7 @@ RenderedFigure render_figure(const Figure& f, const std::filesystem::path& dir,
     return r;
   }
   // run in the figure folder so the script's relative output names land there
-  const std::string cmd = "cd " + shell_quote(dir.string()) + " && " + shell_quote(gnuplot) + " " +
+  const std::string cmd = "cd -- " + shell_quote(dir.string()) + " && " + shell_quote(gnuplot) + " " +
                           shell_quote(r.script.filename().string()) + " > " +
                           shell_quote(log_path.filename().string()) + " 2>&1";
   const int rc = std::system(cmd.c_str());

@@ -50,6 +50,12 @@ struct RenderedFigure {
 RenderedFigure render_figure(const Figure& f, const std::filesystem::path& dir,
                              const std::string& gnuplot);
 
+// Removes the files of DIR named like a figure's (<id>.png, .svg, .csv, .gp, .log, id in
+// [a-z0-9_]+) whose id is not in `keep`: a report written again into the same folder
+// leaves none of the earlier run's figures behind. Other files are left alone.
+void remove_figure_files_except(const std::filesystem::path& dir,
+                                const std::vector<std::string>& keep);
+
 // Prefixes every id (and reference to it) in an SVG so that several can share one page;
 // drops the XML prolog.
 std::string inline_svg(const std::string& svg, const std::string& prefix);
@@ -57,7 +63,11 @@ std::string inline_svg(const std::string& svg, const std::string& prefix);
 // The gnuplot program to use: $SHEARLAB_GNUPLOT, or "gnuplot" on the PATH; empty if none.
 std::string find_gnuplot();
 
-// Quote text for a gnuplot double-quoted string.
+// Text as a gnuplot string literal: single-quoted, so that nothing in it is substituted
+// or run (' doubled, line breaks as spaces).
 std::string gp_quote(const std::string& s);
+
+// Text as a one-line gnuplot comment ("# ...").
+std::string gp_comment(const std::string& s);
 
 }  // namespace shearlab::analysis

@@ -315,6 +315,18 @@ std::string figure_html(const Figure& f, const RenderedFigure& r) {
 std::vector<TestRecord> load_job_dirs(const std::vector<std::filesystem::path>& dirs,
                                       const std::function<void(const std::string&)>& progress) {
   std::vector<TestRecord> out;
+  // the same folder twice would enter every table and fit twice
+  std::map<std::filesystem::path, std::filesystem::path> seen;  // canonical -> as given
+  for (const auto& d : dirs) {
+    std::error_code ec;
+    auto key = std::filesystem::weakly_canonical(d, ec);
+    if (ec) key = d.lexically_normal();
+    const auto [at, fresh] = seen.emplace(key, d);
+    if (!fresh)
+      throw InputError("command line", "--from-dirs",
+                       "job folder '" + d.string() + "' is given twice" +
+                           (at->second == d ? "" : " (also as '" + at->second.string() + "')"));
+  }
   for (size_t i = 0; i < dirs.size(); ++i) {
     if (progress)
       progress("reading [" + std::to_string(i + 1) + "/" + std::to_string(dirs.size()) + "] " +
@@ -332,7 +344,8 @@ ReportResult write_report(const std::vector<TestRecord>& records, const ReportOp
   std::error_code ec;
   std::filesystem::create_directories(o.out_dir / "figures", ec);
   if (ec)
-    throw RuntimeError(o.out_dir.string() + ": cannot create the report folder: " + ec.message());
+    throw InputError(o.out_dir.string(), "--out",
+                     "cannot create the report folder: " + ec.message());
 
   AnalysisOptions ao;
   ao.criterion = campaign_criterion(records, o);
@@ -344,6 +357,11 @@ ReportResult write_report(const std::vector<TestRecord>& records, const ReportOp
   const CampaignAnalysis an = analyse_campaign(records, ao);
   FigurePlan plan = plan_figures(records, an, o.micro_test);
   const std::string gnuplot = o.gnuplot.empty() ? find_gnuplot() : o.gnuplot;
+  {
+    std::vector<std::string> ids;
+    for (const auto& f : plan.figures) ids.push_back(f.id);
+    remove_figure_files_except(o.out_dir / "figures", ids);
+  }
 
   ReportResult result;
   result.html = o.out_dir / "report.html";

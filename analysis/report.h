@@ -36,11 +36,14 @@ struct ReportResult {
 };
 
 // Writes OUT/report.html (one self-contained file: inline SVG figures, tables, provenance),
-// OUT/figures/<id>.{png,svg,csv,gp} and OUT/report.json (index and fit rows).
-// Throws InputError for an empty record list, RuntimeError when OUT cannot be written.
+// OUT/figures/<id>.{png,svg,csv,gp} and OUT/report.json (index and fit rows); figure files
+// of an earlier report in OUT that this one does not draw are removed. Throws InputError
+// for an empty record list or an OUT that cannot be created (naming --out), RuntimeError
+// when a file in it cannot be written.
 ReportResult write_report(const std::vector<TestRecord>& records, const ReportOptions& options);
 
-// The records of job output folders (each with summary.json and test.h5).
+// The records of job output folders (each with summary.json and test.h5). Throws
+// InputError naming --from-dirs for a folder given twice.
 std::vector<TestRecord> load_job_dirs(const std::vector<std::filesystem::path>& dirs,
                                       const std::function<void(const std::string&)>& progress = {});
 

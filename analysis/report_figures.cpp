@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <set>
 
 #include "analysis/measurement.h"
 #include "analysis/micromechanics.h"
@@ -476,6 +477,18 @@ void add_fabric_series_figures(FigurePlan& plan, const std::vector<TestRecord>& 
   }
 }
 
+// Distinct test ids can share a fragment ("A-1" and "a_1"): a figure id names its files
+// and its place in the page and in report.json, so a repeat takes the first free "_N".
+void make_ids_unique(std::vector<Figure>& figures) {
+  std::set<std::string> used;
+  for (auto& f : figures) {
+    std::string id = f.id;
+    for (int n = 2; used.count(id); ++n) id = f.id + "_" + std::to_string(n);
+    f.id = id;
+    used.insert(id);
+  }
+}
+
 }  // namespace
 
 std::string id_fragment(const std::string& test_id) {
@@ -515,6 +528,7 @@ FigurePlan plan_figures(const std::vector<TestRecord>& records, const CampaignAn
   add_csr_n_figure(plan, analysis);
   add_micro_figures(plan, records, micro_test);
   add_fabric_series_figures(plan, records);
+  make_ids_unique(plan.figures);
   return plan;
 }
 

@@ -1,5 +1,7 @@
 #include "analysis/test_record.h"
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -22,6 +24,19 @@ std::string source_of(const std::string& test_id, const nlohmann::json& summary)
   if (summary.contains("source") && summary["source"].is_string())
     return summary["source"].get<std::string>();
   return test_id.rfind("Exp-", 0) == 0 ? "lab" : "DEM";
+}
+
+// A test id names figures, files and legend entries (gnuplot scripts among them), so it
+// keeps to the campaign's pattern for ids (docs/test-spec.md), whatever wrote the summary.
+void check_test_id(const std::string& id, const std::string& source) {
+  const bool ok = !id.empty() && std::all_of(id.begin(), id.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-';
+  });
+  if (!ok)
+    throw InputError(source, "test_id",
+                     nlohmann::json(id).dump(-1, ' ', false,
+                                             nlohmann::json::error_handler_t::replace) +
+                         " must match [A-Za-z0-9._-]+ (letters, digits, '.', '_', '-')");
 }
 
 // Loads series and snapshot list from test.h5 when there is one.
@@ -66,6 +81,7 @@ TestRecord load_test_record(const std::filesystem::path& job_dir) {
       throw InputError(summary_path.string(), key, "required string field missing");
   }
   r.test_id = r.summary["test_id"].get<std::string>();
+  check_test_id(r.test_id, summary_path.string());
   r.protocol = r.summary["protocol"].get<std::string>();
   r.source = source_of(r.test_id, r.summary);
   r.h5 = job_dir / "test.h5";
@@ -83,6 +99,7 @@ TestRecord make_test_record(std::string test_id, std::string protocol, std::stri
                             const std::vector<std::filesystem::path>& artifacts) {
   TestRecord r;
   r.test_id = std::move(test_id);
+  check_test_id(r.test_id, "results database: test");
   r.protocol = std::move(protocol);
   if (!spec_json.empty()) r.spec = parse_json(spec_json, "results of " + r.test_id + ": spec");
   if (!summary_json.empty())

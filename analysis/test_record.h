@@ -53,7 +53,8 @@ struct TestRecord {
 };
 
 // From a job output folder holding summary.json and (normally) test.h5. The spec comes
-// from test.h5's `spec` attribute. Throws InputError for a missing or malformed summary.
+// from test.h5's `spec` attribute. Throws InputError for a missing or malformed summary,
+// and for a test_id outside [A-Za-z0-9._-]+.
 TestRecord load_test_record(const std::filesystem::path& job_dir);
 
 // From the parts a database results row holds: test id, protocol, the spec and summary

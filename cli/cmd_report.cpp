@@ -8,6 +8,7 @@
 #include "db/database.h"
 #include "db/results.h"
 #include "cli/commands.h"
+#include "cli/out_dir.h"
 #include "core/errors.h"
 
 namespace shearlab::cli {
@@ -86,6 +87,7 @@ void register_report(CLI::App& app, Context& ctx) {
     if (args->campaign.empty() && args->dirs.empty())
       throw InputError("command line", "--campaign/--from-dirs",
                        "give a campaign name or job folders");
+    check_out_dir(args->out);
     analysis::ReportOptions o;
     o.out_dir = args->out;
     o.micro_test = args->micro_test;

@@ -329,3 +329,101 @@ TEST(ReportCommand, steady_state_options_set_the_critical_state_window_and_limit
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   EXPECT_NE(bad.output.find("--steady-window"), std::string::npos) << bad.output;
 }
+
+TEST(ReportCommand, test_id_outside_the_id_pattern_is_refused_and_never_reaches_gnuplot) {
+  // gnuplot runs `...` inside double-quoted strings, and a legend entry is a test id: an id
+  // from a summary.json must keep to the campaign's pattern [A-Za-z0-9._-]+.
+  TempDir dir;
+  const auto pwned = dir / "PWNED";
+  for (const std::string& id : {"bq`touch " + pwned.string() + "`", std::string("nl\nprint 1")}) {
+    TempDir job;
+    shearlab::test::write_job_dir(
+        job / "t", {id, "drained_monotonic", 0.75, 100, 0, 0, 0.6, 30, false, 24});
+    const auto r = run_shearlab(std::string("report --quiet --out ") + q(dir / "r") +
+                                " --from-dirs " + q(job / "t"));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("summary.json: test_id"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("[A-Za-z0-9._-]+"), std::string::npos) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(pwned)) << "a test id ran a command";
+}
+
+TEST(ReportCommand, test_ids_alike_but_for_case_and_punctuation_get_figures_of_their_own) {
+  // "demo-CSS-U-200-012" and "demo_CSS_U_200_012" make the same id fragment; each must keep
+  // its own figure (files, page section and report.json entry).
+  TempDir dir;
+  std::vector<fs::path> dirs;
+  for (const char* id : {"demo-CSS-U-200-012", "demo_CSS_U_200_012"}) {
+    dirs.push_back(dir / "jobs" / id);
+    shearlab::test::SyntheticTest t{id, "undrained_cyclic", 0.75, 200, 0.12, 4.0, 0.6, 200,
+                                    false, 24};
+    shearlab::test::write_job_dir(dirs.back(), t);
+  }
+  std::string args = std::string("report --quiet --out ") + q(dir / "r") + " --from-dirs";
+  for (const auto& d : dirs) args.append(" ").append(q(d));
+  const auto r = run_shearlab(args);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto index = nlohmann::json::parse(slurp(dir / "r" / "report.json"));
+  std::vector<std::string> cyclic;
+  for (const auto& f : index["figures"]) {
+    const auto id = f["id"].get<std::string>();
+    if (id.rfind("cyclic_", 0) == 0) cyclic.push_back(id);
+  }
+  ASSERT_EQ(cyclic.size(), 2u) << index.dump(1);
+  EXPECT_NE(cyclic[0], cyclic[1]);
+  const std::string html = slurp(dir / "r" / "report.html");
+  for (const auto& id : cyclic) {
+    EXPECT_NE(html.find("id=\"fig-" + id + "\""), std::string::npos) << id;
+    EXPECT_TRUE(fs::exists(dir / "r" / "figures" / (id + ".csv"))) << id;
+  }
+  // each figure's data are its own test's: the two titles name the two tests
+  EXPECT_NE(html.find("<b>demo-CSS-U-200-012:"), std::string::npos);
+  EXPECT_NE(html.find("<b>demo_CSS_U_200_012:"), std::string::npos);
+}
+
+TEST(ReportCommand, the_same_job_folder_twice_is_an_input_error_naming_it) {
+  TempDir dir;
+  shearlab::test::write_job_dir(
+      dir / "t", {"DEM-SS-D-100", "drained_monotonic", 0.75, 100, 0, 0, 0.6, 30, false, 24});
+  const auto r = run_shearlab(std::string("report --quiet --out ") + q(dir / "r") +
+                              " --from-dirs " + q(dir / "t") + " " + q(dir / "." / "t"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--from-dirs"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find((dir / "t").string()), std::string::npos) << r.output;
+}
+
+TEST(ReportCommand, an_out_that_is_a_file_is_an_input_error_naming_out_and_left_alone) {
+  TempDir dir;
+  shearlab::test::write_job_dir(
+      dir / "t", {"DEM-SS-D-100", "drained_monotonic", 0.75, 100, 0, 0, 0.6, 30, false, 24});
+  std::ofstream(dir / "afile") << "keep\n";
+  for (const auto& out : {dir / "afile", dir / "afile" / "r"}) {
+    const auto r =
+        run_shearlab("report --quiet --out " + q(out) + " --from-dirs " + q(dir / "t"));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("--out"), std::string::npos) << r.output;
+  }
+  EXPECT_EQ(slurp(dir / "afile"), "keep\n");
+}
+
+TEST(ReportCommand, a_report_written_again_into_its_folder_leaves_no_stale_figure) {
+  TempDir dir;
+  shearlab::test::write_job_dir(
+      dir / "a", {"DEM-CSS-U-200-01", "undrained_cyclic", 0.75, 200, 0.12, 4.0, 0.6, 200, false,
+                  24});
+  shearlab::test::write_job_dir(
+      dir / "b", {"DEM-SS-D-100", "drained_monotonic", 0.75, 100, 0, 0, 0.6, 30, false, 24});
+  auto report = [&](const std::string& dirs) {
+    const auto r = run_shearlab("report --quiet --out " + q(dir / "r") + " --from-dirs " + dirs);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+  };
+  report(q(dir / "a") + " " + q(dir / "b"));
+  ASSERT_TRUE(fs::exists(dir / "r" / "figures" / "cyclic_dem_css_u_200_01.csv"));
+  std::ofstream(dir / "r" / "figures" / "Notes.txt") << "mine\n";
+  report(q(dir / "b"));
+  for (const char* ext : {".csv", ".gp", ".svg", ".png"})
+    EXPECT_FALSE(fs::exists(dir / "r" / "figures" / (std::string("cyclic_dem_css_u_200_01") + ext)))
+        << ext;
+  EXPECT_TRUE(fs::exists(dir / "r" / "figures" / "csl_dem.csv"));
+  EXPECT_TRUE(fs::exists(dir / "r" / "figures" / "Notes.txt")) << "not a figure's file";
+}
