@@ -3,6 +3,7 @@
 
 #include "analysis/grains/grains_commands.h"
 #include "cli/commands.h"
+#include "cli/out_dir.h"
 
 namespace shearlab::cli {
 
@@ -45,6 +46,7 @@ void register_analyze(CLI::App& grains) {
                   "Least dynamic as a fraction of the maximum's height")
       ->capture_default_str();
   cmd->callback([req, threshold, thr] {
+    check_out_dir(req->out_dir.string());
     if (thr->count() > 0) req->options.saturation_threshold = *threshold;
     const auto r = grains::analyze_image_file(*req);
     std::cout << r.measured << " grains measured, " << r.touches_border
@@ -88,6 +90,8 @@ void register_synth(CLI::App& grains) {
     std::filesystem::path csv = truth->empty()
                                     ? std::filesystem::path(*image).replace_extension(".csv")
                                     : std::filesystem::path(*truth);
+    check_out_file(*image, "--image");
+    check_out_file(csv.string(), "--truth");
     const int n = grains::write_synthetic_scan(*o, *image, csv);
     std::cout << "wrote " << *image << " (" << n << " grains, " << o->dpi << " dpi) and "
               << csv.string() << "\n";
@@ -106,6 +110,7 @@ void register_fit_correlation(CLI::App& grains) {
   cmd->add_option("--projections", r->projections, "Random projections per grain")
       ->capture_default_str();
   cmd->callback([r] {
+    check_out_dir(r->out_dir.string());
     const auto rep = grains::fit_correlation(*r);
     std::cout.precision(10);
     std::cout << "S = 1 - alpha (1 - S_P)^beta: alpha = " << rep.alpha << ", beta = " << rep.beta

@@ -15,8 +15,16 @@ namespace shearlab::grains {
 namespace fs = std::filesystem;
 
 FitCorrelationReport fit_correlation(const FitCorrelationRequest& r) {
-  if (r.ellipsoids < 0 || r.polyhedra < 0 || r.ellipsoids + r.polyhedra < 10)
-    throw InputError("command line", "--ellipsoids", "ellipsoids + polyhedra must be >= 10");
+  // each bounded so that the sum (and the sample count, times --projections) stays an int
+  constexpr int kMaxGrains = 1000000;
+  for (const auto& [n, option] : {std::pair{r.ellipsoids, "--ellipsoids"}, {r.polyhedra, "--polyhedra"}})
+    if (n < 0 || n > kMaxGrains)
+      throw InputError("command line", option,
+                       "must be in [0, 1000000], got " + std::to_string(n));
+  if (r.ellipsoids + r.polyhedra < 10)
+    throw InputError("command line", "--ellipsoids/--polyhedra",
+                     "together must be at least 10 grains, got " + std::to_string(r.ellipsoids) +
+                         " + " + std::to_string(r.polyhedra));
   if (r.projections < 1 || r.projections > 1000)
     throw InputError("command line", "--projections", "must be in [1, 1000]");
   CorrelationSampleOptions o;
@@ -81,17 +89,17 @@ FitCorrelationReport fit_correlation(const FitCorrelationRequest& r) {
   {
     auto out = open("correlation.gp");
     out << "set terminal pngcairo size 900,700 noenhanced font 'sans,11'\n"
-        << "set output " << gnuplot_quoted(r.out_dir / "correlation.png") << "\n"
+        << "set output " << gnuplot_quoted("correlation.png") << "\n"
         << "set datafile separator ','\nset grid\nset key top left\n"
         << "set xlabel 'perimeter sphericity S_P of a random projection'\n"
         << "set ylabel 'true sphericity S (Wadell)'\nset xrange [0.5:1]\nset yrange [0.5:1]\n"
         << "f(x) = 1 - " << fit.fit.alpha << " * (1 - x)**" << fit.fit.beta << "\n"
-        << "plot " << gnuplot_quoted(r.out_dir / "samples.csv")
+        << "plot " << gnuplot_quoted("samples.csv")
         << " every ::1 using (strcol(1) eq 'ellipsoid' ? $6 : NaN):5 with dots lc rgb '#4060c0' "
            "title 'ellipsoids', '' every ::1 using (strcol(1) eq 'polyhedron' ? $6 : NaN):5 with "
            "dots "
            "lc rgb '#c06040' title 'convex polyhedra', "
-        << gnuplot_quoted(r.out_dir / "bins.csv")
+        << gnuplot_quoted("bins.csv")
         << " every ::1 using (($1+$2)/2):4:5 with yerrorbars lc rgb 'black' pt 7 title 'bin mean "
            "+- sd', "
            "f(x) lw 2 lc rgb '#008000' title 'fit'\n";

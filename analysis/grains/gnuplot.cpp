@@ -27,16 +27,27 @@ bool on_path(const std::string& program) {
 }
 }  // namespace
 
-std::string gnuplot_quoted(const fs::path& p) {
+std::string gnuplot_quoted(const std::string& name) {
+  // single quotes: gnuplot runs `command` inside double quotes; a line break would end the
+  // command, so it becomes a space
   std::string s = "'";
-  for (char c : p.string()) s += c == '\'' ? std::string("''") : std::string(1, c);
+  for (char c : name) {
+    if (c == '\'') s += "''";
+    else if (c == '\n' || c == '\r') s += ' ';
+    else s += c;
+  }
   return s + "'";
 }
 
 std::string run_gnuplot(const fs::path& script, const fs::path& log) {
   if (!on_path("gnuplot"))
     return "skipped: gnuplot is not on PATH (run gnuplot " + script.filename().string() + " later)";
-  const std::string cmd = "gnuplot " + shell_quoted(script) + " > " + shell_quoted(log) + " 2>&1";
+  // in the script's folder: the script names its files without a folder, so no path (and
+  // nothing a folder name holds) is ever part of gnuplot's input
+  const fs::path dir = script.has_parent_path() ? script.parent_path() : fs::path(".");
+  const std::string cmd = "cd -- " + shell_quoted(dir) + " && gnuplot " +
+                          shell_quoted(script.filename()) + " > " + shell_quoted(fs::absolute(log)) +
+                          " 2>&1";
   if (std::system(cmd.c_str()) != 0)
     return "failed: gnuplot returned an error (see " + log.filename().string() + ")";
   return "written";

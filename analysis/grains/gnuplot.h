@@ -5,10 +5,11 @@
 
 namespace shearlab::grains {
 
-// A path as a gnuplot string literal ('...' with ' doubled).
-std::string gnuplot_quoted(const std::filesystem::path& p);
+// A file name as a gnuplot string literal ('...' with ' doubled, line breaks as spaces).
+// Scripts name their files without a folder: run_gnuplot runs them in their own folder.
+std::string gnuplot_quoted(const std::string& name);
 
-// Runs `gnuplot script` with its output in `log`. Returns "written", or why not (gnuplot
+// Runs `gnuplot script` in the script's folder with its output in `log`. Returns "written", or why not (gnuplot
 // missing from PATH, or its error) so that the caller can record it; never throws.
 std::string run_gnuplot(const std::filesystem::path& script, const std::filesystem::path& log);
 

@@ -59,10 +59,39 @@ Polygon region_outline(const cv::Mat3b& bgr, const Segmentation& seg, const Regi
   f.col(f.cols - 1).setTo(0);
   return largest_iso_contour(f, float(sum / n / 2), Point2{double(padded.x), double(padded.y)});
 }
+bool is_grayscale(const cv::Mat3b& bgr) {
+  for (int i = 0; i < bgr.rows; ++i) {
+    const cv::Vec3b* p = bgr.ptr<cv::Vec3b>(i);
+    for (int j = 0; j < bgr.cols; ++j)
+      if (p[j][0] != p[j][1] || p[j][1] != p[j][2]) return false;
+  }
+  return true;
+}
+
+// Why saturation finds no grains: a grey scan has none to find, a scan saturated all over
+// (coloured paper, a colour cast) cannot tell grains from paper, and plain paper has none.
+std::string no_contrast_message(const cv::Mat3b& bgr, const cv::Mat1f& field, const Threshold& t,
+                                double min_contrast) {
+  const std::string classes = "saturation classes " + std::to_string(t.background_mean) + " and " +
+                              std::to_string(t.grain_mean) + " differ by less than --min-contrast " +
+                              std::to_string(min_contrast);
+  if (is_grayscale(bgr))
+    return "no grains: the image has no colour contrast, it is grayscale (saturation "
+           "thresholding needs a colour scan of dyed grains)";
+  const double mean = cv::mean(field)[0];
+  if (mean >= min_contrast)
+    return "no grains: the image has no colour contrast, it is saturated all over (mean "
+           "saturation " +
+           std::to_string(mean) + "; " + classes +
+           "): grains need to stand out from white or grey paper";
+  return "no grains: the image is all background (" + classes + ")";
+}
 }  // namespace
 
 void validate(const AnalysisOptions& o) {
-  check_range(o.dpi, 0, 1e5, true, "--dpi", "(0, 100000] dots per inch");
+  // below 1 dpi a pixel is over an inch: no scan of sand grains, and sizes in mm run
+  // out of range
+  check_range(o.dpi, 1, 1e5, false, "--dpi", "[1, 100000] dots per inch");
   if (o.saturation_threshold)
     check_range(*o.saturation_threshold, 0, 1, true, "--threshold", "(0, 1)");
   if (o.saturation_threshold && *o.saturation_threshold >= 1)
@@ -130,12 +159,7 @@ GrainAnalysis analyze_scan(const cv::Mat3b& bgr, const AnalysisOptions& o,
     a.otsu = false;
     a.threshold.level = *o.saturation_threshold;
   } else if (a.threshold.grain_mean - a.threshold.background_mean < o.min_contrast) {
-    throw InputError(source, "",
-                     "no grains: the image is all background (saturation classes " +
-                         std::to_string(a.threshold.background_mean) + " and " +
-                         std::to_string(a.threshold.grain_mean) +
-                         " differ by less than --min-contrast " + std::to_string(o.min_contrast) +
-                         ")");
+    throw InputError(source, "", no_contrast_message(bgr, field, a.threshold, o.min_contrast));
   }
 
   SegmentationOptions so;

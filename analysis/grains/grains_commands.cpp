@@ -1,6 +1,8 @@
 #include "analysis/grains/grains_commands.h"
 
+#include <algorithm>
 #include <fstream>
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "analysis/grains/grain_analysis.h"
@@ -13,6 +15,47 @@ namespace shearlab::grains {
 namespace fs = std::filesystem;
 
 namespace {
+// cv::imread refuses images of more pixels than this (OpenCV's CV_IO_MAX_IMAGE_PIXELS,
+// 2^30 unless the environment variable OPENCV_IO_MAX_IMAGE_PIXELS sets another).
+constexpr double kOpenCvPixelLimit = 1073741824.0;
+
+cv::Mat decode(const std::string& name, int flags) {
+  try {
+    return cv::imread(name, flags);
+  } catch (const cv::Exception& e) {
+    // OpenCV throws (rather than returning an empty image) for a header it will not
+    // decode, above all an image over its pixel limit
+    throw InputError(name, "",
+                     "cannot decode the image (OpenCV reads at most " +
+                         std::to_string(static_cast<long long>(kOpenCvPixelLimit)) +
+                         " px, 2^30, unless OPENCV_IO_MAX_IMAGE_PIXELS allows more): " + e.err);
+  }
+}
+
+// A transparent pixel shows what lies behind it: on a scanner, white. Straight (not
+// premultiplied) alpha, as PNG and TIFF store it.
+cv::Mat3b over_white(const cv::Mat& bgra) {
+  const double full = bgra.depth() == CV_8U ? 255.0 : bgra.depth() == CV_16U ? 65535.0 : 1.0;
+  cv::Mat4f f;
+  bgra.convertTo(f, CV_32F, 1.0 / full);
+  cv::Mat3b out(bgra.size());
+  for (int i = 0; i < f.rows; ++i) {
+    const cv::Vec4f* in = f.ptr<cv::Vec4f>(i);
+    cv::Vec3b* o = out.ptr<cv::Vec3b>(i);
+    for (int j = 0; j < f.cols; ++j) {
+      const float a = std::clamp(in[j][3], 0.0f, 1.0f);
+      for (int c = 0; c < 3; ++c) o[j][c] = cv::saturate_cast<uchar>(255.0f * (a * in[j][c] + 1 - a));
+    }
+  }
+  return out;
+}
+
+bool same_path(const fs::path& a, const fs::path& b) {
+  std::error_code ea, eb;
+  const auto ca = fs::weakly_canonical(a, ea), cb = fs::weakly_canonical(b, eb);
+  return ea || eb ? a.lexically_normal() == b.lexically_normal() : ca == cb;
+}
+
 cv::Mat3b read_scan(const fs::path& path) {
   const std::string name = path.string();
   std::error_code ec;
@@ -20,9 +63,12 @@ cv::Mat3b read_scan(const fs::path& path) {
   if (!fs::is_regular_file(path, ec))
     throw InputError(name, "", "cannot read the image: not a file");
   if (fs::file_size(path, ec) == 0) throw InputError(name, "", "the image file is empty (0 bytes)");
-  cv::Mat img = cv::imread(name, cv::IMREAD_COLOR);
+  cv::Mat img = decode(name, cv::IMREAD_UNCHANGED);
   if (img.empty())
     throw InputError(name, "", "cannot read the image: not a readable PNG, JPEG, TIFF or BMP file");
+  // IMREAD_COLOR would drop an alpha channel and show transparent paper as its stored
+  // colour (often black); without alpha it stays the reader (EXIF orientation, depth)
+  img = img.channels() == 4 ? cv::Mat(over_white(img)) : decode(name, cv::IMREAD_COLOR);
   if (img.cols < 3 || img.rows < 3)
     throw InputError(name, "",
                      "the image is empty (" + std::to_string(img.cols) + " x " +
@@ -40,7 +86,9 @@ AnalyzeReport analyze_image_file(const AnalyzeRequest& r) {
 
   std::error_code ec;
   fs::create_directories(r.out_dir, ec);
-  if (ec) throw RuntimeError("cannot create " + r.out_dir.string() + ": " + ec.message());
+  if (ec)
+    throw InputError("command line", "--out",
+                     "cannot create the folder '" + r.out_dir.string() + "': " + ec.message());
   AnalyzeReport report;
   auto file = [&](const char* name) {
     report.files.push_back(r.out_dir / name);
@@ -73,10 +121,21 @@ AnalyzeReport analyze_image_file(const AnalyzeRequest& r) {
 }
 
 int write_synthetic_scan(const SynthOptions& o, const fs::path& image, const fs::path& truth) {
+  std::error_code ec;
+  if (same_path(image, truth))
+    throw InputError("command line", "--truth",
+                     "'" + truth.string() + "' is the image itself (--image): give another file");
+  for (const auto& [p, option] : {std::pair{image, "--image"}, {truth, "--truth"}})
+    if (fs::is_directory(p, ec))
+      throw InputError("command line", option, "'" + p.string() + "' is a folder, not a file");
   const SynthScan scan = synthesize_scan(o);
-  for (const fs::path& p : {image, truth}) {
-    std::error_code ec;
-    if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
+  for (const auto& [p, option] : {std::pair{image, "--image"}, {truth, "--truth"}}) {
+    if (!p.has_parent_path()) continue;
+    fs::create_directories(p.parent_path(), ec);
+    if (ec)
+      throw InputError("command line", option,
+                       "cannot create the folder '" + p.parent_path().string() + "' for '" +
+                           p.string() + "': " + ec.message());
   }
   bool written = false;
   try {

@@ -45,8 +45,10 @@ ScanDistributions scan_distributions(const GrainAnalysis& a, PsdDiameter d) {
   for (const auto& g : a.grains) {
     if (g.status != GrainStatus::measured) continue;
     sizes.push_back(psd_size_px(g, d) * a.mm_per_px);
-    // Mass of the sphere of the projection's equivalent diameter (uniform density).
-    masses.push_back(std::pow(g.equivalent_diameter_px * a.mm_per_px, 3));
+    // Mass of the sphere of the projection's equivalent diameter (uniform density), in
+    // px^3: only the ratios matter, and a diameter in px is bounded by the image, where
+    // one in mm cubed can overflow at an extreme dpi.
+    masses.push_back(std::pow(g.equivalent_diameter_px, 3));
     s.push_back(g.sphericity);
   }
   return {mass_passing(sizes, masses), number_cdf(s, 1.0)};
@@ -138,24 +140,24 @@ std::string write_plots(const fs::path& dir, const GrainAnalysis& a, PsdDiameter
     auto out = open_for_writing(script);
     const std::string size_label =
         d == PsdDiameter::feret_min ? "minimum Feret diameter" : "equivalent diameter";
-    out << "# Plots of the grain image analysis; run: gnuplot plots.gp\n"
+    out << "# Plots of the grain image analysis; run in this folder: gnuplot plots.gp\n"
         << "set terminal pngcairo size 900,600 noenhanced font 'sans,11'\n"
         << "set datafile separator ','\n"
         << "set grid\nset key top left\n"
-        << "set output " << gnuplot_quoted(dir / "psd.png") << "\n"
+        << "set output " << gnuplot_quoted("psd.png") << "\n"
         << "set logscale x\nset autoscale xfix\nset xlabel 'size (mm, " << size_label << ")'\n"
         << "set ylabel 'passing by mass'\nset yrange [0:1]\n"
-        << "plot " << gnuplot_quoted(dir / "psd.csv")
+        << "plot " << gnuplot_quoted("psd.csv")
         << " using 1:2 every ::1 with linespoints title 'image analysis'\n"
         << "unset logscale x\nset yrange [0:*]\nset key top right\n"
         << "set style fill solid 0.6 border -1\nset boxwidth 0.9 relative\n"
-        << "set output " << gnuplot_quoted(dir / "size_histogram.png") << "\n"
+        << "set output " << gnuplot_quoted("size_histogram.png") << "\n"
         << "set ylabel 'grains'\n"
-        << "plot " << gnuplot_quoted(dir / "size_histogram.csv")
+        << "plot " << gnuplot_quoted("size_histogram.csv")
         << " using 1:2 every ::1 with boxes title 'measured grains'\n"
-        << "set output " << gnuplot_quoted(dir / "sphericity_histogram.png") << "\n"
+        << "set output " << gnuplot_quoted("sphericity_histogram.png") << "\n"
         << "set xlabel 'sphericity (S by correlation " << a.correlation << ")'\n"
-        << "plot " << gnuplot_quoted(dir / "sphericity_histogram.csv")
+        << "plot " << gnuplot_quoted("sphericity_histogram.csv")
         << " using 1:2 every ::1 with boxes title 'true sphericity S', '' using 1:3 every ::1 "
            "with linespoints lw 2 title 'perimeter sphericity S_P'\n";
   }
