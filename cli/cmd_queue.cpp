@@ -1,9 +1,14 @@
 // run, status, query, export: the job queue and the results database (docs/campaign.md,
 // docs/database.md).
+#include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -14,6 +19,7 @@
 #include "runner/child_process.h"
 #include "runner/local_backend.h"
 #include "runner/slurm_backend.h"
+#include "runner/spec_schema.h"
 #include "runner/stop_signal.h"
 #include "runner/submit.h"
 #include "runner/verify.h"
@@ -62,8 +68,31 @@ void print_counts(db::Database& database) {
   }
 }
 
-// Renders one SQLite value for a table or CSV cell.
-std::string cell(const db::Statement& s, int i) { return s.is_null(i) ? "" : s.column_text(i); }
+// Renders one SQLite value for a table or CSV cell. REALs as the shortest text that reads
+// back to the same double: SQLite's own text keeps 15 digits and loses the last bits.
+std::string cell(const db::Statement& s, int i) {
+  if (s.is_null(i)) return "";
+  if (s.column_type(i) == 2) {  // SQLITE_FLOAT
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, s.column_double(i));
+    return std::string(buf, r.ptr);
+  }
+  return s.column_text(i);
+}
+
+// A --campaign that names no campaign would select nothing and look like success.
+void require_campaign(db::Database& database, const std::string& name) {
+  if (name.empty()) return;
+  db::Statement s(database, "SELECT 1 FROM campaigns WHERE name = ?1");
+  s.bind(1, name);
+  if (s.step()) return;
+  std::string known;
+  db::Statement all(database, "SELECT name FROM campaigns ORDER BY name LIMIT 20");
+  while (all.step()) known += (known.empty() ? "" : ", ") + all.column_text(0);
+  throw InputError("command line", "--campaign",
+                   "no campaign '" + name + "' in " + database.file().string() +
+                       (known.empty() ? " (none submitted)" : " (campaigns: " + known + ")"));
+}
 
 json value_of(const db::Statement& s, int i) {
   switch (s.column_type(i)) {
@@ -105,11 +134,79 @@ void print_statement(db::Statement& s, bool as_json) {
   }
 }
 
+// CLI::Range lets NaN through (every comparison with it is false): a NaN lease made
+// lease_expires NULL, and a crashed worker's job was never reclaimed.
+CLI::Validator finite_range(double lo, double hi) {
+  const std::string range = "[" + fmt("%g", lo) + ", " + fmt("%g", hi) + "]";
+  return CLI::Validator(
+      [lo, hi, range](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(x) || x < lo || x > hi)
+          return "'" + text + "' is not a finite number in " + range;
+        return {};
+      },
+      "FINITE in " + range);
+}
+
+bool is_finite_number(const std::string& text) {
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  return !text.empty() && *end == '\0' && std::isfinite(x);
+}
+
+// The path must be a scalar field of the test spec and the value of its type: a misspelt
+// path or a word for a number matched nothing, silently.
+void check_param(const db::JobFilter::Param& p, const std::string& text) {
+  using runner::FieldType;
+  const auto* field = runner::find_spec_field(p.path);
+  if (!field) {
+    throw InputError("command line", "--param",
+                     "'" + p.path + "' (in '" + text +
+                         "') is not a field of the test spec (docs/campaign.md lists them)");
+  }
+  const auto is_choice = [&] {
+    return std::find(field->choices.begin(), field->choices.end(), p.value) != field->choices.end();
+  };
+  const auto choices = [&] {
+    std::string c;
+    for (const auto& x : field->choices) c += (c.empty() ? "" : ", ") + x;
+    return c;
+  };
+  switch (field->type) {
+    case FieldType::number:
+    case FieldType::integer:
+    case FieldType::number_or_null:
+      if (!is_finite_number(p.value))
+        throw InputError("command line", "--param", p.path + ": '" + p.value + "' is not a number");
+      break;
+    case FieldType::number_or_choice:
+      if (!is_finite_number(p.value) && !is_choice())
+        throw InputError(
+            "command line", "--param",
+            p.path + ": '" + p.value + "' is neither a number nor one of " + choices());
+      break;
+    case FieldType::choice:
+      if (!is_choice())
+        throw InputError("command line", "--param",
+                         p.path + ": '" + p.value + "' is not one of " + choices());
+      break;
+    case FieldType::string:
+      break;
+    case FieldType::number_array:
+    case FieldType::integer_array:
+      throw InputError("command line", "--param",
+                       p.path + " is an array; --param compares single values");
+  }
+}
+
 db::JobFilter::Param parse_param(const std::string& text) {
   for (const char* op : {">=", "<=", "!=", "=", "<", ">"}) {
     const auto pos = text.find(op);
     if (pos != std::string::npos && pos > 0) {
-      return {text.substr(0, pos), op, text.substr(pos + std::string(op).size())};
+      db::JobFilter::Param p{text.substr(0, pos), op, text.substr(pos + std::string(op).size())};
+      check_param(p, text);
+      return p;
     }
   }
   throw InputError("command line", "--param",
@@ -130,10 +227,11 @@ void register_run(CLI::App& app, Context& ctx) {
                   "job program instead of `shearlab sim` ({spec} and {out} are replaced, else SPEC "
                   "--out DIR is appended)");
   cmd->add_option("--lease-s", a->lease_s, "lease a worker renews every third of it")
-      ->check(CLI::Range(0.5, 86400.0))
+      ->check(finite_range(0.5, 86400.0))
       ->capture_default_str();
   cmd->add_option("--campaign", a->campaign, "only this campaign's jobs");
-  cmd->add_option("--max-jobs", a->max_jobs, "stop each worker after this many jobs");
+  cmd->add_option("--max-jobs", a->max_jobs, "stop each worker after this many jobs")
+      ->check(CLI::Range(1, std::numeric_limits<int>::max()));
   cmd->add_flag("--no-wait", a->no_wait,
                 "leave when nothing is claimable, even if others still run jobs");
   cmd->add_flag("--retry-failed", a->retry_failed,
@@ -151,6 +249,7 @@ void register_run(CLI::App& app, Context& ctx) {
                        "no such database: submit a campaign first (shearlab campaign submit FILE)");
     }
     auto database = runner::open_results_database(ctx.db_path);
+    require_campaign(database, a->campaign);
     if (a->retry_failed)
       std::cout << db::retry_failed(database, opt(a->campaign), db::unix_now())
                 << " failed jobs back to pending\n";
@@ -191,6 +290,8 @@ void register_run(CLI::App& app, Context& ctx) {
     }
     if (ctx.exit_code == 0) {
       for (const auto& c : db::state_counts(database)) {
+        // Jobs of no campaign (superseded before failed ones were) are nobody's failure.
+        if (c.campaign == "(no campaign)") continue;
         if ((a->campaign.empty() || c.campaign == a->campaign) && c.failed > 0) ctx.exit_code = 1;
       }
     }
@@ -214,6 +315,7 @@ void register_status(CLI::App& app, Context& ctx) {
   cmd->callback([a, &ctx] {
     if (!fs::exists(ctx.db_path)) throw InputError(ctx.db_path, "", "no such database");
     db::Database database(ctx.db_path, db::Database::Mode::read_only);
+    require_campaign(database, a->campaign);
     print_counts(database);
     const double now = db::unix_now();
     db::JobFilter f;
@@ -285,10 +387,13 @@ void register_query(CLI::App& app, Context& ctx) {
   cmd->callback([a, &ctx] {
     if (!fs::exists(ctx.db_path)) throw InputError(ctx.db_path, "", "no such database");
     db::Database database(ctx.db_path, db::Database::Mode::read_only);
+    require_campaign(database, a->campaign);
     if (!a->sql.empty()) {
       try {
-        db::Statement s(database, a->sql);
+        auto s = db::Statement::read_only_query(database, a->sql);
         print_statement(s, a->as_json);
+      } catch (const InputError& e) {
+        throw InputError("command line", "--sql", e.message());
       } catch (const RuntimeError& e) {
         throw InputError("command line", "--sql", e.what());
       }
@@ -343,6 +448,7 @@ void register_export(CLI::App& app, Context& ctx) {
       throw InputError("command line", "export", "choose --csv or --json");
     if (!fs::exists(ctx.db_path)) throw InputError(ctx.db_path, "", "no such database");
     db::Database database(ctx.db_path, db::Database::Mode::read_only);
+    require_campaign(database, a->campaign);
     std::ofstream file;
     if (!a->out.empty()) {
       file.open(a->out);

@@ -13,7 +13,11 @@ struct sqlite3_stmt;
 namespace shearlab::db {
 
 // One connection. A read-write connection is put in WAL mode with a busy timeout and
-// migrated forward to the current schema (db/schema.h) when opened.
+// migrated forward to the current schema (db/schema.h) when opened. A file that is not
+// SQLite, or an SQLite file of another program (tables but no user_version), is refused
+// with InputError naming it, before anything in it changes. A read-only connection to a
+// file in a read-only folder (no FILE-shm can be made) reads it as immutable when no
+// FILE-wal holds unmerged changes.
 class Database {
  public:
   enum class Mode { read_write, read_only };
@@ -34,7 +38,14 @@ class Database {
   Mode mode() const { return mode_; }
   int user_version();
 
+  // How long a statement waits for another connection's lock before it fails.
+  static constexpr int kBusyTimeoutMs = 30000;
+
  private:
+  void open();
+  void open_immutable();
+  void set_wal();
+
   sqlite3* db_ = nullptr;
   std::filesystem::path file_;
   Mode mode_ = Mode::read_write;
@@ -45,6 +56,10 @@ class Statement {
  public:
   Statement(Database& db, std::string_view sql);
   ~Statement();
+  // One statement of a user's SQL that only reads (SELECT, WITH, VALUES, EXPLAIN, or a
+  // PRAGMA that reads): several statements, writes, ATTACH/DETACH, VACUUM (INTO) and
+  // pragmas that set something throw InputError.
+  static Statement read_only_query(Database& db, std::string_view sql);
   Statement(const Statement&) = delete;
   Statement& operator=(const Statement&) = delete;
 

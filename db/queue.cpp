@@ -36,11 +36,24 @@ SubmitReport submit_campaign(Database& db, const CampaignRecord& campaign,
   Statement insert(db, R"sql(
     INSERT OR IGNORE INTO jobs (job_hash, test_id, protocol, spec, reference, engine_version, max_attempts, created)
     VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8))sql");
-  Statement revive(
-      db, "UPDATE jobs SET state = 'pending' WHERE job_hash = ?1 AND state = 'superseded'");
+  // A superseded job comes back as it left: failed ones (finished set) stay failed until
+  // `run --retry-failed`, pending ones are pending again.
+  Statement revive(db, R"sql(
+    UPDATE jobs SET state = CASE WHEN finished IS NOT NULL THEN 'failed' ELSE 'pending' END
+    WHERE job_hash = ?1 AND state = 'superseded')sql");
   // The paper's reference values are not part of the identity: keep the latest.
   Statement refresh(db,
                     "UPDATE jobs SET reference = ?2 WHERE job_hash = ?1 AND reference IS NOT ?2");
+  // Nor is max_attempts: a campaign that changes it means it for the jobs still to run.
+  Statement refresh_attempts(db, R"sql(
+    UPDATE jobs SET max_attempts = ?2
+    WHERE job_hash = ?1 AND state != 'done' AND max_attempts != ?2)sql");
+  // A pending job lowered to attempts it has already used would never be claimed again.
+  Statement exhaust(db, R"sql(
+    UPDATE jobs SET state = 'failed', finished = ?2,
+      error = 'max_attempts lowered to ' || max_attempts || ' after ' || attempts || ' attempts'
+    WHERE job_hash = ?1 AND state = 'pending' AND attempts >= max_attempts
+    RETURNING error)sql");
   Statement link(
       db, "INSERT OR IGNORE INTO campaign_jobs (campaign, job_hash, position) VALUES (?1, ?2, ?3)");
   int position = 0;
@@ -59,14 +72,26 @@ SubmitReport submit_campaign(Database& db, const CampaignRecord& campaign,
       revive.bind(1, job.job_hash).run();
       refresh.reset();
       refresh.bind(1, job.job_hash).bind(2, job.reference_json).run();
+      refresh_attempts.reset();
+      refresh_attempts.bind(1, job.job_hash).bind(2, job.max_attempts).run();
+      exhaust.reset();
+      exhaust.bind(1, job.job_hash).bind(2, now);
+      if (exhaust.step()) {
+        const auto error = exhaust.column_text(0);
+        while (exhaust.step()) {
+        }
+        log_event(db, "failed", job.job_hash, campaign.name, std::nullopt, error, now);
+      }
     }
     link.reset();
     link.bind(1, campaign.name).bind(2, job.job_hash).bind(3, position++);
     link.run();
   }
+  // Failed ones too: left failed, a job no campaign wants kept `run` exiting 1 and came
+  // back with `run --retry-failed`.
   report.superseded = Statement(db, R"sql(
     UPDATE jobs SET state = 'superseded'
-    WHERE state = 'pending' AND job_hash NOT IN (SELECT job_hash FROM campaign_jobs))sql")
+    WHERE state IN ('pending', 'failed') AND job_hash NOT IN (SELECT job_hash FROM campaign_jobs))sql")
                           .run();
   log_event(db, "submitted", std::nullopt, campaign.name, std::nullopt,
             std::to_string(report.added) + " added, " + std::to_string(report.existing) +
@@ -76,17 +101,39 @@ SubmitReport submit_campaign(Database& db, const CampaignRecord& campaign,
   return report;
 }
 
+namespace {
+
+// A running job whose lease expired on its last attempt will not be retried: it ends
+// failed. The caller holds the transaction.
+int fail_expired_last_attempts(Database& db, double now, const std::string& noticed_by) {
+  // The error names the worker that stopped; the event is written by whoever noticed, so
+  // that every transition leaves one.
+  Statement s(db, R"sql(
+    UPDATE jobs SET state = 'failed', finished = ?1, lease_expires = NULL,
+      error = 'lease expired on attempt ' || attempts || ' of ' || max_attempts || ' (worker ' || owner || ' stopped)',
+      owner = NULL
+    WHERE state = 'running' AND lease_expires < ?1 AND attempts >= max_attempts
+    RETURNING job_hash, error)sql");
+  s.bind(1, now);
+  std::vector<std::pair<std::string, std::string>> expired;
+  while (s.step()) expired.emplace_back(s.column_text(0), s.column_text(1));
+  for (const auto& [hash, error] : expired)
+    log_event(db, "failed", hash, std::nullopt, noticed_by, error, now);
+  return static_cast<int>(expired.size());
+}
+
+}  // namespace
+
+int expire_last_attempts(Database& db, double now, const std::string& noticed_by) {
+  Transaction tx(db);
+  const int n = fail_expired_last_attempts(db, now, noticed_by);
+  tx.commit();
+  return n;
+}
+
 std::optional<ClaimedJob> claim_job(Database& db, const ClaimOptions& options, double now) {
   Transaction tx(db);
-  // A running job whose lease expired on its last attempt will not be retried.
-  {
-    Statement s(db, R"sql(
-      UPDATE jobs SET state = 'failed', finished = ?1, lease_expires = NULL,
-        error = 'lease expired on attempt ' || attempts || ' of ' || max_attempts || ' (worker ' || owner || ' stopped)',
-        owner = NULL
-      WHERE state = 'running' AND lease_expires < ?1 AND attempts >= max_attempts)sql");
-    s.bind(1, now).run();
-  }
+  fail_expired_last_attempts(db, now, options.owner);
   // A retry keeps the folder of its first attempt (checkpoint.h5 is there), whichever
   // jobs dir the new worker was given.
   // First a job whose lease expired (its worker died), else the oldest pending one. Each
@@ -98,10 +145,12 @@ std::optional<ClaimedJob> claim_job(Database& db, const ClaimOptions& options, d
       (SELECT job_hash FROM jobs
        WHERE state = 'running' AND lease_expires < ?1 AND attempts < max_attempts
          AND (?5 IS NULL OR job_hash IN (SELECT job_hash FROM campaign_jobs WHERE campaign = ?5))
+         AND job_hash NOT IN (SELECT value FROM json_each(?6))
        ORDER BY rowid LIMIT 1),
       (SELECT job_hash FROM jobs
        WHERE state = 'pending' AND attempts < max_attempts
          AND (?5 IS NULL OR job_hash IN (SELECT job_hash FROM campaign_jobs WHERE campaign = ?5))
+         AND job_hash NOT IN (SELECT value FROM json_each(?6))
        ORDER BY rowid LIMIT 1))
     RETURNING job_hash, test_id, protocol, spec, out_dir, attempts, max_attempts)sql");
   claim.bind(1, now)
@@ -109,6 +158,13 @@ std::optional<ClaimedJob> claim_job(Database& db, const ClaimOptions& options, d
       .bind(3, options.lease_s)
       .bind(4, options.jobs_dir)
       .bind(5, options.campaign);
+  std::string skip = "[";
+  for (const auto& h : options.skip) {
+    if (h.find_first_of("\"\\") != std::string::npos)
+      throw RuntimeError("database: bad job hash " + h);
+    skip += (skip.size() > 1 ? ",\"" : "\"") + h + "\"";
+  }
+  claim.bind(6, skip + "]");
   if (!claim.step()) {
     tx.commit();
     return std::nullopt;
@@ -128,6 +184,18 @@ std::optional<ClaimedJob> claim_job(Database& db, const ClaimOptions& options, d
             now);
   tx.commit();
   return job;
+}
+
+int count_claimable(Database& db, const std::optional<std::string>& campaign, double now) {
+  // The same conditions as the two branches of claim_job.
+  Statement s(db, R"sql(
+    SELECT COUNT(*) FROM jobs
+    WHERE attempts < max_attempts
+      AND (state = 'pending' OR (state = 'running' AND lease_expires < ?1))
+      AND (?2 IS NULL OR job_hash IN (SELECT job_hash FROM campaign_jobs WHERE campaign = ?2)))sql");
+  s.bind(1, now).bind(2, campaign);
+  s.step();
+  return static_cast<int>(s.column_int(0));
 }
 
 bool heartbeat_job(Database& db, const std::string& job_hash, const std::string& owner,
@@ -193,15 +261,15 @@ bool fail_job(Database& db, const std::string& job_hash, const std::string& owne
   return true;
 }
 
-bool release_job(Database& db, const std::string& job_hash, const std::string& owner, double now) {
+bool release_job(Database& db, const std::string& job_hash, const std::string& owner, double now,
+                 const std::string& reason) {
   Transaction tx(db);
   Statement s(db, R"sql(
     UPDATE jobs SET state = 'pending', attempts = MAX(attempts - 1, 0), owner = NULL, lease_expires = NULL
     WHERE job_hash = ?1 AND state = 'running' AND owner = ?2)sql");
   s.bind(1, job_hash).bind(2, owner);
   if (s.run() != 1) return false;
-  log_event(db, "released", job_hash, std::nullopt, owner,
-            "stopped by signal; resumes from its checkpoint", now);
+  log_event(db, "released", job_hash, std::nullopt, owner, reason, now);
   tx.commit();
   return true;
 }
@@ -211,7 +279,7 @@ int retry_failed(Database& db, const std::optional<std::string>& campaign, doubl
   Statement s(db, R"sql(
     UPDATE jobs SET state = 'pending', attempts = 0, error = NULL, finished = NULL
     WHERE state = 'failed'
-      AND (?1 IS NULL OR job_hash IN (SELECT job_hash FROM campaign_jobs WHERE campaign = ?1)))sql");
+      AND job_hash IN (SELECT job_hash FROM campaign_jobs WHERE ?1 IS NULL OR campaign = ?1))sql");
   s.bind(1, campaign);
   const int n = s.run();
   log_event(db, "retry_failed", std::nullopt, campaign, std::nullopt, std::to_string(n) + " jobs",

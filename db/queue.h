@@ -39,7 +39,7 @@ struct CampaignRecord {
 struct SubmitReport {
   int added = 0;       // new jobs
   int existing = 0;    // already in the database (same hash): left as they are
-  int superseded = 0;  // pending jobs no campaign wants any more
+  int superseded = 0;  // pending or failed jobs no campaign wants any more
 };
 
 // Records the campaign and links it to exactly `jobs` (in order); inserts the jobs that
@@ -62,11 +62,20 @@ struct ClaimOptions {
   double lease_s = 60;                  // the lease the worker must renew by heartbeat
   std::string jobs_dir;                 // out_dir = jobs_dir/job_hash on the first attempt
   std::optional<std::string> campaign;  // only jobs of this campaign
+  std::vector<std::string> skip;        // job hashes this worker will not take again
 };
 
 // Claims the oldest pending job, or one whose lease expired (its worker died), in one
 // statement. Running jobs whose lease expired on their last attempt end `failed` first.
 std::optional<ClaimedJob> claim_job(Database& db, const ClaimOptions& options, double now);
+
+// Ends `failed` the running jobs whose lease expired on their last attempt (what every
+// claim does first), for a caller that waits on the queue without claiming.
+int expire_last_attempts(Database& db, double now, const std::string& noticed_by);
+
+// Jobs a claim at `now` could take: pending ones, and running ones whose lease expired
+// with attempts left (their worker died). What a Slurm array must have a task for.
+int count_claimable(Database& db, const std::optional<std::string>& campaign, double now);
 
 // Renews the lease; false if this owner no longer holds the job (it was reclaimed).
 bool heartbeat_job(Database& db, const std::string& job_hash, const std::string& owner,
@@ -84,10 +93,13 @@ bool fail_job(Database& db, const std::string& job_hash, const std::string& owne
               const std::string& error, bool permanent, double now,
               std::string* new_state = nullptr);
 
-// running -> pending without using up the attempt (a clean stop: SIGINT/SIGTERM).
-bool release_job(Database& db, const std::string& job_hash, const std::string& owner, double now);
+// running -> pending without using up the attempt (a clean stop: SIGINT/SIGTERM, or a job
+// folder still in use by an earlier attempt); `reason` goes into the event.
+bool release_job(Database& db, const std::string& job_hash, const std::string& owner, double now,
+                 const std::string& reason = "stopped by signal; resumes from its checkpoint");
 
-// failed -> pending with attempts reset, for the given campaign (or all when empty).
+// failed -> pending with attempts reset, for the given campaign (or every campaign when
+// empty; a job no campaign lists is left alone).
 int retry_failed(Database& db, const std::optional<std::string>& campaign, double now);
 
 void log_event(Database& db, const std::string& kind, const std::optional<std::string>& job_hash,

@@ -7,18 +7,29 @@
 
 namespace shearlab::db {
 
+namespace {
+
+std::set<std::string> result_column_names(Database& db) {
+  std::set<std::string> names;
+  Statement s(db, "SELECT name FROM pragma_table_xinfo('results')");
+  while (s.step()) names.insert(s.column_text(0));
+  return names;
+}
+
+}  // namespace
+
 void ensure_result_columns(Database& db, const std::vector<ResultColumn>& columns) {
-  std::set<std::string> existing;
-  {
-    Statement s(db, "SELECT name FROM pragma_table_xinfo('results')");
-    while (s.step()) existing.insert(s.column_text(0));
-  }
   static const std::regex identifier("[A-Za-z_][A-Za-z0-9_]*");
   static const std::regex json_path(R"(\$(\.[A-Za-z0-9_]+|\."[A-Za-z0-9_.]+")+)");
+  // Cheap check first, without the write lock: usually nothing is missing.
+  std::set<std::string> existing = result_column_names(db);
   bool any_missing = false;
   for (const auto& c : columns) any_missing = any_missing || !existing.count(c.name);
   if (!any_missing) return;
   Transaction tx(db);
+  // Read again under the write lock: another process opening the same new file may have
+  // added them since, and adding one twice fails ("duplicate column name").
+  existing = result_column_names(db);
   for (const auto& c : columns) {
     if (existing.count(c.name)) continue;
     // Column definitions are code, not user input; still refuse anything odd because

@@ -291,6 +291,24 @@ class Expander {
           csl_->Gamma + csl_->gamma * std::pow(std::max(sigma, 0.0) / 100.0, csl_->exponent);
       partial["specimen"]["e0"] = std::round((*psi0 + e_cs) * 1e6) / 1e6;
     }
+    if (!seeds_.empty()) {
+      // `seeds` overwrites the seed: with both given, tests under different ids would run
+      // the same simulation. Reported once, at the place the seed was given.
+      std::string seed_at;
+      if (auto it = axis_origins.find("seed"); it != axis_origins.end()) {
+        seed_at = it->second.substr(0, it->second.rfind('['));
+      } else if (has_path(entry, "seed")) {
+        seed_at = join_path(where, "seed");
+      } else if (has_path(defaults_, "seed")) {
+        seed_at = "defaults.seed";
+      }
+      if (!seed_at.empty()) {
+        issue(seed_at,
+              "the campaign's seeds also set the seed (each would be overridden): give "
+              "either seeds or seed, not both");
+        return;
+      }
+    }
     const std::vector<std::int64_t> seeds = seeds_.empty() ? std::vector<std::int64_t>{-1} : seeds_;
     for (const auto seed : seeds) {
       json p = partial;

@@ -2,6 +2,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -21,11 +22,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int pending_jobs(db::Database& database, const std::optional<std::string>& campaign) {
-  db::JobFilter f;
-  f.campaign = campaign;
-  f.state = "pending";
-  return static_cast<int>(db::list_jobs(database, f).size());
+// Pending jobs and those a dead worker left running with an expired lease: each needs an
+// array task to claim it, or the job never completes.
+int claimable_jobs(db::Database& database, const std::optional<std::string>& campaign) {
+  return db::count_claimable(database, campaign, db::unix_now());
 }
 
 std::string task_script(const SlurmRunOptions& o) {
@@ -48,7 +48,8 @@ std::string task_script(const SlurmRunOptions& o) {
          cmd + "\n";
 }
 
-std::string submit_array(db::Database& database, const SlurmRunOptions& o, int tasks) {
+std::string submit_array(db::Database& database, const SlurmRunOptions& o, int tasks,
+                         const std::string& after) {
   const fs::path dir = fs::absolute(o.jobs_dir) / "slurm";
   fs::create_directories(dir);
   const auto stamp = std::to_string(static_cast<long long>(db::unix_now() * 1000));
@@ -63,6 +64,7 @@ std::string submit_array(db::Database& database, const SlurmRunOptions& o, int t
                     "%" + std::to_string(std::max(1, o.concurrency)) +
                     " --ntasks=1 --cpus-per-task=1 --chdir=" + shell_quote(dir.string()) +
                     " --output=" + shell_quote((dir / "%A_%a.out").string());
+  if (!after.empty()) cmd += " --dependency=afterany:" + after;
   for (const auto& a : o.sbatch_args) {
     cmd += ' ';
     cmd += shell_quote(a);
@@ -92,6 +94,36 @@ bool in_queue(const std::string& id) {
 }
 
 }  // namespace
+
+std::vector<int> array_chunks(int n, int max_array_size) {
+  // Indices run 0..tasks-1 and must stay below MaxArraySize.
+  const int most = std::max(1, max_array_size);
+  std::vector<int> out;
+  for (int left = n; left > 0; left -= most) out.push_back(std::min(left, most));
+  return out;
+}
+
+int parse_max_array_size(const std::string& scontrol_config) {
+  std::istringstream lines(scontrol_config);
+  std::string line;
+  while (std::getline(lines, line)) {
+    const auto key = line.find("MaxArraySize");
+    const auto eq = line.find('=', key);
+    if (key == std::string::npos || eq == std::string::npos) continue;
+    try {
+      const int v = std::stoi(line.substr(eq + 1));
+      if (v > 0) return v;
+    } catch (const std::exception&) {
+    }
+  }
+  return kDefaultMaxArraySize;
+}
+
+int max_array_size() {
+  int status = 0;
+  const auto text = capture_command("scontrol show config 2>/dev/null", &status);
+  return status == 0 ? parse_max_array_size(text) : kDefaultMaxArraySize;
+}
 
 std::string shell_quote(const std::string& word) {
   std::string s = "'";
@@ -130,37 +162,58 @@ std::vector<std::string> run_on_slurm(db::Database& database, const SlurmRunOpti
   const auto& stop = install_stop_signal_handlers();
   std::vector<std::string> ids;
   for (int round = 0; round < (options.wait ? options.max_rounds : 1); ++round) {
-    const int n = pending_jobs(database, options.campaign);
-    if (n == 0) break;
-    const auto id = submit_array(database, options, n);
-    ids.push_back(id);
-    std::cout << "submitted Slurm array " << id << ": " << n << " tasks, " << options.concurrency
-              << " at a time\n"
-              << std::flush;
-    if (!options.wait) break;
-    std::string last;
-    while (in_queue(id)) {
-      if (stop.load()) {
-        // Leave the array alone: its tasks stop cleanly on scancel's SIGTERM if the user
-        // wants that; the jobs in the database stay resumable either way.
-        std::cout << "stopped waiting; array " << id << " keeps running (scancel " << id
-                  << " to stop it)\n";
-        return ids;
-      }
-      std::map<std::string, int> by_state;
-      for (const auto& t : slurm_tasks(id)) ++by_state[t.state];
-      std::string line = "array " + id + ":";
-      for (const auto& [state, count] : by_state) {
-        line += ' ';
-        line += std::to_string(count);
-        line += ' ';
-        line += state;
-      }
-      if (line != last) std::cout << line << '\n' << std::flush;
-      last = line;
+    db::expire_last_attempts(database, db::unix_now(), "slurm submitter");
+    const int n = claimable_jobs(database, options.campaign);
+    if (n == 0) {
+      // A task that died leaves its job running until the lease expires; with --wait that
+      // job still needs a task, so wait for the lease rather than end as if complete.
+      db::JobFilter running;
+      running.campaign = options.campaign;
+      running.state = "running";
+      if (!options.wait || db::list_jobs(database, running).empty()) break;
+      if (stop.load()) return ids;
       std::this_thread::sleep_for(std::chrono::duration<double>(options.poll_s));
+      --round;
+      continue;
     }
-    std::cout << "array " << id << " has left the queue\n";
+    // An array's task indices stay below MaxArraySize: more jobs go in several arrays,
+    // each starting when the one before has ended, so that at most `concurrency` tasks run.
+    std::vector<std::string> round_ids;
+    for (const int tasks : array_chunks(n, max_array_size())) {
+      const auto id = submit_array(database, options, tasks,
+                                   round_ids.empty() ? std::string() : round_ids.back());
+      round_ids.push_back(id);
+      ids.push_back(id);
+      std::cout << "submitted Slurm array " << id << ": " << tasks << " tasks, "
+                << options.concurrency << " at a time\n"
+                << std::flush;
+    }
+    if (!options.wait) break;
+    for (const auto& id : round_ids) {
+      std::string last;
+      while (in_queue(id)) {
+        if (stop.load()) {
+          // Leave the arrays alone: their tasks stop cleanly on scancel's SIGTERM if the
+          // user wants that; the jobs in the database stay resumable either way.
+          std::cout << "stopped waiting; array " << id << " keeps running (scancel " << id
+                    << " to stop it)\n";
+          return ids;
+        }
+        std::map<std::string, int> by_state;
+        for (const auto& t : slurm_tasks(id)) ++by_state[t.state];
+        std::string line = "array " + id + ":";
+        for (const auto& [state, count] : by_state) {
+          line += ' ';
+          line += std::to_string(count);
+          line += ' ';
+          line += state;
+        }
+        if (line != last) std::cout << line << '\n' << std::flush;
+        last = line;
+        std::this_thread::sleep_for(std::chrono::duration<double>(options.poll_s));
+      }
+      std::cout << "array " << id << " has left the queue\n";
+    }
   }
   return ids;
 }
@@ -196,6 +249,13 @@ std::vector<SlurmTask> slurm_tasks(const std::string& array_job_id) {
 }
 
 std::vector<std::string> recorded_arrays(db::Database& database, int limit) {
+  // A schema-1 file has no slurm_arrays table, and a read-only open does not migrate: it
+  // recorded no array then.
+  {
+    db::Statement t(database,
+                    "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'slurm_arrays'");
+    if (!t.step()) return {};
+  }
   db::Statement s(database,
                   "SELECT array_job_id FROM slurm_arrays ORDER BY submitted DESC LIMIT ?1");
   s.bind(1, limit);

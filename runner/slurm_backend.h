@@ -1,6 +1,8 @@
 #pragma once
-// `shearlab run --backend slurm`: the pending jobs become one Slurm job array
-// (`sbatch --parsable --array=0-(n-1)%workers`); every array task runs
+// `shearlab run --backend slurm`: the claimable jobs (pending, or left running by a dead
+// worker with an expired lease) become a Slurm job array
+// (`sbatch --parsable --array=0-(n-1)%workers`; several, one after the other, beyond
+// MaxArraySize tasks); every array task runs
 // `shearlab run --workers 1 --max-jobs 1`, i.e. claims and runs one job through the same
 // queue code as local workers. Slurm's own view comes from squeue and scontrol (sacct
 // needs accounting, which a small installation may not have).
@@ -34,14 +36,28 @@ struct SlurmTask {
 // True if sbatch, squeue and scontrol are on PATH.
 bool slurm_available();
 
-// Submits the pending jobs; returns the array job ids submitted (none if nothing pending).
+// Submits the claimable jobs; returns the array job ids submitted (none if nothing is).
 std::vector<std::string> run_on_slurm(db::Database& database, const SlurmRunOptions& options);
 
 // Slurm's view of one array job: from squeue while queued, scontrol afterwards.
 std::vector<SlurmTask> slurm_tasks(const std::string& array_job_id);
 
-// Array ids recorded in the database (newest first), at most `limit`.
+// Array ids recorded in the database (newest first), at most `limit`; none from a file of
+// schema version 1 (before slurm_arrays).
 std::vector<std::string> recorded_arrays(db::Database& database, int limit);
+
+// Slurm's default MaxArraySize: task indices 0..1000.
+constexpr int kDefaultMaxArraySize = 1001;
+
+// Task counts of the arrays that `n` jobs need when an array may have at most
+// `max_array_size` tasks (indices below MaxArraySize).
+std::vector<int> array_chunks(int n, int max_array_size);
+
+// MaxArraySize from `scontrol show config` text; the default if it is not there.
+int parse_max_array_size(const std::string& scontrol_config);
+
+// The cluster's MaxArraySize (scontrol show config), or the default.
+int max_array_size();
 
 // Runs a command line, returns its stdout; sets `status` to its exit status.
 std::string capture_command(const std::string& command_line, int* status = nullptr);

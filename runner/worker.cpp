@@ -1,10 +1,17 @@
 #include "runner/worker.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstring>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -25,10 +32,15 @@ constexpr int kBadInputExit = 2;
 
 void write_file_atomically(const fs::path& file, const std::string& text) {
   const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out) throw RuntimeError("cannot write " + tmp.string());
+  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+  out << text;
+  // A full disk shows only when the buffer is flushed, i.e. at close: checked before that,
+  // an empty spec.json went into place and the job "failed" as a bad spec (exit 2).
+  out.close();
+  if (!out) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw RuntimeError("cannot write " + tmp.string() + " (disk full?)");
   }
   fs::rename(tmp, file);
 }
@@ -75,6 +87,110 @@ std::vector<db::Artifact> collect_artifacts(const fs::path& dir, std::string& su
   return out;
 }
 
+// Exclusive use of a job folder (flock on DIR/.lock) for as long as it lives. A lease
+// only orders the database: a worker that is paused (SIGSTOP, ^Z) keeps its child running
+// while its lease expires, and the worker that reclaims the job must not start a second
+// child in the same folder. The lock dies with the worker's process (a SIGKILLed worker's
+// child dies too, PR_SET_PDEATHSIG), so it never outlives the attempt that holds it.
+class FolderLock {
+ public:
+  explicit FolderLock(const fs::path& dir) {
+    const fs::path file = dir / ".lock";
+    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw RuntimeError("cannot open " + file.string() + ": " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      ::close(fd_);
+      fd_ = -1;
+      if (err != EWOULDBLOCK)
+        throw RuntimeError("cannot lock " + file.string() + ": " + std::strerror(err));
+    }
+  }
+  ~FolderLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  bool held() const { return fd_ >= 0; }
+
+ private:
+  int fd_ = -1;
+};
+
+// Renews the lease of the worker's current job from a thread and connection of its own,
+// so the lease holds for as long as the job is in hand: while the child runs, through the
+// child's stop grace (20 s) and while the artifacts are hashed (minutes for a large
+// test.h5), not only while the worker's own loop happens to be heartbeating.
+class LeaseKeeper {
+ public:
+  LeaseKeeper(const fs::path& db_path, std::string owner, double lease_s)
+      : database_(db_path), owner_(std::move(owner)), lease_s_(lease_s) {
+    thread_ = std::thread([this] { loop(); });
+  }
+  ~LeaseKeeper() {
+    {
+      std::lock_guard lock(mutex_);
+      quit_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  LeaseKeeper(const LeaseKeeper&) = delete;
+  LeaseKeeper& operator=(const LeaseKeeper&) = delete;
+
+  void keep(const std::string& job_hash) {
+    std::lock_guard lock(mutex_);
+    job_hash_ = job_hash;
+    lost_ = false;
+    next_ = Clock::now() + interval();
+  }
+  void drop() {
+    std::lock_guard lock(mutex_);
+    job_hash_.clear();
+  }
+  // True once a renewal found the job no longer ours (another worker reclaimed it).
+  bool lost() const { return lost_.load(); }
+
+ private:
+  Clock::duration interval() const {
+    return std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(lease_s_ / 3.0));
+  }
+  void loop() {
+    std::unique_lock lock(mutex_);
+    while (!quit_) {
+      wake_.wait_until(lock, next_);
+      if (quit_) break;
+      if (Clock::now() < next_) continue;
+      next_ = Clock::now() + interval();
+      if (job_hash_.empty()) continue;
+      const std::string job = job_hash_;
+      // Not under the lock: keep()/drop() must not wait for the busy timeout.
+      lock.unlock();
+      bool held = true;
+      try {
+        held = db::heartbeat_job(database_, job, owner_, lease_s_, db::unix_now());
+      } catch (const std::exception&) {
+        // A busy or briefly unreachable database: try again at the next interval (the
+        // lease is three intervals long).
+      }
+      lock.lock();
+      if (!held && job_hash_ == job) lost_ = true;
+    }
+  }
+
+  db::Database database_;
+  std::string owner_;
+  double lease_s_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::string job_hash_;
+  Clock::time_point next_ = Clock::now();
+  std::atomic<bool> lost_{false};
+  bool quit_ = false;
+  std::thread thread_;
+};
+
 }  // namespace
 
 const std::vector<std::string>& required_artifacts() {
@@ -95,6 +211,8 @@ std::string default_owner(int index) {
 
 WorkerStats run_worker(const WorkerOptions& options, const std::atomic<bool>& stop,
                        ProgressBoard* board) {
+  if (!std::isfinite(options.lease_s) || options.lease_s <= 0)
+    throw InputError("", "lease_s", "must be a finite number of seconds > 0");
   WorkerStats stats;
   db::Database database(options.db_path);
   const std::string owner = options.owner.empty() ? default_owner(options.index) : options.owner;
@@ -102,7 +220,8 @@ WorkerStats run_worker(const WorkerOptions& options, const std::atomic<bool>& st
   if (command.empty()) command = {current_executable().string(), "sim"};
   fs::create_directories(options.jobs_dir);
   const std::string jobs_dir = fs::absolute(options.jobs_dir).lexically_normal().string();
-  const db::ClaimOptions claim{owner, options.lease_s, jobs_dir, options.campaign};
+  db::ClaimOptions claim{owner, options.lease_s, jobs_dir, options.campaign, {}};
+  LeaseKeeper lease(options.db_path, owner, options.lease_s);
   const auto say = [&](const std::string& text) {
     if (board) board->line("[" + owner + "] " + text);
   };
@@ -122,10 +241,24 @@ WorkerStats run_worker(const WorkerOptions& options, const std::atomic<bool>& st
       continue;
     }
     ++claims;
+    lease.keep(job->job_hash);
     const fs::path dir = job->out_dir;
     std::unique_ptr<ChildProcess> child;
+    std::optional<FolderLock> folder;
     try {
       fs::create_directories(dir);
+      folder.emplace(dir);
+      if (!folder->held()) {
+        // An earlier attempt's child still writes there (its worker paused past its
+        // lease): hand the job back untouched and leave it to a later claim.
+        db::release_job(database, job->job_hash, owner, db::unix_now(),
+                        "job folder still in use by an earlier attempt; left for a later run");
+        lease.drop();
+        claim.skip.push_back(job->job_hash);
+        --claims;
+        say("left " + job->test_id + ": its folder is still in use by an earlier attempt");
+        continue;
+      }
       // Same spec, same dir on every attempt: a restarted job resumes from checkpoint.h5.
       write_file_atomically(dir / "spec.json", job->spec_json);
       child = std::make_unique<ChildProcess>(
@@ -137,6 +270,7 @@ WorkerStats run_worker(const WorkerOptions& options, const std::atomic<bool>& st
                        false, db::unix_now(), &state)) {
         ++(state == "failed" ? stats.failed : stats.retried);
       }
+      lease.drop();
       say("could not start " + job->test_id + ": " + e.what());
       continue;
     }
@@ -154,12 +288,10 @@ WorkerStats run_worker(const WorkerOptions& options, const std::atomic<bool>& st
     bool lease_lost = false;
     bool stopped = false;
     {
-      const auto heartbeat_every = std::chrono::duration<double>(options.lease_s / 3.0);
-      auto next_heartbeat = Clock::now() + heartbeat_every;
       auto next_progress = Clock::now() + std::chrono::milliseconds(250);
       for (;;) {
         // Woken at once when the child ends; otherwise every 100 ms for the stop flag,
-        // the heartbeat and the progress file.
+        // the lease and the progress file.
         status = child->wait_for(0.1);
         if (status) break;
         if (stop.load()) {
@@ -167,16 +299,13 @@ WorkerStats run_worker(const WorkerOptions& options, const std::atomic<bool>& st
           stopped = true;
           break;
         }
-        const auto now = Clock::now();
-        if (now >= next_heartbeat) {
-          if (!db::heartbeat_job(database, job->job_hash, owner, options.lease_s, db::unix_now())) {
-            // Someone reclaimed it (we were too slow): stop, and write nothing.
-            lease_lost = true;
-            child->stop(options.stop_grace_s);
-            break;
-          }
-          next_heartbeat = now + heartbeat_every;
+        if (lease.lost()) {
+          // Someone reclaimed it (we were too slow): stop, and write nothing.
+          lease_lost = true;
+          child->stop(options.stop_grace_s);
+          break;
         }
+        const auto now = Clock::now();
         if (board && now >= next_progress) {
           read_progress_file(dir.string(), progress);
           board->set(options.index, progress);
@@ -231,6 +360,7 @@ WorkerStats run_worker(const WorkerOptions& options, const std::atomic<bool>& st
         ++stats.lost;
       }
     }
+    lease.drop();
     if (board) board->clear(options.index);
   }
   return stats;

@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
       threads.emplace_back([&, w] {
         db::Database d(db_path);
         const db::ClaimOptions o{"bench:" + std::to_string(w), 60, (dir / "jobs-a").string(),
-                                 std::nullopt};
+                                 std::nullopt, {}};
         while (auto job = db::claim_job(d, o, db::unix_now())) {
           if (!db::complete_job(d, job->job_hash, o.owner, "{}", {}, db::unix_now())) std::abort();
         }

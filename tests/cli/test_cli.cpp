@@ -58,3 +58,13 @@ TEST(Cli, unknown_subcommand_or_option_exits_2) {
   EXPECT_EQ(run_shearlab("version --no-such-option").exit_code, 2);
   EXPECT_EQ(run_shearlab("").exit_code, 2);
 }
+
+TEST(Cli, run_refuses_a_non_finite_lease_and_a_max_jobs_below_one) {
+  for (const char* args : {"run --lease-s nan", "run --lease-s inf", "run --lease-s 0.1",
+                           "run --max-jobs 0", "run --max-jobs -5"}) {
+    const auto r = run_shearlab(std::string("--db /nonexistent/x.db ") + args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
+    const std::string option = std::string(args).substr(4, std::string(args).find(' ', 4) - 4);
+    EXPECT_NE(r.output.find(option), std::string::npos) << args << ": " << r.output;
+  }
+}

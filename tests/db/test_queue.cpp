@@ -2,6 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <sqlite3.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
 
 #include "core/errors.h"
 #include "db/database.h"
@@ -32,7 +37,7 @@ std::vector<NewJob> jobs_named(std::initializer_list<const char*> ids) {
 CampaignRecord campaign(const std::string& name) { return {name, "d", "c.json", "{}", "h"}; }
 
 ClaimOptions worker(const std::string& owner, double lease = 10) {
-  return {owner, lease, "/jobs", std::nullopt};
+  return {owner, lease, "/jobs", std::nullopt, {}};
 }
 
 }  // namespace
@@ -154,6 +159,11 @@ TEST(Queue, expired_lease_is_reclaimed_and_the_old_owner_locked_out) {
   auto rows = list_jobs(db, {});
   EXPECT_EQ(rows[0].state, "failed");
   EXPECT_NE(rows[0].error->find("lease expired"), std::string::npos);
+  // the transition to failed leaves its event like every other
+  Statement s(db, "SELECT COUNT(*), MAX(detail) FROM events WHERE kind = 'failed'");
+  ASSERT_TRUE(s.step());
+  EXPECT_EQ(s.column_int(0), 1);
+  EXPECT_NE(s.column_text(1).find("lease expired"), std::string::npos);
 }
 
 TEST(Queue, failure_retries_until_max_attempts_then_fails_without_blocking_others) {
@@ -241,4 +251,170 @@ TEST(Queue, list_filters_by_spec_parameter) {
   f.params = {};
   f.test_id = "a*";
   EXPECT_EQ(list_jobs(db, f).size(), 1u);
+}
+
+TEST(Queue, claimable_count_includes_jobs_whose_worker_died) {
+  shearlab::test::TempDir dir;
+  Database db(dir / "q.db");
+  submit_campaign(db, campaign("c"), jobs_named({"a", "b", "c"}), 1.0);
+  ASSERT_TRUE(claim_job(db, worker("dead", 5), 2.0));    // a: lease to 7, attempt 1 of 2
+  ASSERT_TRUE(claim_job(db, worker("alive", 50), 2.0));  // b: lease to 52
+  EXPECT_EQ(count_claimable(db, std::nullopt, 3.0), 1);  // c
+  EXPECT_EQ(count_claimable(db, std::nullopt, 8.0), 2);  // c, and a reclaimable
+  EXPECT_EQ(count_claimable(db, std::string("other"), 8.0), 0);
+  // a claim at that moment takes exactly what was counted
+  EXPECT_TRUE(claim_job(db, worker("w", 5), 8.0));
+  EXPECT_TRUE(claim_job(db, worker("w", 5), 8.0));
+  EXPECT_FALSE(claim_job(db, worker("w", 5), 8.0));
+}
+
+TEST(Queue, failed_jobs_no_campaign_wants_are_superseded_and_not_retried) {
+  shearlab::test::TempDir dir;
+  Database db(dir / "q.db");
+  submit_campaign(db, campaign("c"), jobs_named({"a", "b"}), 1.0);
+  auto j = claim_job(db, worker("w"), 2.0);
+  ASSERT_TRUE(fail_job(db, j->job_hash, "w", "bad spec", true, 3.0));  // a: failed
+  auto changed = jobs_named({"a", "b"});
+  changed[0].job_hash = "hash-a2";  // the campaign now wants another a
+  const auto r = submit_campaign(db, campaign("c"), changed, 4.0);
+  EXPECT_EQ(r.superseded, 1);
+  for (const auto& c : state_counts(db)) EXPECT_EQ(c.failed, 0) << c.campaign;
+  EXPECT_EQ(retry_failed(db, std::nullopt, 5.0), 0);
+  // wanted again, it comes back as it left: failed, until --retry-failed
+  submit_campaign(db, campaign("c"), jobs_named({"a", "b"}), 6.0);
+  JobFilter f;
+  f.test_id = "a";
+  f.state = "failed";
+  ASSERT_EQ(list_jobs(db, f).size(), 1u);
+  EXPECT_EQ(list_jobs(db, f)[0].job_hash, "hash-a");
+}
+
+TEST(Queue, resubmission_applies_a_changed_max_attempts_to_unfinished_jobs) {
+  shearlab::test::TempDir dir;
+  Database db(dir / "q.db");
+  submit_campaign(db, campaign("c"), jobs_named({"a", "b"}), 1.0);  // max_attempts 2
+  auto j = claim_job(db, worker("w"), 2.0);
+  ASSERT_TRUE(fail_job(db, j->job_hash, "w", "crash", false, 3.0));  // a: pending, 1 used
+  j = claim_job(db, worker("w"), 4.0);
+  ASSERT_TRUE(complete_job(db, j->job_hash, "w", "{}", {}, 5.0));  // a done on attempt 2
+  auto more = jobs_named({"a", "b"});
+  for (auto& n : more) n.max_attempts = 5;
+  submit_campaign(db, campaign("c"), more, 6.0);
+  std::map<std::string, JobRow> by_id;
+  for (auto& r : list_jobs(db, {})) by_id[r.test_id] = r;
+  EXPECT_EQ(by_id["a"].max_attempts, 2);  // done: its record stays as it ran
+  EXPECT_EQ(by_id["b"].max_attempts, 5);
+  // lowered below what a pending job has used: it ends failed instead of waiting forever
+  j = claim_job(db, worker("w"), 7.0);
+  ASSERT_TRUE(fail_job(db, j->job_hash, "w", "crash", false, 8.0));  // b: pending, 1 used
+  auto fewer = jobs_named({"a", "b"});
+  for (auto& n : fewer) n.max_attempts = 1;
+  submit_campaign(db, campaign("c"), fewer, 9.0);
+  JobFilter f;
+  f.test_id = "b";
+  const auto b = list_jobs(db, f);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(b[0].state, "failed");
+  EXPECT_NE(b[0].error->find("max_attempts lowered to 1"), std::string::npos) << *b[0].error;
+}
+
+TEST(Database, sqlite_file_of_another_program_is_refused_and_left_unchanged) {
+  shearlab::test::TempDir dir;
+  const auto file = dir / "other.db";
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(file.c_str(), &raw), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw, "CREATE TABLE notes (x); INSERT INTO notes VALUES (1)", nullptr,
+                         nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(raw);
+  try {
+    Database db(file);
+    FAIL() << "opened a foreign file";
+  } catch (const shearlab::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("notes"), std::string::npos) << e.what();
+  }
+  ASSERT_EQ(sqlite3_open(file.c_str(), &raw), SQLITE_OK);
+  sqlite3_stmt* s = nullptr;
+  sqlite3_prepare_v2(raw,
+                     "SELECT (SELECT COUNT(*) FROM sqlite_master), journal_mode FROM "
+                     "pragma_journal_mode",
+                     -1, &s, nullptr);
+  ASSERT_EQ(sqlite3_step(s), SQLITE_ROW);
+  EXPECT_EQ(sqlite3_column_int(s, 0), 1);  // only its own table
+  EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(s, 1)), "delete");
+  sqlite3_finalize(s);
+  sqlite3_close(raw);
+}
+
+TEST(Database, a_file_that_is_not_sqlite_is_bad_input_naming_the_file) {
+  shearlab::test::TempDir dir;
+  const auto file = dir / "notes.txt";
+  {
+    std::ofstream out(file);
+    for (int i = 0; i < 100; ++i) out << "these are notes, not a database\n";
+  }
+  for (auto mode : {Database::Mode::read_write, Database::Mode::read_only}) {
+    try {
+      Database db(file, mode);
+      FAIL() << "opened a text file";
+    } catch (const shearlab::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("not an SQLite database"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+namespace {
+
+// Makes a folder unwritable even for root (chattr +i), or by its mode for anyone else;
+// undone on destruction so that the temporary folder can be removed.
+struct ReadOnlyFolder {
+  std::filesystem::path dir;
+  bool done = false;
+  explicit ReadOnlyFolder(const std::filesystem::path& d) : dir(d) {
+    if (::geteuid() == 0) {
+      done = std::system(("chattr +i '" + dir.string() + "' 2>/dev/null").c_str()) == 0;
+    } else {
+      std::filesystem::permissions(
+          dir, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+      done = true;
+    }
+  }
+  ~ReadOnlyFolder() {
+    if (::geteuid() == 0) {
+      [[maybe_unused]] int rc =
+          std::system(("chattr -i '" + dir.string() + "' 2>/dev/null").c_str());
+    } else {
+      std::filesystem::permissions(dir, std::filesystem::perms::owner_all);
+    }
+  }
+};
+
+}  // namespace
+
+TEST(Database, a_database_in_a_read_only_folder_can_be_read) {
+  shearlab::test::TempDir dir;
+  const auto folder = dir / "ro";
+  std::filesystem::create_directories(folder);
+  {
+    Database db(folder / "q.db");
+    submit_campaign(db, campaign("c"), jobs_named({"a", "b"}), 1.0);
+  }  // the last connection merges the WAL into the file and removes it
+  ASSERT_FALSE(std::filesystem::exists(folder / "q.db-wal"));
+  ReadOnlyFolder ro(folder);
+  if (!ro.done) GTEST_SKIP() << "cannot make a folder read-only here";
+  Database db(folder / "q.db", Database::Mode::read_only);
+  EXPECT_EQ(list_jobs(db, {}).size(), 2u);
+  EXPECT_EQ(state_counts(db).at(0).pending, 2);
+  // a writer is told which file it cannot write
+  try {
+    Database rw(folder / "q.db");
+    submit_campaign(rw, campaign("c"), jobs_named({"a"}), 2.0);
+    FAIL() << "wrote into a read-only folder";
+  } catch (const shearlab::RuntimeError& e) {
+    EXPECT_NE(std::string(e.what()).find((folder / "q.db").string()), std::string::npos)
+        << e.what();
+  }
 }

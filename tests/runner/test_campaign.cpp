@@ -319,3 +319,29 @@ TEST(CampaignSchema, every_numeric_bound_in_the_schema_is_the_parsers_bound) {
   }
   EXPECT_GT(checked, 40);
 }
+
+TEST(Campaign, seeds_together_with_a_seed_is_an_error_naming_both) {
+  auto doc = base_campaign();
+  doc["seeds"] = {1, 2};
+  doc["tests"][0]["seed"] = 7;
+  auto issues = issues_of(doc);
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].path, "tests[0].seed");
+  EXPECT_NE(issues[0].message.find("seeds"), std::string::npos) << issues[0].message;
+
+  doc = base_campaign();
+  doc["seeds"] = {1, 2};
+  doc["defaults"]["seed"] = 7;
+  issues = issues_of(doc);
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].path, "defaults.seed");
+
+  doc = base_campaign();
+  doc["seeds"] = {1, 2};
+  doc["tests"] = json::array();
+  doc["matrix"] = json::parse(
+      R"([{"id": "m-{seed}", "test": {"protocol": "drained_monotonic"}, "axes": {"seed": [3, 4]}}])");
+  issues = issues_of(doc);
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].path, "matrix[0].axes.seed");
+}

@@ -6,11 +6,13 @@
 
 #include <cstdlib>
 #include <set>
+#include <sstream>
 
 #include "db/database.h"
 #include "db/queue.h"
 #include "db/results.h"
 #include "runner/campaign.h"
+#include "runner/slurm_backend.h"
 #include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
 
@@ -76,7 +78,12 @@ TEST(Slurm, demo_campaign_runs_as_a_job_array_through_the_same_queue) {
                          quoted(dir / "jobs") +
                          (real_sim ? std::string() : " --job-command " + quoted(FIXTURE_JOB)));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("submitted Slurm array"), std::string::npos) << r.output;
+  // MaxArraySize is 4 in the private Slurm: the jobs went in arrays of at most 4 tasks
+  int arrays = 0;
+  for (auto pos = r.output.find("submitted Slurm array"); pos != std::string::npos;
+       pos = r.output.find("submitted Slurm array", pos + 1))
+    ++arrays;
+  EXPECT_EQ(arrays, (n_jobs + 3) / 4) << r.output;
 
   db::Database d(db, db::Database::Mode::read_only);
   const auto counts = db::state_counts(d);
@@ -92,6 +99,37 @@ TEST(Slurm, demo_campaign_runs_as_a_job_array_through_the_same_queue) {
   // status shows Slurm's view beside the database's
   r = test::run_shearlab(pre + "status");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find(std::to_string(n_jobs) + " COMPLETED"), std::string::npos) << r.output;
+  int completed = 0;
+  std::istringstream words(r.output);
+  for (std::string prev, word; words >> word; prev = word) {
+    if (word == "COMPLETED") completed += std::atoi(prev.c_str());
+  }
+  EXPECT_EQ(completed, n_jobs) << r.output;
   unsetenv("SLURM_CONF");
+}
+
+TEST(Slurm, status_reads_a_schema_1_database_without_migrating_it) {
+  test::TempDir dir;
+  const auto db = dir / "v1.db";
+  {
+    db::Database d(db);
+    // as a build that only knew version 1 left it
+    d.exec("DROP TABLE slurm_arrays; PRAGMA user_version = 1");
+  }
+  const auto r = test::run_shearlab("--db " + quoted(db) + " status");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  db::Database ro(db, db::Database::Mode::read_only);
+  EXPECT_EQ(ro.user_version(), 1);  // reading changed nothing
+}
+
+TEST(Slurm, arrays_stay_below_max_array_size) {
+  using runner::array_chunks;
+  EXPECT_EQ(array_chunks(5, 1001), std::vector<int>({5}));
+  EXPECT_EQ(array_chunks(1001, 1001), std::vector<int>({1001}));  // indices 0..1000
+  EXPECT_EQ(array_chunks(2500, 1001), std::vector<int>({1001, 1001, 498}));
+  EXPECT_TRUE(array_chunks(0, 1001).empty());
+  EXPECT_EQ(runner::parse_max_array_size("AccountingStorageType = (null)\n"
+                                         "MaxArraySize            = 40001\nMaxJobCount = 10000\n"),
+            40001);
+  EXPECT_EQ(runner::parse_max_array_size("MaxJobCount = 10000\n"), runner::kDefaultMaxArraySize);
 }

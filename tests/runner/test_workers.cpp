@@ -1,15 +1,19 @@
 // Queue workers with real SQLite files and real processes (the fixture job program
 // stands in for `shearlab sim`; it is a test fixture, not a simulation).
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
 
 #include <map>
 #include <random>
 #include <set>
+#include <sstream>
 
 #include "db/database.h"
 #include "db/queue.h"
 #include "db/results.h"
 #include "runner/verify.h"
+#include "runner/worker.h"
 #include "tests/runner/process_helpers.h"
 #include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
@@ -306,8 +310,231 @@ TEST(Workers, export_and_query_read_the_results) {
   EXPECT_EQ(r.output, "n\n2\n");
   r = test::run_shearlab(pre + "query --sql \"UPDATE jobs SET state = 'pending'\"");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("readonly"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("only a query that reads"), std::string::npos) << r.output;
   r = test::run_shearlab(pre + "query --param seed=2");
   EXPECT_NE(r.output.find("job-2\t"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("job-1\t"), std::string::npos) << r.output;
+}
+
+namespace {
+
+// A queue of one fixture-like job in `dir`, with `max_attempts` 1 so that a lost lease
+// ends it `failed` at the next claim by anyone.
+void submit_one(const fs::path& db_file, int max_attempts = 1) {
+  db::Database d(db_file);
+  db::NewJob j;
+  j.job_hash = "hash-one";
+  j.test_id = "one";
+  j.protocol = "drained_monotonic";
+  j.spec_json = R"({"test_id":"one"})";
+  j.engine_version = "0";
+  j.max_attempts = max_attempts;
+  db::submit_campaign(d, {"c", "", "c.json", "{}", "h"}, {j}, db::unix_now());
+}
+
+// Claims (and so expires jobs whose lease ran out) every 50 ms until `done`, as another
+// worker would; returns how many jobs it took.
+int claim_until(const fs::path& db_file, const std::atomic<bool>& done) {
+  db::Database d(db_file);
+  int taken = 0;
+  while (!done.load()) {
+    if (db::claim_job(d, {"other", 30, "/elsewhere", std::nullopt, {}}, db::unix_now())) ++taken;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return taken;
+}
+
+}  // namespace
+
+TEST(Workers, lease_is_renewed_while_a_slow_child_is_stopped) {
+  test::TempDir dir;
+  const auto db_file = dir / "q.db";
+  submit_one(db_file);
+  runner::WorkerOptions o;
+  o.db_path = db_file;
+  o.jobs_dir = dir / "jobs";
+  // ignores SIGTERM: the worker waits its full stop grace before SIGKILL
+  o.job_command = {"/bin/sh", "-c", "trap '' TERM; touch {out}/started; sleep 30", "{spec}"};
+  o.lease_s = 0.5;
+  o.stop_grace_s = 2;
+  o.max_jobs = 1;
+  std::atomic<bool> stop{false}, done{false};
+  std::thread stopper([&] {
+    while (!fs::exists(dir / "jobs" / "hash-one" / "started"))
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    stop.store(true);
+  });
+  std::thread other([&] { EXPECT_EQ(claim_until(db_file, done), 0); });
+  const auto stats = runner::run_worker(o, stop, nullptr);
+  done.store(true);
+  stopper.join();
+  other.join();
+  EXPECT_EQ(stats.released, 1);
+  db::Database d(db_file, db::Database::Mode::read_only);
+  const auto jobs = db::list_jobs(d, {});
+  ASSERT_EQ(jobs.size(), 1u);
+  EXPECT_EQ(jobs[0].state, "pending") << jobs[0].error.value_or("");
+}
+
+TEST(Workers, lease_is_renewed_while_a_large_artifact_is_hashed) {
+  test::TempDir dir;
+  const auto db_file = dir / "q.db";
+  submit_one(db_file);
+  runner::WorkerOptions o;
+  o.db_path = db_file;
+  o.jobs_dir = dir / "jobs";
+  // A sparse 512 MiB test.h5: written at once, hashed in seconds, far beyond the lease.
+  o.job_command = {"/bin/sh", "-c",
+                   "truncate -s 512M {out}/test.h5 && echo '{\"e0\":0.7}' > {out}/summary.json",
+                   "{spec}"};
+  o.lease_s = 0.5;
+  o.max_jobs = 1;
+  std::atomic<bool> stop{false}, done{false};
+  std::thread other([&] { EXPECT_EQ(claim_until(db_file, done), 0); });
+  const auto stats = runner::run_worker(o, stop, nullptr);
+  done.store(true);
+  other.join();
+  EXPECT_EQ(stats.done, 1);
+  EXPECT_EQ(stats.lost, 0);
+  db::Database d(db_file, db::Database::Mode::read_only);
+  EXPECT_EQ(db::list_jobs(d, {})[0].state, "done");
+}
+
+TEST(Workers, a_spec_that_cannot_be_written_is_retried_not_failed_as_bad_input) {
+  test::TempDir dir;
+  const auto db_file = dir / "q.db";
+  submit_one(db_file, 3);
+  // The job folder's spec.json.tmp leads to /dev/full: every write to it fails with
+  // ENOSPC, as on a full disk.
+  const auto job_dir = dir / "jobs" / "hash-one";
+  fs::create_directories(job_dir);
+  fs::create_symlink("/dev/full", job_dir / "spec.json.tmp");
+  runner::WorkerOptions o;
+  o.db_path = db_file;
+  o.jobs_dir = dir / "jobs";
+  o.job_command = {kFixture};
+  o.max_jobs = 1;
+  std::atomic<bool> stop{false};
+  const auto stats = runner::run_worker(o, stop, nullptr);
+  EXPECT_EQ(stats.retried, 1);
+  EXPECT_EQ(stats.failed, 0);
+  EXPECT_FALSE(fs::exists(job_dir / "runs.log")) << "the job program must not have run";
+  db::Database d(db_file, db::Database::Mode::read_only);
+  const auto jobs = db::list_jobs(d, {});
+  EXPECT_EQ(jobs[0].state, "pending");
+  EXPECT_NE(jobs[0].error.value_or("").find("cannot write"), std::string::npos)
+      << jobs[0].error.value_or("");
+}
+
+TEST(Workers, a_job_folder_in_use_by_a_paused_attempt_is_not_run_twice) {
+  test::TempDir dir;
+  const auto db_file = dir / "q.db";
+  submit_one(db_file, 3);
+  const auto jobs_dir = fs::absolute(dir / "jobs");
+  const auto job_dir = jobs_dir / "hash-one";
+  {
+    // A worker claims the job with a short lease and is then paused: its child runs on,
+    // and holds the folder, while the lease expires.
+    db::Database d(db_file);
+    ASSERT_TRUE(
+        db::claim_job(d, {"paused", 0.2, jobs_dir.string(), std::nullopt, {}}, db::unix_now()));
+  }
+  fs::create_directories(job_dir);
+  const int fd = ::open((job_dir / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  runner::WorkerOptions o;
+  o.db_path = db_file;
+  o.jobs_dir = jobs_dir;
+  o.job_command = {kFixture};
+  std::atomic<bool> stop{false};
+  const auto stats = runner::run_worker(o, stop, nullptr);
+  ::close(fd);
+  EXPECT_EQ(stats.done, 0);
+  EXPECT_FALSE(fs::exists(job_dir / "runs.log")) << "a second child ran in the folder";
+  db::Database d(db_file, db::Database::Mode::read_only);
+  const auto jobs = db::list_jobs(d, {});
+  EXPECT_EQ(jobs[0].state, "pending");
+  EXPECT_EQ(jobs[0].attempts, 1);  // the paused attempt's; the refused one gave its back
+  db::Statement s(d, "SELECT detail FROM events WHERE kind = 'released'");
+  ASSERT_TRUE(s.step());
+  EXPECT_NE(s.column_text(0).find("still in use"), std::string::npos) << s.column_text(0);
+}
+
+TEST(Database, concurrent_first_opens_of_a_new_file_all_succeed) {
+  test::TempDir dir;
+  for (int round = 0; round < 3; ++round) {
+    const auto db = dir / ("new" + std::to_string(round) + ".db");
+    std::vector<pid_t> pids;
+    for (int i = 0; i < 6; ++i) {
+      // names built by appending: GCC 12's -Wrestrict misreads `"c" + std::to_string(i)`
+      std::string name = "c";
+      name += std::to_string(i);
+      std::string prefix = "p";
+      prefix += std::to_string(i);
+      const auto c = dir / (name + ".json");
+      test::write_fixture_campaign(c, name, 2, 3, prefix);
+      pids.push_back(test::spawn({kShearlab, "--db", db.string(), "campaign", "submit", c.string()},
+                                 {}, (dir / ("submit" + std::to_string(i) + ".log")).string()));
+    }
+    for (auto pid : pids) EXPECT_EQ(test::wait_exit(pid), 0) << "round " << round;
+    db::Database d(db, db::Database::Mode::read_only);
+    EXPECT_EQ(db::state_counts(d).size(), 6u);
+  }
+  for (int i = 0; i < 6; ++i) {
+    std::ifstream in(dir / ("submit" + std::to_string(i) + ".log"));
+    std::stringstream s;
+    s << in.rdbuf();
+    EXPECT_EQ(s.str().find("failed"), std::string::npos) << s.str();
+  }
+}
+
+TEST(Workers, query_run_and_export_refuse_what_would_select_nothing_or_write) {
+  test::TempDir dir;
+  const auto db = dir / "q.db";
+  test::write_fixture_campaign(dir / "c.json", "msg", 2);
+  submit(db, dir / "c.json");
+  const std::string pre = "--db '" + db.string() + "' ";
+  const auto expect_2 = [&](const std::string& args, const std::string& says) {
+    const auto r = test::run_shearlab(pre + args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
+    EXPECT_NE(r.output.find(says), std::string::npos) << args << ": " << r.output;
+  };
+  expect_2("query --param 'shear[=1'", "shear[");
+  expect_2("query --param 'sede=1'", "not a field of the test spec");
+  expect_2("query --param 'seed=abc'", "not a number");
+  expect_2("query --param 'protocol=sideways'", "not one of");
+  expect_2("query --sql 'SELECT 1; SELECT 2'", "one statement");
+  expect_2("query --sql \"VACUUM INTO '" + (dir / "copy.db").string() + "'\"", "VACUUM");
+  EXPECT_FALSE(fs::exists(dir / "copy.db"));
+  expect_2("query --sql \"ATTACH '" + (dir / "other.db").string() + "' AS o\"", "ATTACH");
+  expect_2("query --sql 'PRAGMA query_only = OFF'", "--sql");
+  expect_2("run --campaign nosuch --job-command " + kFixture, "nosuch");
+  expect_2("status --campaign nosuch", "nosuch");
+  expect_2("export --csv --campaign nosuch", "nosuch");
+  auto r = test::run_shearlab(pre + "query --sql 'PRAGMA table_info(jobs)'");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  r = test::run_shearlab(pre + "query --param 'protocol=drained_monotonic' --param 'seed>=1'");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("job-1\t"), std::string::npos) << r.output;
+  // REALs in text output read back to the same double
+  r = test::run_shearlab(pre + "query --sql 'SELECT 0.1 + 0.2 AS x'");
+  EXPECT_EQ(r.output, "x\n0.30000000000000004\n");
+}
+
+TEST(Workers, a_db_that_is_not_ours_is_bad_input_naming_the_file) {
+  test::TempDir dir;
+  const auto text = dir / "notes.txt";
+  {
+    std::ofstream out(text);
+    for (int i = 0; i < 100; ++i) out << "these are notes, not a database\n";
+  }
+  test::write_fixture_campaign(dir / "c.json", "c", 1);
+  for (const std::string& args :
+       std::vector<std::string>{"status", "campaign submit '" + (dir / "c.json").string() + "'"}) {
+    const auto r = test::run_shearlab("--db '" + text.string() + "' " + args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
+    EXPECT_NE(r.output.find(text.string()), std::string::npos) << r.output;
+  }
 }
