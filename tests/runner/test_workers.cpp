@@ -332,10 +332,14 @@ void submit_one(const fs::path& db_file, int max_attempts = 1) {
   db::submit_campaign(d, {"c", "", "c.json", "{}", "h"}, {j}, db::unix_now());
 }
 
-// Claims (and so expires jobs whose lease ran out) every 50 ms until `done`, as another
-// worker would; returns how many jobs it took.
+// Once the worker under test has claimed the job, claims (and so expires jobs whose lease
+// ran out) every 50 ms until `done`, as another worker would; returns how many it took.
 int claim_until(const fs::path& db_file, const std::atomic<bool>& done) {
   db::Database d(db_file);
+  db::JobFilter running;
+  running.state = "running";
+  while (!done.load() && db::list_jobs(d, running).empty())
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   int taken = 0;
   while (!done.load()) {
     if (db::claim_job(d, {"other", 30, "/elsewhere", std::nullopt, {}}, db::unix_now())) ++taken;
@@ -355,8 +359,8 @@ TEST(Workers, lease_is_renewed_while_a_slow_child_is_stopped) {
   o.jobs_dir = dir / "jobs";
   // ignores SIGTERM: the worker waits its full stop grace before SIGKILL
   o.job_command = {"/bin/sh", "-c", "trap '' TERM; touch {out}/started; sleep 30", "{spec}"};
-  o.lease_s = 0.5;
-  o.stop_grace_s = 2;
+  o.lease_s = 1;
+  o.stop_grace_s = 3;
   o.max_jobs = 1;
   std::atomic<bool> stop{false}, done{false};
   std::thread stopper([&] {
@@ -387,7 +391,7 @@ TEST(Workers, lease_is_renewed_while_a_large_artifact_is_hashed) {
   o.job_command = {"/bin/sh", "-c",
                    "truncate -s 512M {out}/test.h5 && echo '{\"e0\":0.7}' > {out}/summary.json",
                    "{spec}"};
-  o.lease_s = 0.5;
+  o.lease_s = 1;
   o.max_jobs = 1;
   std::atomic<bool> stop{false}, done{false};
   std::thread other([&] { EXPECT_EQ(claim_until(db_file, done), 0); });
