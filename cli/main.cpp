@@ -1,10 +1,12 @@
 // shearlab: the command line. Only this file chooses exit codes:
 // 0 success, 1 runtime failure, 2 bad usage or bad input (DEVELOPERS.md).
+#include <csignal>
 #include <iostream>
 
 #include "cli/commands.h"
 #include "core/errors.h"
 #include "core/version.h"
+#include "runner/stop_signal.h"
 
 namespace shearlab::cli {
 
@@ -40,6 +42,10 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::cerr << "shearlab: error: " << e.what() << '\n';
     return 2;
+  } catch (const Interrupted& e) {
+    std::cerr << "shearlab: " << e.what() << '\n';
+    const int sig = runner::stop_signal_number();
+    return 128 + (sig ? sig : SIGTERM);
   } catch (const NotAvailable& e) {
     std::cerr << "shearlab: " << e.what() << '\n';
     return 2;

@@ -11,6 +11,7 @@
 #include "core/version.h"
 #include "engine/io/output_file.h"
 #include "engine/protocols/simple_shear_test.h"
+#include "runner/stop_signal.h"
 #include "runner/test_spec.h"
 
 namespace shearlab::cli {
@@ -178,6 +179,9 @@ TestSummary run_test_spec(const json& spec, const std::string& source, const std
   run.threads = options.threads;
   run.progress_out = options.quiet ? nullptr : &std::cerr;
   run.terminal = !options.quiet && isatty(STDERR_FILENO);
+  // SIGTERM (a worker stopping its jobs, Slurm's scancel) or Ctrl-C: a checkpoint now,
+  // not the work since the last one lost.
+  run.stop = &runner::install_stop_signal_handlers();
   if (t.psd_is_assumed_default && !options.quiet)
     std::cerr << "note: psd is the assumed decogravel grading (uniform by mass, 1-2 mm); the paper gives it only "
                  "in a figure\n";

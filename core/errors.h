@@ -42,6 +42,13 @@ class RuntimeError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A run asked to stop (SIGTERM, SIGINT) that stopped cleanly, its checkpoint written: main
+// exits 128 + the signal, as a process the signal ended would, and the same command resumes.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // A subcommand whose issue has not landed: it says so instead of pretending (exit 2).
 class NotAvailable : public std::runtime_error {
  public:

@@ -1,4 +1,5 @@
 #pragma once
+#include <atomic>
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
@@ -17,6 +18,9 @@ struct RunOptions {
   bool terminal = false;  // draw a progress bar instead of plain lines
   int threads = 0;        // OpenMP threads, 0 = default
   GrowthSettings growth;
+  // Set asynchronously (a signal handler) to stop the run: it writes checkpoint.h5 at the
+  // end of the step of the stage in progress and throws Interrupted; the same call resumes.
+  const std::atomic<bool>* stop = nullptr;
   // Tests only: called after each checkpoint is written (e.g. to stop a run there), with
   // the steps so far (all generation passes counted).
   std::function<void(std::uint64_t step)> after_checkpoint;

@@ -53,6 +53,10 @@ TestSummary TestRun::run() {
         break;
     }
     maybe_checkpoint();
+    if (o_.stop && o_.stop->load(std::memory_order_relaxed) && s_.stage != Stage::done) {
+      write_checkpoint();
+      throw Interrupted(o_.out_dir.string() + ": stopped on request; checkpoint.h5 written, the same command resumes");
+    }
   }
   finish_outputs();
   std::error_code ec;
@@ -108,11 +112,14 @@ double TestRun::wall_time() const {
 
 void TestRun::maybe_checkpoint() {
   if (s_.stage == Stage::done) return;
-  const auto now = std::chrono::steady_clock::now();
-  if (std::chrono::duration<double>(now - last_checkpoint_).count() <
+  if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint_).count() <
       t_.numerics.checkpoint_interval_s)
     return;
-  last_checkpoint_ = now;
+  write_checkpoint();
+}
+
+void TestRun::write_checkpoint() {
+  last_checkpoint_ = std::chrono::steady_clock::now();
   s_.wall_time_s = wall_time();
   RunCheckpointView view{t_.spec_hash,
                          *sim_,

@@ -169,6 +169,7 @@ class TestRun {
   void report(const char* phase, double fraction);
   double wall_time() const;
   void maybe_checkpoint();
+  void write_checkpoint();
   void finish_outputs();
   TestSummary summary() const;
 

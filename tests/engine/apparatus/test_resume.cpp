@@ -139,3 +139,38 @@ TEST(Resume, a_run_stopped_in_its_second_generation_pass_resumes_to_the_identica
   EXPECT_EQ(r.again.n_particles, r.whole.n_particles);
   expect_identical(series_of(reference.path()), series_of(resumed.path()));
 }
+
+TEST(Resume, a_sigtermed_test_writes_its_checkpoint_exits_143_and_resumes_to_the_identical_end) {
+  // SIGTERM (a worker stopping its jobs, scancel) used to end the run at once, losing the
+  // work since the last checkpoint (every 60 s by default): here the interval is longer
+  // than the run, so only the stop itself can leave a checkpoint.
+  const std::string spec = R"({
+    "test_id": "term", "protocol": "undrained_cyclic",
+    "specimen": {"length_mm": 14, "height_mm": 10, "e0": 0.86},
+    "consolidation": {"sigma_z0_kPa": 200},
+    "shear": {"csr": 0.12, "n_cycles_max": 3, "inertial_number_max": 1e-2},
+    "numerics": {"checkpoint_interval_s": 3600}})";
+  test::TempDir dir;
+  std::ofstream(dir / "spec.json") << spec;
+  const std::string spec_path = (dir / "spec.json").string();
+  const auto ref = dir / "ref", stopped = dir / "stopped";
+  ASSERT_EQ(test::run_shearlab("sim '" + spec_path + "' --quiet --out '" + ref.string() + "'").exit_code, 0);
+  // SIGTERM once progress.json shows the run under way.
+  const std::string progress = (stopped / "progress.json").string();
+  const std::string script = "'" + std::string(SHEARLAB_BIN) + "' sim '" + spec_path + "' --quiet --out '" +
+                             stopped.string() + "' & pid=$!; n=0; until [ -f '" + progress +
+                             "' ] || [ $n -gt 2000 ]; do sleep 0.01; n=$((n+1)); done; sleep 0.3; kill -TERM $pid; "
+                             "wait $pid; echo rc=$?";
+  std::ofstream(dir / "term.sh") << script << "\n";
+  const auto k = test::run_command("bash '" + (dir / "term.sh").string() + "'");
+  ASSERT_NE(k.output.find("rc=143"), std::string::npos) << k.output;
+  ASSERT_FALSE(std::filesystem::exists(stopped / "summary.json")) << "the run finished before it was stopped";
+  ASSERT_TRUE(std::filesystem::exists(stopped / "checkpoint.h5"));
+  const auto r = test::run_shearlab("sim '" + spec_path + "' --quiet --out '" + stopped.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_identical(series_of(ref), series_of(stopped));
+  std::ifstream a(ref / "summary.json"), b(stopped / "summary.json");
+  const auto sa = nlohmann::json::parse(a), sb = nlohmann::json::parse(b);
+  EXPECT_EQ(sa["steps"], sb["steps"]);
+  EXPECT_EQ(sa["n_liq"], sb["n_liq"]);
+}
