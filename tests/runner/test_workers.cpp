@@ -348,20 +348,28 @@ int claim_until(const fs::path& db_file, const std::atomic<bool>& done) {
   return taken;
 }
 
+// One job submitted to DIR/q.db, and a worker for it alone with a lease of 1 s that runs
+// `command` as the job.
+runner::WorkerOptions one_job_with_a_short_lease(const test::TempDir& dir, std::vector<std::string> command) {
+  submit_one(dir / "q.db");
+  runner::WorkerOptions o;
+  o.db_path = dir / "q.db";
+  o.jobs_dir = dir / "jobs";
+  o.job_command = std::move(command);
+  o.lease_s = 1;
+  o.max_jobs = 1;
+  return o;
+}
+
 }  // namespace
 
 TEST(Workers, lease_is_renewed_while_a_slow_child_is_stopped) {
   test::TempDir dir;
   const auto db_file = dir / "q.db";
-  submit_one(db_file);
-  runner::WorkerOptions o;
-  o.db_path = db_file;
-  o.jobs_dir = dir / "jobs";
   // ignores SIGTERM: the worker waits its full stop grace before SIGKILL
-  o.job_command = {"/bin/sh", "-c", "trap '' TERM; touch {out}/started; sleep 30", "{spec}"};
-  o.lease_s = 1;
+  runner::WorkerOptions o =
+      one_job_with_a_short_lease(dir, {"/bin/sh", "-c", "trap '' TERM; touch {out}/started; sleep 30", "{spec}"});
   o.stop_grace_s = 3;
-  o.max_jobs = 1;
   std::atomic<bool> stop{false}, done{false};
   std::thread stopper([&] {
     while (!fs::exists(dir / "jobs" / "hash-one" / "started"))
@@ -383,16 +391,10 @@ TEST(Workers, lease_is_renewed_while_a_slow_child_is_stopped) {
 TEST(Workers, lease_is_renewed_while_a_large_artifact_is_hashed) {
   test::TempDir dir;
   const auto db_file = dir / "q.db";
-  submit_one(db_file);
-  runner::WorkerOptions o;
-  o.db_path = db_file;
-  o.jobs_dir = dir / "jobs";
   // A sparse 512 MiB test.h5: written at once, hashed in seconds, far beyond the lease.
-  o.job_command = {"/bin/sh", "-c",
-                   "truncate -s 512M {out}/test.h5 && echo '{\"e0\":0.7}' > {out}/summary.json",
-                   "{spec}"};
-  o.lease_s = 1;
-  o.max_jobs = 1;
+  const runner::WorkerOptions o = one_job_with_a_short_lease(
+      dir, {"/bin/sh", "-c", "truncate -s 512M {out}/test.h5 && echo '{\"e0\":0.7}' > {out}/summary.json",
+            "{spec}"});
   std::atomic<bool> stop{false}, done{false};
   std::thread other([&] { EXPECT_EQ(claim_until(db_file, done), 0); });
   const auto stats = runner::run_worker(o, stop, nullptr);
