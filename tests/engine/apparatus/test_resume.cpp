@@ -87,40 +87,6 @@ TEST(Resume, a_run_with_glued_grain_plates_resumes_to_the_identical_end) {
   expect_identical(series_of(reference.path()), series_of(resumed.path()));
 }
 
-TEST(Resume, a_sigkilled_cyclic_test_resumes_to_the_identical_end) {
-  const std::string spec = R"({
-    "test_id": "kill", "protocol": "undrained_cyclic",
-    "specimen": {"length_mm": 14, "height_mm": 10, "e0": 0.86},
-    "consolidation": {"sigma_z0_kPa": 200},
-    "shear": {"csr": 0.12, "n_cycles_max": 3, "inertial_number_max": 1e-2},
-    "numerics": {"checkpoint_interval_s": 0.3}})";
-  test::TempDir dir;
-  std::ofstream(dir / "spec.json") << spec;
-  const std::string spec_path = (dir / "spec.json").string();
-  const auto ref = dir / "ref", killed = dir / "killed";
-  ASSERT_EQ(test::run_shearlab("sim '" + spec_path + "' --quiet --out '" + ref.string() + "'").exit_code, 0);
-  // Start, SIGKILL as soon as the first checkpoint is there (early: in generation or
-  // consolidation; the in-process test above stops during shear). Checkpoints come every 0.3 s,
-  // the run takes several seconds, so it dies mid-run whatever the machine's load).
-  const std::string checkpoint = (killed / "checkpoint.h5").string();
-  const std::string script = "'" + std::string(SHEARLAB_BIN) + "' sim '" + spec_path + "' --quiet --out '" +
-                             killed.string() + "' & pid=$!; n=0; until [ -f '" + checkpoint +
-                             "' ] || [ $n -gt 2000 ]; do sleep 0.01; n=$((n+1)); done; kill -9 $pid; "
-                             "wait $pid; echo killed";
-  std::ofstream(dir / "kill.sh") << script << "\n";
-  const auto k = test::run_command("bash '" + (dir / "kill.sh").string() + "'");
-  ASSERT_NE(k.output.find("killed"), std::string::npos) << k.output;
-  ASSERT_FALSE(std::filesystem::exists(killed / "summary.json")) << "the run finished before it was killed";
-  ASSERT_TRUE(std::filesystem::exists(killed / "checkpoint.h5"));
-  const auto r = test::run_shearlab("sim '" + spec_path + "' --quiet --out '" + killed.string() + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  expect_identical(series_of(ref), series_of(killed));
-  std::ifstream a(ref / "summary.json"), b(killed / "summary.json");
-  const auto sa = nlohmann::json::parse(a), sb = nlohmann::json::parse(b);
-  EXPECT_EQ(sa["steps"], sb["steps"]);
-  EXPECT_EQ(sa["n_liq"], sb["n_liq"]);
-  EXPECT_EQ(sa["final"], sb["final"]);
-}
 
 TEST(Resume, a_run_stopped_in_its_second_generation_pass_resumes_to_the_identical_end) {
   // A loose target is generated twice (e0 is reached after consolidation); the stop falls
@@ -140,37 +106,63 @@ TEST(Resume, a_run_stopped_in_its_second_generation_pass_resumes_to_the_identica
   expect_identical(series_of(reference.path()), series_of(resumed.path()));
 }
 
-TEST(Resume, a_sigtermed_test_writes_its_checkpoint_exits_143_and_resumes_to_the_identical_end) {
-  // SIGTERM (a worker stopping its jobs, scancel) used to end the run at once, losing the
-  // work since the last checkpoint (every 60 s by default): here the interval is longer
-  // than the run, so only the stop itself can leave a checkpoint.
+namespace {
+// A small cyclic test with checkpoints every `checkpoint_interval_s`, run whole into
+// DIR/ref, then in a new process that `kill_command` (e.g. "kill -9") stops once the file
+// `ready` exists in its folder and `delay_s` more have passed; that folder must then hold a
+// checkpoint and no summary, and the same command there must end as the whole run did, bit
+// for bit. Returns the stopped process's exit status (128 + the signal for one it ended).
+int stop_in_a_new_process_and_resume(double checkpoint_interval_s, const std::string& kill_command,
+                                     const std::string& ready, double delay_s) {
   const std::string spec = R"({
-    "test_id": "term", "protocol": "undrained_cyclic",
+    "test_id": "stop", "protocol": "undrained_cyclic",
     "specimen": {"length_mm": 14, "height_mm": 10, "e0": 0.86},
     "consolidation": {"sigma_z0_kPa": 200},
     "shear": {"csr": 0.12, "n_cycles_max": 3, "inertial_number_max": 1e-2},
-    "numerics": {"checkpoint_interval_s": 3600}})";
+    "numerics": {"checkpoint_interval_s": )" + std::to_string(checkpoint_interval_s) + "}}";
   test::TempDir dir;
   std::ofstream(dir / "spec.json") << spec;
   const std::string spec_path = (dir / "spec.json").string();
   const auto ref = dir / "ref", stopped = dir / "stopped";
-  ASSERT_EQ(test::run_shearlab("sim '" + spec_path + "' --quiet --out '" + ref.string() + "'").exit_code, 0);
-  // SIGTERM once progress.json shows the run under way.
-  const std::string progress = (stopped / "progress.json").string();
+  EXPECT_EQ(test::run_shearlab("sim '" + spec_path + "' --quiet --out '" + ref.string() + "'").exit_code, 0);
+  const std::string ready_path = (stopped / ready).string();
   const std::string script = "'" + std::string(SHEARLAB_BIN) + "' sim '" + spec_path + "' --quiet --out '" +
-                             stopped.string() + "' & pid=$!; n=0; until [ -f '" + progress +
-                             "' ] || [ $n -gt 2000 ]; do sleep 0.01; n=$((n+1)); done; sleep 0.3; kill -TERM $pid; "
-                             "wait $pid; echo rc=$?";
-  std::ofstream(dir / "term.sh") << script << "\n";
-  const auto k = test::run_command("bash '" + (dir / "term.sh").string() + "'");
-  ASSERT_NE(k.output.find("rc=143"), std::string::npos) << k.output;
-  ASSERT_FALSE(std::filesystem::exists(stopped / "summary.json")) << "the run finished before it was stopped";
-  ASSERT_TRUE(std::filesystem::exists(stopped / "checkpoint.h5"));
+                             stopped.string() + "' & pid=$!; n=0; until [ -f '" + ready_path +
+                             "' ] || [ $n -gt 2000 ]; do sleep 0.01; n=$((n+1)); done; sleep " +
+                             std::to_string(delay_s) + "; " + kill_command + " $pid; wait $pid; echo rc=$?";
+  std::ofstream(dir / "stop.sh") << script << "\n";
+  const auto k = test::run_command("bash '" + (dir / "stop.sh").string() + "'");
+  const auto at = k.output.rfind("rc=");
+  if (at == std::string::npos) {
+    ADD_FAILURE() << k.output;
+    return -1;
+  }
+  EXPECT_FALSE(std::filesystem::exists(stopped / "summary.json")) << "the run finished before it was stopped";
+  EXPECT_TRUE(std::filesystem::exists(stopped / "checkpoint.h5"));
   const auto r = test::run_shearlab("sim '" + spec_path + "' --quiet --out '" + stopped.string() + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  expect_identical(series_of(ref), series_of(stopped));
-  std::ifstream a(ref / "summary.json"), b(stopped / "summary.json");
-  const auto sa = nlohmann::json::parse(a), sb = nlohmann::json::parse(b);
-  EXPECT_EQ(sa["steps"], sb["steps"]);
-  EXPECT_EQ(sa["n_liq"], sb["n_liq"]);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  if (r.exit_code == 0) {
+    expect_identical(series_of(ref), series_of(stopped));
+    std::ifstream a(ref / "summary.json"), b(stopped / "summary.json");
+    const auto sa = nlohmann::json::parse(a), sb = nlohmann::json::parse(b);
+    EXPECT_EQ(sa["steps"], sb["steps"]);
+    EXPECT_EQ(sa["n_liq"], sb["n_liq"]);
+    EXPECT_EQ(sa["final"], sb["final"]);
+  }
+  return std::stoi(k.output.substr(at + 3));
+}
+}  // namespace
+
+TEST(Resume, a_sigkilled_cyclic_test_resumes_to_the_identical_end) {
+  // SIGKILL as soon as the first checkpoint is there (early: in generation or
+  // consolidation; the in-process test above stops during shear). Checkpoints come every
+  // 0.3 s and the run takes several seconds, so it dies mid-run whatever the machine's load.
+  EXPECT_EQ(stop_in_a_new_process_and_resume(0.3, "kill -9", "checkpoint.h5", 0), 128 + 9);
+}
+
+TEST(Resume, a_sigtermed_test_writes_its_checkpoint_exits_143_and_resumes_to_the_identical_end) {
+  // SIGTERM (a worker stopping its jobs, scancel) used to end the run at once, losing the
+  // work since the last checkpoint (every 60 s by default): here the interval is longer
+  // than the run, so only the stop itself can leave a checkpoint.
+  EXPECT_EQ(stop_in_a_new_process_and_resume(3600, "kill -TERM", "progress.json", 0.3), 128 + 15);
 }
